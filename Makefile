@@ -1,0 +1,39 @@
+# Two commands set everything up on a fresh machine with Python >= 3.11:
+#   make run    install into .venv and start the main job
+#   make test   install into .venv (with the dev extra) and run every test
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+DEVSTAMP := $(VENV)/.installed-dev
+
+.PHONY: run test check bench openapi clean
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+
+$(STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e .
+	touch $@
+
+$(DEVSTAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e ".[dev]"
+	touch $@ $(STAMP)
+
+run: $(STAMP)
+	$(PY) -m pmc_core
+
+test: $(DEVSTAMP)
+	$(PY) -m pytest -n 2 -q
+
+check: $(DEVSTAMP)
+	$(PY) -m ruff check pmc_core app tests bench
+	$(PY) -m mypy pmc_core app
+	$(PY) -m pytest -n 2 -q -m "not slow"
+
+bench: $(DEVSTAMP)
+	for f in bench/bench_*.py; do $(PY) $$f || exit 1; done
+
+clean:
+	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache

@@ -1,0 +1,58 @@
+"""pmc_core: kinematics, dynamics, velocity scheduling and control of the Peppermill Carrier.
+
+A plain numerical library (numpy, scipy, casadi, toppra); the HTTP service lives in ``app``.
+The model is PMC_MODEL.md; equation numbers in docstrings are the paper's.
+"""
+
+from .errors import (
+    DimensionError,
+    ParameterError,
+    PmcError,
+    SchedulingError,
+    TrajectoryError,
+    UnreachablePoseError,
+)
+from .kinematics import (
+    COS_BETA_MAX,
+    drive_matrix,
+    forward_kinematics,
+    inverse_kinematics,
+    jacobian,
+    joint_coordinates,
+    joint_derivatives,
+    validate_poses,
+)
+from .params import DEFAULT_PARAMETERS, PARAMETER_UNITS, PMCParameters
+from .scheduling import TABLE1_POINTS, ScheduleResult, auto_critical_points, ct, ct_integral, schedule
+from .trajectory import JointProfiles, PoseTrajectory, adept_cycle
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "COS_BETA_MAX",
+    "DEFAULT_PARAMETERS",
+    "PARAMETER_UNITS",
+    "TABLE1_POINTS",
+    "DimensionError",
+    "JointProfiles",
+    "PMCParameters",
+    "ParameterError",
+    "PmcError",
+    "PoseTrajectory",
+    "ScheduleResult",
+    "SchedulingError",
+    "TrajectoryError",
+    "UnreachablePoseError",
+    "adept_cycle",
+    "auto_critical_points",
+    "ct",
+    "ct_integral",
+    "drive_matrix",
+    "forward_kinematics",
+    "inverse_kinematics",
+    "jacobian",
+    "joint_coordinates",
+    "joint_derivatives",
+    "schedule",
+    "validate_poses",
+]

@@ -1,0 +1,103 @@
+"""Derivatives of sampled signals on non-uniform time grids.
+
+Each derivative at ``t_k`` is that of the degree-4 polynomial interpolating the five samples
+``k-2 .. k+2`` (shifted inward at both ends), i.e. Lagrange weights evaluated vectorised over
+samples: the first derivative is 4th-order accurate, the second 3rd-order and the third
+2nd-order, on any strictly increasing grid (no smoothness of the grid is assumed).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["STENCIL", "GridDerivative", "derivatives"]
+
+#: Number of samples of the stencil (polynomial degree + 1).
+STENCIL = 5
+
+Array = NDArray[np.float64]
+
+
+def _lagrange_weights(T: list[Array], te: Array) -> Array:
+    """Weights (3, M, 5) of the 1st-3rd derivative at ``te`` of the interpolant on nodes ``T``.
+
+    ``L_j(te + e) = prod_{i!=j} (a_i + e) / prod_{i!=j} (T_j - T_i)`` with ``a_i = te - T_i``;
+    its ``p``-th derivative at ``e = 0`` is ``p! e_{4-p}({a_i}_{i!=j}) / den_j``, with the
+    elementary symmetric polynomials ``e_m`` from Newton's identities.
+    """
+    n = len(T)
+    a = [te - Tj for Tj in T]
+    s1 = a[0] + a[1] + a[2] + a[3] + a[4]
+    sq = [ai * ai for ai in a]
+    p2 = sq[0] + sq[1] + sq[2] + sq[3] + sq[4]
+    p3 = sq[0] * a[0] + sq[1] * a[1] + sq[2] * a[2] + sq[3] * a[3] + sq[4] * a[4]
+    e2 = 0.5 * (s1 * s1 - p2)
+    e3 = (s1 * (s1 * s1 - 3.0 * p2) + 2.0 * p3) / 6.0
+    d = {(i, j): T[i] - T[j] for i in range(n) for j in range(i + 1, n)}
+    W = np.empty((3, te.shape[0], n))
+    for j in range(n):
+        den = None
+        for i in range(n):
+            if i == j:
+                continue
+            f = d[(j, i)] if j < i else -d[(i, j)]
+            den = f if den is None else den * f
+        inv = 1.0 / den
+        e1j = s1 - a[j]
+        e2j = e2 - a[j] * e1j
+        e3j = e3 - a[j] * e2j
+        W[0, :, j] = e3j * inv
+        W[1, :, j] = 2.0 * e2j * inv
+        W[2, :, j] = 6.0 * e1j * inv
+    return W
+
+
+class GridDerivative:
+    """Differentiation operator of one time grid, reusable for many signals.
+
+    Parameters
+    ----------
+    t : ndarray, shape (N,)
+        Strictly increasing sample times, N >= 5 (validated by the caller).
+    """
+
+    def __init__(self, t: Array):
+        t = np.asarray(t, dtype=float)
+        n = t.shape[0]
+        self.t = t
+        m = n - STENCIL + 1
+        Ti = [t[j : j + m] for j in range(STENCIL)]
+        self._m = m
+        self._interior = _lagrange_weights(Ti, Ti[2])  # (3, M, 5)
+        edge_rows = np.array([0, 1, n - 2, n - 1])
+        edge_start = np.array([0, 0, n - STENCIL, n - STENCIL])
+        self._edge_rows = edge_rows
+        self._edge_index = edge_start[:, None] + np.arange(STENCIL)
+        Te = t[self._edge_index]
+        self._edge = _lagrange_weights([Te[:, j] for j in range(STENCIL)], t[edge_rows])
+
+    def __call__(self, f: Array, orders: tuple[int, ...] = (1, 2, 3)) -> list[Array]:
+        """Derivatives of ``f`` (shape (N,) or (N, k)) of the given orders (1 to 3)."""
+        f = np.asarray(f, dtype=float)
+        flat = f.ndim == 1
+        f2 = f[:, None] if flat else f
+        m = self._m
+        shifted = [f2[j : j + m] for j in range(STENCIL)]
+        ge = f2[self._edge_index]  # (4, 5, k)
+        out = []
+        for p in orders:
+            w = self._interior[p - 1]
+            res = np.empty_like(f2)
+            acc = w[:, 0, None] * shifted[0]
+            for j in range(1, STENCIL):
+                acc += w[:, j, None] * shifted[j]
+            res[2:-2] = acc
+            res[self._edge_rows] = np.einsum("nj,njk->nk", self._edge[p - 1], ge)
+            out.append(res[:, 0] if flat else res)
+        return out
+
+
+def derivatives(t: Array, f: Array, orders: tuple[int, ...] = (1, 2, 3)) -> list[Array]:
+    """Derivatives of samples ``f`` on grid ``t``; see :class:`GridDerivative`."""
+    return GridDerivative(t)(f, orders)

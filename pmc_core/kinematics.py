@@ -1,0 +1,372 @@
+"""Inverse and forward kinematics of the PMC, Jacobians and workspace checks (eq. 3).
+
+Conventions (PMC_MODEL.md sections 1-2): a pose is ``x = [xc, yc, zc, phi]`` (m, m, m, rad);
+the motor angles are ``psi = [psi_1L, psi_1R, psi_2L, psi_2R]`` (rad); the C-drive outputs are
+``d = [u1, theta1, u2, theta2]`` and ``psi = J_C d``.
+
+Each limb ``i`` is a planar two-link chain in the plane normal to its drive axis: the elbow
+``E = r (cos g, sin g)`` and the nut ``P = (w, h)`` with ``w = yc, h = h1`` for limb 1 and
+``w = xc, h = h2`` for limb 2, ``|P - E| = l``. Time derivatives of the elbow angle ``g``
+follow exactly from differentiating that closure constraint (see :func:`limb_motion`), which
+gives motor velocities, accelerations and jerks by the chain rule, vectorised over samples.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import DimensionError, UnreachablePoseError
+from .params import DEFAULT_PARAMETERS, PMCParameters
+
+__all__ = [
+    "COS_BETA_MAX",
+    "drive_matrix",
+    "joint_coordinates",
+    "inverse_kinematics",
+    "forward_kinematics",
+    "jacobian",
+    "validate_poses",
+    "joint_derivatives",
+    "LimbMotion",
+    "limb_motion",
+]
+
+TWO_PI = 2.0 * np.pi
+#: Default singularity margin: poses with ``|cos beta_i|`` above it are rejected.
+COS_BETA_MAX = 0.98
+
+Array = NDArray[np.float64]
+
+
+def _params(params: PMCParameters | None) -> PMCParameters:
+    return DEFAULT_PARAMETERS if params is None else params
+
+
+def as_samples(values: ArrayLike, field: str, width: int = 4) -> tuple[Array, bool]:
+    """``(N, width)`` float array from ``(N, width)`` or ``(width,)``; flag for a single row."""
+    arr = np.asarray(values, dtype=float)
+    if arr.ndim == 1 and arr.shape[0] == width:
+        return arr[None, :], True
+    if arr.ndim != 2 or arr.shape[1] != width:
+        raise DimensionError(field, f"(N, {width}) or ({width},)", arr.shape)
+    return arr, False
+
+
+def drive_matrix(params: PMCParameters | None = None) -> Array:
+    """The C-drive Jacobian ``J_C`` of eq. 3b, ``psi = J_C d`` (G in both blocks, card sec. 2)."""
+    P = _params(params)
+    a, b = TWO_PI / P.p, P.G
+    return np.array([[a, b, 0, 0], [-a, b, 0, 0], [0, 0, a, b], [0, 0, -a, b]], dtype=float)
+
+
+def _nut_heights(x: Array, q: float) -> tuple[Array, Array]:
+    s = q * x[:, 3] / TWO_PI
+    return x[:, 2] - s, x[:, 2] + s
+
+
+def _limb_geometry(w: Array, h: Array, P: PMCParameters) -> tuple[Array, Array, Array]:
+    """Elbow angle ``g = alpha + beta``, ``cos beta`` and ``k`` for nut coordinates (w, h)."""
+    k = np.hypot(w, h)
+    alpha = np.arctan(h / w)
+    cos_beta = (P.r**2 - P.l**2 + k**2) / (2.0 * P.r * k)
+    beta = np.arccos(np.clip(cos_beta, -1.0, 1.0))
+    return alpha + beta, cos_beta, k
+
+
+def validate_poses(
+    poses: ArrayLike,
+    params: PMCParameters | None = None,
+    *,
+    cos_beta_max: float = COS_BETA_MAX,
+    field: str = "poses",
+) -> Array:
+    """Check that every pose is finite, in the quadrant and reachable away from singularity.
+
+    Parameters
+    ----------
+    poses : array_like, shape (N, 4) or (4,)
+        ``[xc, yc, zc, phi]`` in m and rad.
+    cos_beta_max : float
+        Singularity margin: ``|cos beta_i|`` must not exceed it (card section 2).
+
+    Returns
+    -------
+    ndarray, shape (N, 4)
+
+    Raises
+    ------
+    UnreachablePoseError
+        For the first offending sample, with its index, the limb and the reason.
+    """
+    P = _params(params)
+    x, _ = as_samples(poses, field)
+    finite = np.isfinite(x).all(axis=1)
+    if not finite.all():
+        i = int(np.argmin(finite))
+        raise UnreachablePoseError(i, None, "not_finite", f"pose {x[i].tolist()} is NaN or inf", field)
+    for col, name in ((0, "xc"), (1, "yc")):
+        bad = x[:, col] <= 0.0
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise UnreachablePoseError(
+                i, 2 if col == 0 else 1, "outside_quadrant",
+                f"{name} = {x[i, col]:.6g} m must be > 0 (workspace xc > 0, yc > 0)", field,
+            )
+    h1, h2 = _nut_heights(x, P.q)
+    lo, hi = abs(P.r - P.l), P.r + P.l
+    bad_index: list[tuple[int, int, str, str]] = []
+    for limb, w, h in ((1, x[:, 1], h1), (2, x[:, 0], h2)):
+        k = np.hypot(w, h)
+        out = (k <= lo) | (k >= hi)
+        if out.any():
+            i = int(np.argmax(out))
+            bad_index.append((i, limb, "unreachable",
+                              f"nut distance k{limb} = {k[i]:.6g} m outside ({lo:.6g}, {hi:.6g})"))
+        cos_beta = (P.r**2 - P.l**2 + k**2) / (2.0 * P.r * k)
+        sing = (np.abs(cos_beta) > cos_beta_max) & ~out
+        if sing.any():
+            i = int(np.argmax(sing))
+            bad_index.append((i, limb, "singular",
+                              f"|cos beta{limb}| = {abs(cos_beta[i]):.6g} > {cos_beta_max:g} "
+                              "(too close to a singularity)"))
+    if bad_index:
+        i, limb, reason, msg = min(bad_index)
+        raise UnreachablePoseError(i, limb, reason, msg, field)
+    return x
+
+
+def joint_coordinates(
+    poses: ArrayLike,
+    params: PMCParameters | None = None,
+    *,
+    check: bool = True,
+    cos_beta_max: float = COS_BETA_MAX,
+) -> Array:
+    """C-drive outputs ``d = [u1, theta1, u2, theta2]`` of eq. 3b for poses (N, 4) -> (N, 4)."""
+    P = _params(params)
+    if check:
+        x = validate_poses(poses, P, cos_beta_max=cos_beta_max)
+        single = np.ndim(poses) == 1
+    else:
+        x, single = as_samples(poses, "poses")
+    h1, h2 = _nut_heights(x, P.q)
+    g1, _, _ = _limb_geometry(x[:, 1], h1, P)
+    g2, _, _ = _limb_geometry(x[:, 0], h2, P)
+    d = np.column_stack((x[:, 0], g1, x[:, 1], TWO_PI - g2))
+    return d[0] if single else d
+
+
+def inverse_kinematics(
+    poses: ArrayLike,
+    params: PMCParameters | None = None,
+    *,
+    check: bool = True,
+    cos_beta_max: float = COS_BETA_MAX,
+) -> Array:
+    """Motor angles ``psi = J_C d`` of eq. 3 (rad).
+
+    Parameters
+    ----------
+    poses : array_like, shape (N, 4) or (4,)
+        ``[xc, yc, zc, phi]`` in m, m, m, rad.
+    params : PMCParameters, optional
+        Defaults to the card's parameter set.
+    check : bool
+        Validate the workspace first (raise :class:`UnreachablePoseError`).
+    cos_beta_max : float
+        Singularity margin of the check.
+
+    Returns
+    -------
+    ndarray, shape (N, 4) or (4,)
+        ``[psi_1L, psi_1R, psi_2L, psi_2R]``.
+    """
+    d = joint_coordinates(poses, params, check=check, cos_beta_max=cos_beta_max)
+    return d @ drive_matrix(params).T
+
+
+def forward_kinematics(psi: ArrayLike, params: PMCParameters | None = None) -> Array:
+    """Closed-form forward kinematics (card section 2): motor angles (N, 4) -> poses (N, 4).
+
+    ``d = J_C^-1 psi`` gives ``xc, yc, theta1, theta2``; each nut height follows from
+    ``|P_i - E_i| = l`` on the branch that :func:`inverse_kinematics` uses (the nut below the
+    elbow in the workspace; the root whose elbow angle IK reproduces is taken, so the pair is an
+    exact inverse). Raises :class:`UnreachablePoseError` when a forearm cannot reach.
+    """
+    P = _params(params)
+    m, single = as_samples(psi, "psi")
+    d = m @ np.linalg.inv(drive_matrix(P)).T
+    xc, yc = d[:, 0], d[:, 2]
+    g1, g2 = d[:, 1], TWO_PI - d[:, 3]
+    hs = []
+    for limb, w, g in ((1, yc, g1), (2, xc, g2)):
+        ey, ez = P.r * np.cos(g), P.r * np.sin(g)
+        rad = P.l**2 - (w - ey) ** 2
+        if not np.all(rad >= 0.0):
+            i = int(np.argmax(~(rad >= 0.0)))
+            raise UnreachablePoseError(i, limb, "unreachable", "forearm cannot reach the nut", "psi")
+        root = np.sqrt(rad)
+        h_lo, h_hi = ez - root, ez + root
+        # keep the root whose IK elbow angle equals g (the IK branch)
+        g_lo, _, _ = _limb_geometry(w, h_lo, P)
+        g_hi, _, _ = _limb_geometry(w, h_hi, P)
+        err_lo = np.abs(np.angle(np.exp(1j * (g_lo - g))))
+        err_hi = np.abs(np.angle(np.exp(1j * (g_hi - g))))
+        hs.append(np.where(err_lo <= err_hi, h_lo, h_hi))
+    h1, h2 = hs
+    x = np.column_stack((xc, yc, 0.5 * (h1 + h2), np.pi * (h2 - h1) / P.q))
+    return x[0] if single else x
+
+
+@dataclass(frozen=True)
+class LimbMotion:
+    """Elbow angle ``g`` of one limb and its time derivatives, plus the closure geometry.
+
+    Arrays of shape (N,); ``D = P - E`` is the forearm vector (in the limb's plane).
+    """
+
+    g: Array
+    g_d: Array
+    g_dd: Array
+    g_ddd: Array | None
+    Dw: Array
+    Dh: Array
+    Dw_d: Array
+    Dh_d: Array
+    Dw_dd: Array
+    Dh_dd: Array
+
+
+def limb_motion(
+    w: Array, h: Array, w_d: Array, h_d: Array, w_dd: Array, h_dd: Array,
+    w_ddd: Array | None, h_ddd: Array | None, P: PMCParameters,
+) -> LimbMotion:
+    """Exact derivatives of the elbow angle from the closure ``|P - E|^2 = l^2``.
+
+    With ``e = (cos g, sin g)``, ``n = (-sin g, cos g)``, ``D = P - E``:
+    ``g' = D.P' / (r D.n)``,
+    ``g'' = (D.P'' + r g'^2 D.e + |D'|^2) / (r D.n)``,
+    ``g''' = (D.P''' + 3 r g' g'' D.e + r g'^3 D.n + 3 D'.D'') / (r D.n)``.
+    """
+    r = P.r
+    g, _, _ = _limb_geometry(w, h, P)
+    c, s = np.cos(g), np.sin(g)
+    Dw, Dh = w - r * c, h - r * s
+    Dn = -Dw * s + Dh * c
+    De = Dw * c + Dh * s
+    rDn = r * Dn
+    g_d = (Dw * w_d + Dh * h_d) / rDn
+    Dw_d, Dh_d = w_d + r * g_d * s, h_d - r * g_d * c
+    g_dd = (Dw * w_dd + Dh * h_dd + r * g_d**2 * De + Dw_d**2 + Dh_d**2) / rDn
+    # E'' = r g'' n - r g'^2 e
+    Dw_dd = w_dd + r * g_dd * s + r * g_d**2 * c
+    Dh_dd = h_dd - r * g_dd * c + r * g_d**2 * s
+    g_ddd = None
+    if w_ddd is not None and h_ddd is not None:
+        g_ddd = (
+            Dw * w_ddd + Dh * h_ddd + 3 * r * g_d * g_dd * De + r * g_d**3 * Dn
+            + 3 * (Dw_d * Dw_dd + Dh_d * Dh_dd)
+        ) / rDn
+    return LimbMotion(g, g_d, g_dd, g_ddd, Dw, Dh, Dw_d, Dh_d, Dw_dd, Dh_dd)
+
+
+def _limbs(
+    x: Array, xd: Array, xdd: Array, xddd: Array | None, P: PMCParameters
+) -> tuple[LimbMotion, LimbMotion]:
+    k = P.q / TWO_PI
+    h1, h2 = x[:, 2] - k * x[:, 3], x[:, 2] + k * x[:, 3]
+    h1d, h2d = xd[:, 2] - k * xd[:, 3], xd[:, 2] + k * xd[:, 3]
+    h1dd, h2dd = xdd[:, 2] - k * xdd[:, 3], xdd[:, 2] + k * xdd[:, 3]
+    if xddd is None:
+        h1ddd = h2ddd = None
+        j1 = j0 = None
+    else:
+        h1ddd, h2ddd = xddd[:, 2] - k * xddd[:, 3], xddd[:, 2] + k * xddd[:, 3]
+        j1, j0 = xddd[:, 1], xddd[:, 0]
+    L1 = limb_motion(x[:, 1], h1, xd[:, 1], h1d, xdd[:, 1], h1dd, j1, h1ddd, P)
+    L2 = limb_motion(x[:, 0], h2, xd[:, 0], h2d, xdd[:, 0], h2dd, j0, h2ddd, P)
+    return L1, L2
+
+
+def joint_derivatives(
+    poses: ArrayLike,
+    velocities: ArrayLike,
+    accelerations: ArrayLike,
+    jerks: ArrayLike | None = None,
+    params: PMCParameters | None = None,
+    *,
+    check: bool = True,
+) -> tuple[Array, Array, Array, Array | None]:
+    """Motor angles and their exact time derivatives from pose-space states (chain rule).
+
+    Parameters
+    ----------
+    poses, velocities, accelerations : array_like, shape (N, 4)
+        ``x``, ``x_dot``, ``x_ddot`` (SI).
+    jerks : array_like, shape (N, 4), optional
+        ``x_dddot``; when given, the motor jerk is returned too.
+
+    Returns
+    -------
+    psi, psi_dot, psi_ddot, psi_dddot : ndarray, shape (N, 4)
+        ``psi_dddot`` is ``None`` without ``jerks``.
+    """
+    P = _params(params)
+    x = validate_poses(poses, P) if check else as_samples(poses, "poses")[0]
+    n = x.shape[0]
+    arrs = []
+    for name, v in (("velocities", velocities), ("accelerations", accelerations)):
+        a, _ = as_samples(v, name)
+        if a.shape[0] != n:
+            raise DimensionError(name, f"({n}, 4)", a.shape)
+        arrs.append(a)
+    xd, xdd = arrs
+    xddd = None
+    if jerks is not None:
+        xddd, _ = as_samples(jerks, "jerks")
+        if xddd.shape[0] != n:
+            raise DimensionError("jerks", f"({n}, 4)", xddd.shape)
+    L1, L2 = _limbs(x, xd, xdd, xddd, P)
+    JC = drive_matrix(P).T
+    d = np.column_stack((x[:, 0], L1.g, x[:, 1], TWO_PI - L2.g))
+    dd = np.column_stack((xd[:, 0], L1.g_d, xd[:, 1], -L2.g_d))
+    ddd = np.column_stack((xdd[:, 0], L1.g_dd, xdd[:, 1], -L2.g_dd))
+    psi, psi_d, psi_dd = d @ JC, dd @ JC, ddd @ JC
+    psi_ddd = None
+    if xddd is not None:
+        assert L1.g_ddd is not None and L2.g_ddd is not None
+        psi_ddd = np.column_stack((xddd[:, 0], L1.g_ddd, xddd[:, 1], -L2.g_ddd)) @ JC
+    return psi, psi_d, psi_dd, psi_ddd
+
+
+def jacobian(
+    poses: ArrayLike, params: PMCParameters | None = None, *, check: bool = True
+) -> Array:
+    """Analytic motor-rate Jacobian ``J(x) = dpsi/dx``, shape (N, 4, 4) (or (4, 4)).
+
+    Row ``i`` is motor ``i``; column ``j`` is pose coordinate ``j`` (xc, yc, zc, phi).
+    From the closure constraint: ``dg/dw = D_w / (r D.n)``, ``dg/dh = D_h / (r D.n)``.
+    """
+    P = _params(params)
+    x = validate_poses(poses, P) if check else as_samples(poses, "poses")[0]
+    single = np.ndim(poses) == 1
+    n = x.shape[0]
+    k = P.q / TWO_PI
+    h1, h2 = _nut_heights(x, P.q)
+    Jd = np.zeros((n, 4, 4))
+    Jd[:, 0, 0] = 1.0
+    Jd[:, 2, 1] = 1.0
+    for row, w, h, sign, wcol, ksign in ((1, x[:, 1], h1, 1.0, 1, -1.0), (3, x[:, 0], h2, -1.0, 0, 1.0)):
+        g, _, _ = _limb_geometry(w, h, P)
+        c, s = np.cos(g), np.sin(g)
+        Dw, Dh = w - P.r * c, h - P.r * s
+        rDn = P.r * (-Dw * s + Dh * c)
+        gw, gh = Dw / rDn, Dh / rDn
+        Jd[:, row, wcol] = sign * gw
+        Jd[:, row, 2] = sign * gh
+        Jd[:, row, 3] = sign * gh * ksign * k
+    J = np.einsum("ij,njk->nik", drive_matrix(P), Jd)
+    return J[0] if single else J

@@ -1,0 +1,232 @@
+"""Pose trajectories: validated samples, derivatives on non-uniform grids, joint profiles,
+and the reference Adept test cycle (PMC_MODEL.md section 5)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .differentiation import GridDerivative
+from .errors import DimensionError, TrajectoryError
+from .kinematics import COS_BETA_MAX, joint_derivatives, validate_poses
+from .params import DEFAULT_PARAMETERS, PMCParameters
+
+__all__ = ["MIN_SAMPLES", "PoseTrajectory", "JointProfiles", "adept_cycle", "adept_pose"]
+
+#: Fewest samples a trajectory may have (the derivative stencil has 5).
+MIN_SAMPLES = 5
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class JointProfiles:
+    """Motor angles and their derivatives, each (N, 4): rad, rad/s, rad/s^2, rad/s^3."""
+
+    psi: Array
+    psi_dot: Array
+    psi_ddot: Array
+    psi_dddot: Array
+
+    def as_dict(self) -> dict[str, Array]:
+        return {"psi": self.psi, "psi_dot": self.psi_dot, "psi_ddot": self.psi_ddot,
+                "psi_dddot": self.psi_dddot}
+
+
+def _check_times(times: ArrayLike, field: str = "times") -> Array:
+    t = np.asarray(times, dtype=float)
+    if t.ndim != 1:
+        raise DimensionError(field, "(N,)", t.shape)
+    if t.shape[0] < MIN_SAMPLES:
+        raise TrajectoryError(
+            f"{field}: at least {MIN_SAMPLES} samples are needed, got {t.shape[0]}", field=field
+        )
+    finite = np.isfinite(t)
+    if not finite.all():
+        i = int(np.argmin(finite))
+        raise TrajectoryError(f"{field}[{i}]: time is NaN or inf", field=field, index=i)
+    step = np.diff(t)
+    if not (step > 0).all():
+        i = int(np.argmax(~(step > 0))) + 1
+        raise TrajectoryError(
+            f"{field}[{i}]: times must be strictly increasing "
+            f"(t[{i - 1}] = {t[i - 1]:.9g} s, t[{i}] = {t[i]:.9g} s)", field=field, index=i,
+        )
+    return t
+
+
+class PoseTrajectory:
+    """A sampled pose trajectory ``x(t)`` of the peppermill.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Strictly increasing sample times (s), N >= 5.
+    poses : array_like, shape (N, 4)
+        ``[xc, yc, zc, phi]`` (m, rad) at each time.
+    params : PMCParameters, optional
+        Robot used for the workspace check and the joint profiles.
+    check_workspace : bool
+        Validate every pose (reachable, away from singularities); default True.
+
+    Raises
+    ------
+    DimensionError, TrajectoryError, UnreachablePoseError
+        With the field and the first offending sample index.
+
+    Notes
+    -----
+    Pose derivatives (:attr:`velocities`, :attr:`accelerations`, :attr:`jerks`) are those of
+    the local degree-4 interpolant (:mod:`pmc_core.differentiation`). Joint profiles
+    (:attr:`joints`) are computed by the **chain rule** through the exact closure geometry of
+    each limb (:func:`pmc_core.kinematics.joint_derivatives`) from those pose derivatives, not
+    by differentiating ``psi`` numerically; the tests check one against the other.
+    """
+
+    def __init__(
+        self,
+        times: ArrayLike,
+        poses: ArrayLike,
+        params: PMCParameters | None = None,
+        *,
+        check_workspace: bool = True,
+        cos_beta_max: float = COS_BETA_MAX,
+    ):
+        t = _check_times(times)
+        x = np.asarray(poses, dtype=float)
+        if x.ndim != 2 or x.shape[1] != 4 or x.shape[0] != t.shape[0]:
+            raise DimensionError("poses", f"({t.shape[0]}, 4)", x.shape)
+        self.params = DEFAULT_PARAMETERS if params is None else params
+        if check_workspace:
+            validate_poses(x, self.params, cos_beta_max=cos_beta_max)
+        elif not np.isfinite(x).all():
+            i = int(np.argmin(np.isfinite(x).all(axis=1)))
+            raise TrajectoryError(f"poses[{i}]: NaN or inf", field="poses", index=i)
+        self.times = t
+        self.poses = x
+        self.times.setflags(write=False)
+        self.poses.setflags(write=False)
+
+    def __len__(self) -> int:
+        return int(self.times.shape[0])
+
+    def __repr__(self) -> str:
+        return f"PoseTrajectory(N={len(self)}, duration={self.duration:.6g} s)"
+
+    @property
+    def duration(self) -> float:
+        """Last minus first time (s)."""
+        return float(self.times[-1] - self.times[0])
+
+    @cached_property
+    def derivative(self) -> GridDerivative:
+        """The differentiation operator of this time grid."""
+        return GridDerivative(self.times)
+
+    @cached_property
+    def _pose_derivatives(self) -> tuple[Array, Array, Array]:
+        v, a, j = self.derivative(self.poses)
+        return v, a, j
+
+    @property
+    def velocities(self) -> Array:
+        """Pose velocities (N, 4): m/s and rad/s."""
+        return self._pose_derivatives[0]
+
+    @property
+    def accelerations(self) -> Array:
+        """Pose accelerations (N, 4)."""
+        return self._pose_derivatives[1]
+
+    @property
+    def jerks(self) -> Array:
+        """Pose jerks (N, 4)."""
+        return self._pose_derivatives[2]
+
+    @cached_property
+    def joints(self) -> JointProfiles:
+        """Motor profiles ``psi, psi_dot, psi_ddot, psi_dddot`` (N, 4), by the chain rule."""
+        v, a, j = self._pose_derivatives
+        psi, pd, pdd, pddd = joint_derivatives(self.poses, v, a, j, self.params, check=False)
+        assert pddd is not None
+        return JointProfiles(psi, pd, pdd, pddd)
+
+    def with_times(self, times: ArrayLike) -> "PoseTrajectory":
+        """The same poses on another time grid (poses are not re-validated)."""
+        out = PoseTrajectory.__new__(PoseTrajectory)
+        out.params = self.params
+        out.times = _check_times(times)
+        if out.times.shape != self.times.shape:
+            raise DimensionError("times", f"({len(self)},)", out.times.shape)
+        out.times.setflags(write=False)
+        out.poses = self.poses
+        return out
+
+
+def adept_pose(
+    s: Array,
+    *,
+    start: tuple[float, float, float] = (0.150, 0.150 + 0.300 / np.sqrt(2.0), -0.450),
+    length: float = 0.300,
+    direction: tuple[float, float] = (1.0 / np.sqrt(2.0), -1.0 / np.sqrt(2.0)),
+    lift: float = 0.025,
+    rotation: float = -np.pi,
+) -> Array:
+    """Pose of the go leg at path parameter ``s`` in [0, 1] (card section 5), shape (N, 4)."""
+    s = np.asarray(s, dtype=float)
+    ux, uy = direction
+    norm = float(np.hypot(ux, uy))
+    out = np.empty(s.shape + (4,))
+    out[..., 0] = start[0] + length * s * ux / norm
+    out[..., 1] = start[1] + length * s * uy / norm
+    out[..., 2] = start[2] + lift * (1.0 - (2.0 * s - 1.0) ** 8)
+    out[..., 3] = rotation * s
+    return out
+
+
+def adept_cycle(
+    frequency: float = 1.0,
+    samples: int = 1001,
+    *,
+    start: tuple[float, float, float] = (0.150, 0.150 + 0.300 / np.sqrt(2.0), -0.450),
+    length: float = 0.300,
+    direction: tuple[float, float] = (1.0 / np.sqrt(2.0), -1.0 / np.sqrt(2.0)),
+    lift: float = 0.025,
+    rotation: float = -np.pi,
+    params: PMCParameters | None = None,
+) -> PoseTrajectory:
+    """The reference Adept test cycle of PMC_MODEL.md section 5.
+
+    Go leg on ``[0, T/2]``: ``tau = 2t/T``, ``s = 35 tau^4 - 84 tau^5 + 70 tau^6 - 20 tau^7``,
+    ``(xc, yc) = A + s (B - A)``, ``zc = A_z + lift (1 - (2s - 1)^8)``, ``phi = rotation * s``;
+    return leg ``x(t) = x(T - t)``. Samples uniform in time, both ends included.
+
+    Parameters
+    ----------
+    frequency : float
+        Cycles per second (Hz); ``T = 1 / frequency``.
+    samples : int
+        Number of samples N >= 5.
+    start : (3,) float
+        Point A (m). ``length`` (m) along ``direction`` (in the XY plane) gives B.
+    lift : float
+        Height of the blended lift (m).
+    rotation : float
+        Turn of the peppermill on the go leg (rad); ``-pi`` is 180 degrees clockwise.
+    """
+    if not (np.isfinite(frequency) and frequency > 0):
+        raise TrajectoryError(f"frequency: must be > 0, got {frequency}", field="frequency")
+    if int(samples) != samples or samples < MIN_SAMPLES:
+        raise TrajectoryError(
+            f"samples: must be an integer >= {MIN_SAMPLES}, got {samples}", field="samples"
+        )
+    T = 1.0 / frequency
+    t = np.linspace(0.0, T, int(samples))
+    tau = 2.0 * np.minimum(t, T - t) / T  # the return leg mirrors the go leg
+    s = tau**4 * (35.0 + tau * (-84.0 + tau * (70.0 - 20.0 * tau)))
+    poses = adept_pose(s, start=start, length=length, direction=direction, lift=lift,
+                       rotation=rotation)
+    return PoseTrajectory(t, poses, params)
