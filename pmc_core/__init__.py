@@ -23,7 +23,14 @@ from .kinematics import (
     validate_poses,
 )
 from .params import DEFAULT_PARAMETERS, PARAMETER_UNITS, PMCParameters
-from .scheduling import TABLE1_POINTS, ScheduleResult, auto_critical_points, ct, ct_integral, schedule
+from .scheduling import (
+    TABLE1_POINTS,
+    ScheduleResult,
+    auto_critical_points,
+    ct,
+    ct_integral,
+    schedule,
+)
 from .trajectory import JointProfiles, PoseTrajectory, adept_cycle
 
 __version__ = "0.1.0"

@@ -50,9 +50,7 @@ class DimensionError(PmcError, ValueError):
     code = "invalid_shape"
 
     def __init__(self, field: str, expected: str, found: tuple[int, ...]):
-        super().__init__(
-            f"{field}: expected shape {expected}, found {tuple(found)}", field=field
-        )
+        super().__init__(f"{field}: expected shape {expected}, found {tuple(found)}", field=field)
         self.expected = expected
         self.found = tuple(found)
 

@@ -106,14 +106,19 @@ def validate_poses(
     finite = np.isfinite(x).all(axis=1)
     if not finite.all():
         i = int(np.argmin(finite))
-        raise UnreachablePoseError(i, None, "not_finite", f"pose {x[i].tolist()} is NaN or inf", field)
+        raise UnreachablePoseError(
+            i, None, "not_finite", f"pose {x[i].tolist()} is NaN or inf", field
+        )
     for col, name in ((0, "xc"), (1, "yc")):
         bad = x[:, col] <= 0.0
         if bad.any():
             i = int(np.argmax(bad))
             raise UnreachablePoseError(
-                i, 2 if col == 0 else 1, "outside_quadrant",
-                f"{name} = {x[i, col]:.6g} m must be > 0 (workspace xc > 0, yc > 0)", field,
+                i,
+                2 if col == 0 else 1,
+                "outside_quadrant",
+                f"{name} = {x[i, col]:.6g} m must be > 0 (workspace xc > 0, yc > 0)",
+                field,
             )
     h1, h2 = _nut_heights(x, P.q)
     lo, hi = abs(P.r - P.l), P.r + P.l
@@ -123,15 +128,27 @@ def validate_poses(
         out = (k <= lo) | (k >= hi)
         if out.any():
             i = int(np.argmax(out))
-            bad_index.append((i, limb, "unreachable",
-                              f"nut distance k{limb} = {k[i]:.6g} m outside ({lo:.6g}, {hi:.6g})"))
+            bad_index.append(
+                (
+                    i,
+                    limb,
+                    "unreachable",
+                    f"nut distance k{limb} = {k[i]:.6g} m outside ({lo:.6g}, {hi:.6g})",
+                )
+            )
         cos_beta = (P.r**2 - P.l**2 + k**2) / (2.0 * P.r * k)
         sing = (np.abs(cos_beta) > cos_beta_max) & ~out
         if sing.any():
             i = int(np.argmax(sing))
-            bad_index.append((i, limb, "singular",
-                              f"|cos beta{limb}| = {abs(cos_beta[i]):.6g} > {cos_beta_max:g} "
-                              "(too close to a singularity)"))
+            bad_index.append(
+                (
+                    i,
+                    limb,
+                    "singular",
+                    f"|cos beta{limb}| = {abs(cos_beta[i]):.6g} > {cos_beta_max:g} "
+                    "(too close to a singularity)",
+                )
+            )
     if bad_index:
         i, limb, reason, msg = min(bad_index)
         raise UnreachablePoseError(i, limb, reason, msg, field)
@@ -207,15 +224,18 @@ def forward_kinematics(psi: ArrayLike, params: PMCParameters | None = None) -> A
         rad = P.l**2 - (w - ey) ** 2
         if not np.all(rad >= 0.0):
             i = int(np.argmax(~(rad >= 0.0)))
-            raise UnreachablePoseError(i, limb, "unreachable", "forearm cannot reach the nut", "psi")
+            raise UnreachablePoseError(
+                i, limb, "unreachable", "forearm cannot reach the nut", "psi"
+            )
         root = np.sqrt(rad)
         h_lo, h_hi = ez - root, ez + root
-        # keep the root whose IK elbow angle equals g (the IK branch)
+        # keep the root whose IK elbow angle equals g (the IK branch); when both roots map to
+        # the same elbow (two assembly modes of the nut), the card's branch below the elbow
         g_lo, _, _ = _limb_geometry(w, h_lo, P)
         g_hi, _, _ = _limb_geometry(w, h_hi, P)
         err_lo = np.abs(np.angle(np.exp(1j * (g_lo - g))))
         err_hi = np.abs(np.angle(np.exp(1j * (g_hi - g))))
-        hs.append(np.where(err_lo <= err_hi, h_lo, h_hi))
+        hs.append(np.where(err_lo <= err_hi + 1e-9, h_lo, h_hi))
     h1, h2 = hs
     x = np.column_stack((xc, yc, 0.5 * (h1 + h2), np.pi * (h2 - h1) / P.q))
     return x[0] if single else x
@@ -241,8 +261,15 @@ class LimbMotion:
 
 
 def limb_motion(
-    w: Array, h: Array, w_d: Array, h_d: Array, w_dd: Array, h_dd: Array,
-    w_ddd: Array | None, h_ddd: Array | None, P: PMCParameters,
+    w: Array,
+    h: Array,
+    w_d: Array,
+    h_d: Array,
+    w_dd: Array,
+    h_dd: Array,
+    w_ddd: Array | None,
+    h_ddd: Array | None,
+    P: PMCParameters,
 ) -> LimbMotion:
     """Exact derivatives of the elbow angle from the closure ``|P - E|^2 = l^2``.
 
@@ -267,7 +294,10 @@ def limb_motion(
     g_ddd = None
     if w_ddd is not None and h_ddd is not None:
         g_ddd = (
-            Dw * w_ddd + Dh * h_ddd + 3 * r * g_d * g_dd * De + r * g_d**3 * Dn
+            Dw * w_ddd
+            + Dh * h_ddd
+            + 3 * r * g_d * g_dd * De
+            + r * g_d**3 * Dn
             + 3 * (Dw_d * Dw_dd + Dh_d * Dh_dd)
         ) / rDn
     return LimbMotion(g, g_d, g_dd, g_ddd, Dw, Dh, Dw_d, Dh_d, Dw_dd, Dh_dd)
@@ -342,9 +372,7 @@ def joint_derivatives(
     return psi, psi_d, psi_dd, psi_ddd
 
 
-def jacobian(
-    poses: ArrayLike, params: PMCParameters | None = None, *, check: bool = True
-) -> Array:
+def jacobian(poses: ArrayLike, params: PMCParameters | None = None, *, check: bool = True) -> Array:
     """Analytic motor-rate Jacobian ``J(x) = dpsi/dx``, shape (N, 4, 4) (or (4, 4)).
 
     Row ``i`` is motor ``i``; column ``j`` is pose coordinate ``j`` (xc, yc, zc, phi).
@@ -359,7 +387,10 @@ def jacobian(
     Jd = np.zeros((n, 4, 4))
     Jd[:, 0, 0] = 1.0
     Jd[:, 2, 1] = 1.0
-    for row, w, h, sign, wcol, ksign in ((1, x[:, 1], h1, 1.0, 1, -1.0), (3, x[:, 0], h2, -1.0, 0, 1.0)):
+    for row, w, h, sign, wcol, ksign in (
+        (1, x[:, 1], h1, 1.0, 1, -1.0),
+        (3, x[:, 0], h2, -1.0, 0, 1.0),
+    ):
         g, _, _ = _limb_geometry(w, h, P)
         c, s = np.cos(g), np.sin(g)
         Dw, Dh = w - P.r * c, h - P.r * s

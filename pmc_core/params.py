@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields
-from typing import Any, Mapping
+from typing import Any
 
 from .errors import ParameterError
 
@@ -106,7 +107,7 @@ class PMCParameters:
         """Mass translating with C: peppermill plus payload (kg)."""
         return self.m_pm + self.payload
 
-    def replace(self, **changes: Any) -> "PMCParameters":
+    def replace(self, **changes: Any) -> PMCParameters:
         """A copy with some fields changed (validated like the constructor)."""
         return PMCParameters.from_dict({**self.to_dict(), **changes})
 
@@ -115,7 +116,7 @@ class PMCParameters:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> "PMCParameters":
+    def from_dict(cls, data: Mapping[str, Any]) -> PMCParameters:
         """Build from a mapping; unknown names raise :class:`ParameterError`."""
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(data) - known)

@@ -98,7 +98,8 @@ def _check_points(points: Any, field: str = "critical_points") -> list[CriticalP
         if A <= -1.0:
             raise SchedulingError(
                 f"{field}[{i}].A: A = {A} must be > -1 (C_t must stay positive)",
-                field=field, index=i,
+                field=field,
+                index=i,
             )
         if B <= 0.0:
             raise SchedulingError(f"{field}[{i}].B: B/T = {B} must be > 0", field=field, index=i)
@@ -170,7 +171,8 @@ def scale_steps(
         k = int(np.argmin(raw > 0))
         raise SchedulingError(
             f"critical_points: C_t <= 0 at step {k}; the sum of negative A_i is too large",
-            field="critical_points", index=k,
+            field="critical_points",
+            index=k,
         )
     c = cycle_time / float(np.dot(raw, dt))
     factor = c * raw
@@ -253,7 +255,9 @@ def _rms(times: Array, y: Array) -> Array:
     return np.sqrt(np.trapezoid(y * y, times, axis=0) / T)
 
 
-def retime_profiles(base: PoseTrajectory, new_times: Array) -> tuple[JointProfiles, Array, Array, Array]:
+def retime_profiles(
+    base: PoseTrajectory, new_times: Array
+) -> tuple[JointProfiles, Array, Array, Array]:
     """Joint profiles and pose derivatives on a re-timed grid, by the chain rule in time.
 
     The scheduled motion is ``x(t(t'))`` with the same samples; with ``s_n = d^n t'/dt^n``
@@ -400,13 +404,15 @@ def schedule(
     if use_torque:
         from .dynamics import inverse_dynamics
 
-        tau0 = inverse_dynamics(base.poses, base.velocities, base.accelerations, P, wrench,
-                                check=False)
+        tau0 = inverse_dynamics(
+            base.poses, base.velocities, base.accelerations, P, wrench, check=False
+        )
     if isinstance(critical_points, str):
         if critical_points != "auto":
             raise SchedulingError(
                 f"critical_points: expected 'auto' or a list of (t/T, A, B/T), "
-                f"got {critical_points!r}", field="critical_points",
+                f"got {critical_points!r}",
+                field="critical_points",
             )
         signal = tau0 if tau0 is not None else base.joints.psi_ddot
         points = auto_critical_points(base.times, signal, gain=gain)
@@ -417,8 +423,12 @@ def schedule(
     new_traj = base.with_times(new_times)
     original = base.joints
     peaks = {"acceleration": _peaks(original.psi_ddot, scheduled.psi_ddot)}
-    rms = {"acceleration": {"original": _rms(base.times, original.psi_ddot),
-                            "scheduled": _rms(new_times, scheduled.psi_ddot)}}
+    rms = {
+        "acceleration": {
+            "original": _rms(base.times, original.psi_ddot),
+            "scheduled": _rms(new_times, scheduled.psi_ddot),
+        }
+    }
     tau1 = None
     torques = None
     if use_torque:
@@ -431,7 +441,17 @@ def schedule(
         torques = {"original": tau0, "scheduled": tau1}
     limits = _limits(P, torques, {"original": original.psi_dot, "scheduled": scheduled.psi_dot})
     return ScheduleResult(
-        times=new_times, ct=factor, critical_points=points, cycle_time=T, basis=basis,
-        original=original, scheduled=scheduled, peaks=peaks, rms=rms, trajectory=new_traj,
-        torque_original=tau0, torque_scheduled=tau1, limits=limits,
+        times=new_times,
+        ct=factor,
+        critical_points=points,
+        cycle_time=T,
+        basis=basis,
+        original=original,
+        scheduled=scheduled,
+        peaks=peaks,
+        rms=rms,
+        trajectory=new_traj,
+        torque_original=tau0,
+        torque_scheduled=tau1,
+        limits=limits,
     )

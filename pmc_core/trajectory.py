@@ -32,8 +32,12 @@ class JointProfiles:
     psi_dddot: Array
 
     def as_dict(self) -> dict[str, Array]:
-        return {"psi": self.psi, "psi_dot": self.psi_dot, "psi_ddot": self.psi_ddot,
-                "psi_dddot": self.psi_dddot}
+        return {
+            "psi": self.psi,
+            "psi_dot": self.psi_dot,
+            "psi_ddot": self.psi_ddot,
+            "psi_dddot": self.psi_dddot,
+        }
 
 
 def _check_times(times: ArrayLike, field: str = "times") -> Array:
@@ -53,7 +57,9 @@ def _check_times(times: ArrayLike, field: str = "times") -> Array:
         i = int(np.argmax(~(step > 0))) + 1
         raise TrajectoryError(
             f"{field}[{i}]: times must be strictly increasing "
-            f"(t[{i - 1}] = {t[i - 1]:.9g} s, t[{i}] = {t[i]:.9g} s)", field=field, index=i,
+            f"(t[{i - 1}] = {t[i - 1]:.9g} s, t[{i}] = {t[i]:.9g} s)",
+            field=field,
+            index=i,
         )
     return t
 
@@ -154,7 +160,7 @@ class PoseTrajectory:
         assert pddd is not None
         return JointProfiles(psi, pd, pdd, pddd)
 
-    def with_times(self, times: ArrayLike) -> "PoseTrajectory":
+    def with_times(self, times: ArrayLike) -> PoseTrajectory:
         """The same poses on another time grid (poses are not re-validated)."""
         out = PoseTrajectory.__new__(PoseTrajectory)
         out.params = self.params
@@ -227,6 +233,7 @@ def adept_cycle(
     t = np.linspace(0.0, T, int(samples))
     tau = 2.0 * np.minimum(t, T - t) / T  # the return leg mirrors the go leg
     s = tau**4 * (35.0 + tau * (-84.0 + tau * (70.0 - 20.0 * tau)))
-    poses = adept_pose(s, start=start, length=length, direction=direction, lift=lift,
-                       rotation=rotation)
+    poses = adept_pose(
+        s, start=start, length=length, direction=direction, lift=lift, rotation=rotation
+    )
     return PoseTrajectory(t, poses, params)
