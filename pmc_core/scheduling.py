@@ -256,31 +256,32 @@ def _rms(times: Array, y: Array) -> Array:
 
 
 def retime_profiles(
-    base: PoseTrajectory, new_times: Array
-) -> tuple[JointProfiles, Array, Array, Array]:
+    base: PoseTrajectory, new_times: Array, *, poses: bool = True
+) -> tuple[JointProfiles, Array | None, Array | None]:
     """Joint profiles and pose derivatives on a re-timed grid, by the chain rule in time.
 
     The scheduled motion is ``x(t(t'))`` with the same samples; with ``s_n = d^n t'/dt^n``
     (differentiated on the original grid) ``d/dt' = (1/s_1) d/dt``, so
     ``v' = v/s1``, ``a' = a/s1^2 - v s2/s1^3``,
     ``j' = j/s1^3 - 3 a s2/s1^4 - v s3/s1^4 + 3 v s2^2/s1^5``.
-    Returns ``(joints, velocities, accelerations, jerks)``.
+    Returns ``(joints, pose velocities, pose accelerations)``; the pose terms are ``None``
+    unless ``poses``.
     """
     s1, s2, s3 = base.derivative(new_times)
     i1 = (1.0 / s1)[:, None]
     q2 = (s2 / s1)[:, None]
     q3 = (s3 / s1)[:, None]
-
-    def chain(v: Array, a: Array, j: Array) -> tuple[Array, Array, Array]:
-        v2 = v * i1
-        a2 = (a - v * q2) * i1 * i1
-        j2 = (j - 3.0 * a * q2 - v * q3 + 3.0 * v * q2 * q2) * i1 * i1 * i1
-        return v2, a2, j2
-
+    i2 = i1 * i1
     J = base.joints
-    pd, pdd, pddd = chain(J.psi_dot, J.psi_ddot, J.psi_dddot)
-    xv, xa, xj = chain(base.velocities, base.accelerations, base.jerks)
-    return JointProfiles(J.psi, pd, pdd, pddd), xv, xa, xj
+    v, a, j = J.psi_dot, J.psi_ddot, J.psi_dddot
+    pd = v * i1
+    pdd = (a - v * q2) * i2
+    pddd = (j - 3.0 * a * q2 - v * (q3 - 3.0 * q2 * q2)) * (i2 * i1)
+    xv = xa = None
+    if poses:
+        xv = base.velocities * i1
+        xa = (base.accelerations - base.velocities * q2) * i2
+    return JointProfiles(J.psi, pd, pdd, pddd), xv, xa
 
 
 @dataclass(frozen=True)
@@ -419,7 +420,7 @@ def schedule(
     else:
         points = _check_points(critical_points)
     new_times, factor = scale_steps(base.times, T, points)
-    scheduled, xv, xa, _ = retime_profiles(base, new_times)
+    scheduled, xv, xa = retime_profiles(base, new_times, poses=use_torque)
     new_traj = base.with_times(new_times)
     original = base.joints
     peaks = {"acceleration": _peaks(original.psi_ddot, scheduled.psi_ddot)}
@@ -434,7 +435,7 @@ def schedule(
     if use_torque:
         from .dynamics import inverse_dynamics
 
-        assert tau0 is not None
+        assert tau0 is not None and xv is not None and xa is not None
         tau1 = inverse_dynamics(base.poses, xv, xa, P, wrench, check=False)
         peaks["torque"] = _peaks(tau0, tau1)
         rms["torque"] = {"original": _rms(base.times, tau0), "scheduled": _rms(new_times, tau1)}
