@@ -69,11 +69,24 @@ def _nut_heights(x: Array, q: float) -> tuple[Array, Array]:
 
 def _limb_geometry(w: Array, h: Array, P: PMCParameters) -> tuple[Array, Array, Array]:
     """Elbow angle ``g = alpha + beta``, ``cos beta`` and ``k`` for nut coordinates (w, h)."""
-    k = np.hypot(w, h)
+    k = np.sqrt(w * w + h * h)
     alpha = np.arctan(h / w)
     cos_beta = (P.r**2 - P.l**2 + k**2) / (2.0 * P.r * k)
     beta = np.arccos(np.clip(cos_beta, -1.0, 1.0))
     return alpha + beta, cos_beta, k
+
+
+def _elbow_trig(w: Array, h: Array, P: PMCParameters) -> tuple[Array, Array, Array]:
+    """``g``, ``cos g``, ``sin g`` without evaluating cos/sin (slow ufuncs).
+
+    ``cos alpha = w/k``, ``sin alpha = h/k`` (w > 0) and ``sin beta = sqrt(1 - cos^2 beta)``
+    (beta in [0, pi]) give ``cos(alpha + beta)`` and ``sin(alpha + beta)`` by the sum rules.
+    """
+    g, cb, k = _limb_geometry(w, h, P)
+    cb = np.clip(cb, -1.0, 1.0)
+    sb = np.sqrt(1.0 - cb * cb)
+    ca, sa = w / k, h / k
+    return g, ca * cb - sa * sb, sa * cb + ca * sb
 
 
 def validate_poses(
@@ -279,8 +292,7 @@ def limb_motion(
     ``g''' = (D.P''' + 3 r g' g'' D.e + r g'^3 D.n + 3 D'.D'') / (r D.n)``.
     """
     r = P.r
-    g, _, _ = _limb_geometry(w, h, P)
-    c, s = np.cos(g), np.sin(g)
+    g, c, s = _elbow_trig(w, h, P)
     Dw, Dh = w - r * c, h - r * s
     Dn = -Dw * s + Dh * c
     De = Dw * c + Dh * s
@@ -303,22 +315,24 @@ def limb_motion(
     return LimbMotion(g, g_d, g_dd, g_ddd, Dw, Dh, Dw_d, Dh_d, Dw_dd, Dh_dd)
 
 
-def _limbs(
-    x: Array, xd: Array, xdd: Array, xddd: Array | None, P: PMCParameters
-) -> tuple[LimbMotion, LimbMotion]:
-    k = P.q / TWO_PI
-    h1, h2 = x[:, 2] - k * x[:, 3], x[:, 2] + k * x[:, 3]
-    h1d, h2d = xd[:, 2] - k * xd[:, 3], xd[:, 2] + k * xd[:, 3]
-    h1dd, h2dd = xdd[:, 2] - k * xdd[:, 3], xdd[:, 2] + k * xdd[:, 3]
-    if xddd is None:
-        h1ddd = h2ddd = None
-        j1 = j0 = None
-    else:
-        h1ddd, h2ddd = xddd[:, 2] - k * xddd[:, 3], xddd[:, 2] + k * xddd[:, 3]
-        j1, j0 = xddd[:, 1], xddd[:, 0]
-    L1 = limb_motion(x[:, 1], h1, xd[:, 1], h1d, xdd[:, 1], h1dd, j1, h1ddd, P)
-    L2 = limb_motion(x[:, 0], h2, xd[:, 0], h2d, xdd[:, 0], h2dd, j0, h2ddd, P)
-    return L1, L2
+def _limbs(x: Array, xd: Array, xdd: Array, xddd: Array | None, P: PMCParameters) -> LimbMotion:
+    """Both limbs at once: arrays of shape (2, N), row 0 = limb 1 (w = yc, h = h1), row 1 = limb 2.
+
+    One call on stacked rows halves the number of numpy calls of two separate limbs.
+    """
+    kk = np.array([[-P.q / TWO_PI], [P.q / TWO_PI]])
+
+    def wh(a: Array) -> tuple[Array, Array]:
+        A = a.T
+        return A[1::-1], A[2] + kk * A[3]
+
+    w, h = wh(x)
+    wd, hd = wh(xd)
+    wdd, hdd = wh(xdd)
+    wddd = hddd = None
+    if xddd is not None:
+        wddd, hddd = wh(xddd)
+    return limb_motion(w, h, wd, hd, wdd, hdd, wddd, hddd, P)
 
 
 def joint_derivatives(
@@ -359,16 +373,16 @@ def joint_derivatives(
         xddd, _ = as_samples(jerks, "jerks")
         if xddd.shape[0] != n:
             raise DimensionError("jerks", f"({n}, 4)", xddd.shape)
-    L1, L2 = _limbs(x, xd, xdd, xddd, P)
+    L = _limbs(x, xd, xdd, xddd, P)
     JC = drive_matrix(P).T
-    d = np.column_stack((x[:, 0], L1.g, x[:, 1], TWO_PI - L2.g))
-    dd = np.column_stack((xd[:, 0], L1.g_d, xd[:, 1], -L2.g_d))
-    ddd = np.column_stack((xdd[:, 0], L1.g_dd, xdd[:, 1], -L2.g_dd))
+    d = np.column_stack((x[:, 0], L.g[0], x[:, 1], TWO_PI - L.g[1]))
+    dd = np.column_stack((xd[:, 0], L.g_d[0], xd[:, 1], -L.g_d[1]))
+    ddd = np.column_stack((xdd[:, 0], L.g_dd[0], xdd[:, 1], -L.g_dd[1]))
     psi, psi_d, psi_dd = d @ JC, dd @ JC, ddd @ JC
     psi_ddd = None
     if xddd is not None:
-        assert L1.g_ddd is not None and L2.g_ddd is not None
-        psi_ddd = np.column_stack((xddd[:, 0], L1.g_ddd, xddd[:, 1], -L2.g_ddd)) @ JC
+        assert L.g_ddd is not None
+        psi_ddd = np.column_stack((xddd[:, 0], L.g_ddd[0], xddd[:, 1], -L.g_ddd[1])) @ JC
     return psi, psi_d, psi_dd, psi_ddd
 
 
@@ -391,8 +405,7 @@ def jacobian(poses: ArrayLike, params: PMCParameters | None = None, *, check: bo
         (1, x[:, 1], h1, 1.0, 1, -1.0),
         (3, x[:, 0], h2, -1.0, 0, 1.0),
     ):
-        g, _, _ = _limb_geometry(w, h, P)
-        c, s = np.cos(g), np.sin(g)
+        _, c, s = _elbow_trig(w, h, P)
         Dw, Dh = w - P.r * c, h - P.r * s
         rDn = P.r * (-Dw * s + Dh * c)
         gw, gh = Dw / rDn, Dh / rDn
