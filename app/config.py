@@ -1,0 +1,62 @@
+"""Service settings, read from the environment (prefix ``PMC_``) by pydantic-settings."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Literal
+
+from pydantic import AliasChoices, Field, SecretStr, field_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+__all__ = ["Settings", "get_settings"]
+
+
+class Settings(BaseSettings):
+    """Every knob of the service; each one is an environment variable ``PMC_<NAME>``.
+
+    ``WORKERS`` (without prefix) is accepted too, the usual name in container images.
+    """
+
+    model_config = SettingsConfigDict(env_prefix="PMC_", extra="ignore", frozen=True)
+
+    host: str = Field("127.0.0.1", description="interface uvicorn binds to")
+    port: int = Field(8000, ge=0, le=65535, description="TCP port")
+    workers: int = Field(
+        1, ge=1, le=64, validation_alias=AliasChoices("PMC_WORKERS", "WORKERS"),
+        description="uvicorn worker processes",
+    )
+    max_samples: int = Field(100_000, ge=5, description="most samples a trajectory may have")
+    max_body_bytes: int = Field(
+        16 * 1024 * 1024, ge=1024, description="largest request body (bytes); larger gets 413"
+    )
+    cors_origins: str = Field(
+        "", description="allowed CORS origins, comma separated ('*' for any); empty: no CORS"
+    )
+    access_log: bool = Field(True, description="log one line per request")
+    log_level: Literal["critical", "error", "warning", "info", "debug", "trace"] = "info"
+    api_key: SecretStr | None = Field(
+        None, description="when set, every /v1 route needs header X-API-Key with this value"
+    )
+
+    @field_validator("api_key", mode="after")
+    @classmethod
+    def _empty_key_is_none(cls, value: SecretStr | None) -> SecretStr | None:
+        if value is not None and not value.get_secret_value():
+            return None
+        return value
+
+    @property
+    def cors_origin_list(self) -> list[str]:
+        """``cors_origins`` split at commas."""
+        return [v.strip() for v in self.cors_origins.split(",") if v.strip()]
+
+    @property
+    def docs_url(self) -> str:
+        host = "127.0.0.1" if self.host in ("0.0.0.0", "::", "") else self.host
+        return f"http://{host}:{self.port}/docs"
+
+
+@lru_cache(maxsize=1)
+def get_settings() -> Settings:
+    """The process's settings (cached; tests pass their own to ``create_app``)."""
+    return Settings()

@@ -1,0 +1,88 @@
+"""``create_app()``: routers, middleware, error handlers, offline docs, stable operationIds.
+
+Run it with ``python -m pmc_core`` (see :mod:`app.server`) or
+``uvicorn --factory app.main:create_app``.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+
+from fastapi import APIRouter, Depends, FastAPI
+from fastapi.middleware.cors import CORSMiddleware
+from starlette.concurrency import run_in_threadpool
+
+from pmc_core import __version__ as core_version
+
+from . import __version__
+from .config import Settings, get_settings
+from .deps import require_api_key
+from .errors import install_error_handlers
+from .limits import BodyLimitMiddleware
+from .metrics import Metrics, MetricsMiddleware
+from .routes import docs, health, robots, schedule, trajectories
+from .schemas import ErrorBody
+from .service import warm_up
+
+__all__ = ["create_app"]
+
+DESCRIPTION = """\
+Velocity scheduling of the Peppermill Carrier (PMC): POST a pose trajectory, get a re-timed
+grid that lowers the peak motor torque while keeping the cycle time (the paper's time-step
+scaling function C_t, eq. 1-2), with motor profiles, torques, peaks and limit checks.
+
+Errors have one body `{code, message, detail}`; `detail.field` names the request field,
+`detail.index` the first offending sample and `detail.limb` the limb.
+When the service runs with `PMC_API_KEY`, every `/v1` route needs header `X-API-Key`.
+"""
+
+
+@asynccontextmanager
+async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    app.state.checks = await run_in_threadpool(warm_up)
+    log = logging.getLogger("app")
+    for basis, state in app.state.checks.items():
+        if state != "ok":
+            log.error("warm-up of basis %s %s", basis, state)
+    yield
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """The service; ``settings`` default to the environment's (:func:`get_settings`)."""
+    settings = settings or get_settings()
+    app = FastAPI(
+        title="PMC trajectory service",
+        version=__version__,
+        description=DESCRIPTION,
+        docs_url=None,
+        redoc_url=None,
+        lifespan=_lifespan,
+    )
+    app.state.settings = settings
+    app.state.metrics = Metrics()
+    app.state.checks = {}
+    app.state.core_version = core_version
+
+    v1 = APIRouter(
+        prefix="/v1", dependencies=[Depends(require_api_key)],
+        responses={401: {"model": ErrorBody, "description": "missing or invalid X-API-Key"}},
+    )
+    v1.include_router(schedule.router)
+    v1.include_router(trajectories.router)
+    v1.include_router(robots.router)
+    app.include_router(v1)
+    app.include_router(health.router)
+    app.include_router(docs.router)
+    app.mount(docs.ASSETS_PREFIX, docs.docs_assets(), name="docs-assets")
+
+    install_error_handlers(app)
+    app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes)
+    if settings.cors_origin_list:
+        app.add_middleware(
+            CORSMiddleware, allow_origins=settings.cors_origin_list,
+            allow_methods=["GET", "POST"], allow_headers=["Content-Type", "X-API-Key"],
+        )
+    app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
+    return app

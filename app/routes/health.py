@@ -1,0 +1,39 @@
+"""Health and metrics: ``/healthz`` (alive), ``/readyz`` (warmed up), ``/metrics``."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, Request
+from fastapi.responses import JSONResponse, PlainTextResponse
+
+from ..schemas import Health
+
+router = APIRouter(tags=["health"])
+
+
+@router.get("/healthz", operation_id="get_health", summary="Liveness", response_model=Health)
+async def get_health() -> dict[str, object]:
+    """Answers as long as the event loop runs, also while large requests compute."""
+    return {"status": "ok", "checks": {}}
+
+
+@router.get(
+    "/readyz", operation_id="get_readiness", summary="Readiness", response_model=Health,
+    responses={503: {"model": Health, "description": "not ready (warming up or failed)"}},
+)
+async def get_readiness(request: Request) -> JSONResponse:
+    """200 once the library has scheduled a small cycle on every basis at startup."""
+    checks: dict[str, str] = getattr(request.app.state, "checks", {})
+    ready = bool(checks) and all(v == "ok" for v in checks.values())
+    return JSONResponse({"status": "ready" if ready else "not_ready", "checks": checks},
+                        status_code=200 if ready else 503)
+
+
+@router.get(
+    "/metrics", operation_id="get_metrics", summary="Prometheus metrics",
+    response_class=PlainTextResponse,
+    responses={200: {"content": {"text/plain": {}}, "description": "Prometheus text format"}},
+)
+async def get_metrics(request: Request) -> PlainTextResponse:
+    """Request counts and latency histograms per route (this worker process)."""
+    return PlainTextResponse(request.app.state.metrics.render(),
+                             media_type="text/plain; version=0.0.4; charset=utf-8")

@@ -1,0 +1,44 @@
+"""``POST /v1/schedule``: velocity scheduling of a trajectory (eq. 1-2)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from fastapi import APIRouter, Query
+from fastapi.responses import Response
+from starlette.concurrency import run_in_threadpool
+
+from ..deps import SettingsDep
+from ..routing import FastJSONRoute
+from ..schemas import ErrorBody, ScheduleRequest, ScheduleResponse, ScheduleSummary
+from ..service import run_schedule
+
+router = APIRouter(tags=["scheduling"], route_class=FastJSONRoute)
+
+
+@router.post(
+    "/schedule",
+    operation_id="schedule_trajectory",
+    summary="Schedule the velocity along a trajectory",
+    response_model=ScheduleResponse | ScheduleSummary,
+    responses={
+        413: {"model": ErrorBody, "description": "body or sample count over the limit"},
+        422: {"model": ErrorBody, "description": "invalid trajectory, pose or option"},
+    },
+)
+async def schedule_trajectory(
+    body: ScheduleRequest,
+    settings: SettingsDep,
+    include: Annotated[
+        Literal["full", "summary"],
+        Query(description="'summary': only cycle time, critical points, peaks and limits"),
+    ] = "full",
+) -> Response:
+    """Re-time the trajectory with the time-step scaling function ``C_t`` so that its peak
+    motor torque (or acceleration) drops while the cycle time is kept. Every pose is kept;
+    only the time grid changes. Every default equals the library's (``pmc_core.schedule``).
+    """
+    content = await run_in_threadpool(
+        run_schedule, body, max_samples=settings.max_samples, summary=include == "summary"
+    )
+    return Response(content, media_type="application/json")

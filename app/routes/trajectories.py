@@ -1,0 +1,42 @@
+"""``GET /v1/trajectories/adept``: the reference Adept test cycle (card section 5)."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Query
+from fastapi.responses import Response
+from starlette.concurrency import run_in_threadpool
+
+from ..deps import SettingsDep
+from ..schemas import ADEPT_DEFAULTS, AdeptResponse, AngleUnit, ErrorBody, LengthUnit, Units
+from ..service import run_adept
+
+router = APIRouter(prefix="/trajectories", tags=["trajectories"])
+
+
+@router.get(
+    "/adept",
+    operation_id="get_adept_cycle",
+    summary="The reference Adept test cycle",
+    response_model=AdeptResponse,
+    responses={422: {"model": ErrorBody, "description": "invalid frequency or samples"}},
+)
+async def get_adept_cycle(
+    settings: SettingsDep,
+    frequency: Annotated[float, Query(description="cycles per second (Hz), T = 1/f")] = (
+        ADEPT_DEFAULTS["frequency"]
+    ),
+    samples: Annotated[int, Query(description="number of samples N >= 5, uniform in time")] = (
+        ADEPT_DEFAULTS["samples"]
+    ),
+    length: Annotated[LengthUnit, Query(description="unit of xc, yc, zc")] = "m",
+    angle: Annotated[AngleUnit, Query(description="unit of phi")] = "rad",
+) -> Response:
+    """25 mm up, 300 mm across with a 180 degree clockwise turn, 25 mm down and back. The
+    answer is usable as is as a ``POST /v1/schedule`` body (its ``units`` included)."""
+    content = await run_in_threadpool(
+        run_adept, frequency, samples, Units(length=length, angle=angle),
+        max_samples=settings.max_samples,
+    )
+    return Response(content, media_type="application/json")

@@ -1,0 +1,56 @@
+"""Offline /docs and /redoc: assets served by the service itself, no external host."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+_URL_ATTR = re.compile(r"""(?:src|href|url)\s*[:=(]\s*['"]?([^'")\s>]+)""", re.I)
+_ANY_HOST = re.compile(r"(?:https?:)?//[a-z0-9.-]+", re.I)
+
+
+def _referenced(html: str) -> list[str]:
+    return _URL_ATTR.findall(html) + re.findall(r"""['"](/static/[^'"]+)['"]""", html)
+
+
+@pytest.mark.parametrize("page", ["/docs", "/redoc"])
+def test_docs_pages_reference_no_external_host(client, page):
+    r = client.get(page)
+    assert r.status_code == 200
+    assert r.headers["content-type"].startswith("text/html")
+    html = r.text
+    assert not _ANY_HOST.search(html), _ANY_HOST.findall(html)
+    assert "cdn" not in html.lower() and "googleapis" not in html
+    refs = _referenced(html)
+    assert any(ref.endswith(".js") for ref in refs), refs
+    for ref in refs:
+        if ref.startswith("/static/"):
+            asset = client.get(ref)
+            assert asset.status_code == 200, ref
+            assert len(asset.content) > 1000, ref
+
+
+def test_assets_have_proper_types(client):
+    js = client.get("/static/docs/swagger-ui-bundle.js")
+    assert js.status_code == 200 and "javascript" in js.headers["content-type"]
+    css = client.get("/static/docs/swagger-ui.css")
+    assert css.status_code == 200 and css.headers["content-type"].startswith("text/css")
+    assert client.get("/static/docs/redoc.standalone.js").status_code == 200
+
+
+def test_swagger_ui_does_not_call_the_online_validator(client):
+    assert '"validatorUrl": null' in client.get("/docs").text
+
+
+def test_docs_respect_root_path(make_client):
+    from fastapi.testclient import TestClient
+
+    c = make_client()
+    proxied = TestClient(c.app, root_path="/pmc")
+    html = proxied.get("/docs").text
+    assert "/pmc/static/docs/swagger-ui-bundle.js" in html and "/pmc/openapi.json" in html
+
+
+def test_oauth_redirect_page(client):
+    assert client.get("/docs/oauth2-redirect").status_code == 200

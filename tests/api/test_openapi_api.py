@@ -1,0 +1,46 @@
+"""The committed openapi/openapi.json is what the app serves; operationIds are stable."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from app.openapi import DEFAULT_PATH, render, spec
+
+OPERATIONS = {
+    ("post", "/v1/schedule"): "schedule_trajectory",
+    ("get", "/v1/trajectories/adept"): "get_adept_cycle",
+    ("get", "/v1/robots/default"): "get_default_robot",
+    ("get", "/healthz"): "get_health",
+    ("get", "/readyz"): "get_readiness",
+    ("get", "/metrics"): "get_metrics",
+}
+
+
+def test_committed_spec_matches_the_app(client):
+    committed = Path(DEFAULT_PATH).read_text(encoding="utf-8")
+    served = client.get("/openapi.json").json()
+    assert json.loads(committed) == served, "openapi/openapi.json is stale: run `make openapi`"
+    assert committed == render(spec()), "openapi/openapi.json is not as `make openapi` writes it"
+
+
+def test_operation_ids_are_stable(client):
+    doc = client.get("/openapi.json").json()
+    found = {(m, p): op["operationId"] for p, ops in doc["paths"].items() for m, op in ops.items()}
+    assert found == OPERATIONS
+
+
+def test_spec_does_not_depend_on_settings(make_client):
+    a = make_client().get("/openapi.json").json()
+    b = make_client(api_key="k", max_samples=10, cors_origins="http://x").get(
+        "/openapi.json").json()
+    assert a == b
+
+
+def test_schedule_documents_errors_and_both_answers(client):
+    op = client.get("/openapi.json").json()["paths"]["/v1/schedule"]["post"]
+    assert {"200", "401", "413", "422"} <= set(op["responses"])
+    schema = op["responses"]["200"]["content"]["application/json"]["schema"]
+    refs = json.dumps(schema)
+    assert "ScheduleResponse" in refs and "ScheduleSummary" in refs
+    assert op["security"] == [{"ApiKey": []}]
