@@ -45,6 +45,7 @@ from .trajectory import JointProfiles, PoseTrajectory
 
 __all__ = [
     "AUTO_GAIN",
+    "AUTO_GAIN_TORQUE",
     "MERGE_GAP",
     "CYCLE_TIME_RTOL",
     "CriticalPoint",
@@ -62,6 +63,12 @@ CriticalPoint = tuple[float, float, float]  # (t_i / T, A_i, B_i / T)
 
 #: Gain on ``peak/rms - 1`` of the automatic rule.
 AUTO_GAIN = 1.0
+#: The gain :func:`schedule` uses with ``basis="torque"`` (unless ``gain`` is given). The torque
+#: envelope carries a static (gravity) part that no retiming lowers, so the same peak/RMS
+#: ratio asks for less slowing: with 1.0 the sped-up rest of the Adept cycle rose above the
+#: slowed peaks (-15 % at 1 Hz); a scan over 1-4 Hz gives 10-13 % at 1 Hz for 0.3-0.45 and
+#: 0.35 sits mid-plateau (12 % at 1 Hz, 12-14 % at 2-4 Hz).
+AUTO_GAIN_TORQUE = 0.35
 #: Regions above RMS closer than this fraction of the narrower one are merged.
 MERGE_GAP = 0.5
 #: The scheduled grid keeps the cycle time to this relative tolerance.
@@ -360,7 +367,7 @@ def schedule(
     cycle_time: float | None = None,
     *,
     wrench: ArrayLike | None = None,
-    gain: float = AUTO_GAIN,
+    gain: float | None = None,
 ) -> ScheduleResult:
     """Schedule the velocity along a trajectory with ``C_t`` (eq. 1-2).
 
@@ -379,6 +386,9 @@ def schedule(
         re-timed uniformly to ``T`` (that is the "original" of the result).
     wrench : array_like (6,) or (N, 6), optional
         External wrench ``[n; f]`` on the peppermill at C, for the torques.
+    gain : float, optional
+        Gain of the automatic rule; default :data:`AUTO_GAIN_TORQUE` on torques,
+        :data:`AUTO_GAIN` on accelerations.
 
     Returns
     -------
@@ -416,6 +426,8 @@ def schedule(
                 field="critical_points",
             )
         signal = tau0 if tau0 is not None else base.joints.psi_ddot
+        if gain is None:
+            gain = AUTO_GAIN_TORQUE if use_torque else AUTO_GAIN
         points = auto_critical_points(base.times, signal, gain=gain)
     else:
         points = _check_points(critical_points)
