@@ -4,6 +4,7 @@ A plain numerical library (numpy, scipy, casadi, toppra); the HTTP service lives
 The model is PMC_MODEL.md; equation numbers in docstrings are the paper's.
 """
 
+from .control import control_sweep, design_lqr, simulate_closed_loop
 from .dynamics import (
     SimulationResult,
     bias_forces,
@@ -50,6 +51,16 @@ from .trajectory import JointProfiles, PoseTrajectory, adept_cycle
 
 __version__ = "0.1.0"
 
+
+def __getattr__(name: str) -> object:
+    """``compare_toppra`` and ``ToppraComparison`` load toppra (and its matplotlib) on first use."""
+    if name in ("compare_toppra", "ToppraComparison"):
+        from . import toppra_compare
+
+        return getattr(toppra_compare, name)
+    raise AttributeError(f"module 'pmc_core' has no attribute {name!r}")
+
+
 __all__ = [
     "COS_BETA_MAX",
     "DEFAULT_PARAMETERS",
@@ -90,4 +101,9 @@ __all__ = [
     "twist_shaping",
     "twist_shaping_rate",
     "validate_poses",
+    "control_sweep",
+    "design_lqr",
+    "simulate_closed_loop",
+    "ToppraComparison",
+    "compare_toppra",
 ]
