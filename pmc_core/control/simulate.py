@@ -1,0 +1,498 @@
+"""Closed-loop simulation: sampled PID or LQR + observer on the 11-body plant.
+
+Plant: the full 11-body forward dynamics of :mod:`pmc_core.dynamics`, integrated in pose
+coordinates ``(x, x_dot)`` with its fixed-step RK4 (``plant_substeps`` steps per controller
+sample). Controller: sampled at ``control_rate`` (default :data:`DEFAULT_CONTROL_RATE`), torque
+held between samples (zero-order hold) and saturated at ``tau_max``. Measurement: only the
+motor angles ``psi`` (inverse kinematics of the plant pose), optionally quantised to
+``encoder_counts`` per revolution and disturbed by seeded Gaussian noise (rad).
+
+The desired motion is interpolated once, before the loop, at the controller's sample times
+(quintic interpolating spline of the trajectory's poses, differentiated exactly); the motor
+profiles (chain rule) and the feed-forward torque ``tau_d`` (inverse dynamics of the
+controller's model) are precomputed on that grid. The loop does only small fixed-size work.
+
+LQR (eq. 17): ``tau = tau_d - K e^``, ``e^ = [e_p; e_v^]`` with the measured normalised
+position error ``e_p = J_p psi_m - sigma_p,d`` and the velocity error ``e_v^`` from the
+minimum-order observer (eq. 20-23) run on the error system of eq. 13 (measured ``e_p``, input
+``v = tau - tau_d``, the applied, saturated torque). Its matrices are those of eq. 21; running
+it on the error rather than on ``sigma`` itself keeps the model's gravity and coupling, which
+``tau_d`` compensates, out of the estimate. ``sigma_v^ = sigma_v,d + e_v^``.
+
+PID (:mod:`pmc_core.control.pid`): no model; its integrator starts at the torque that holds the
+plant at rest at the start pose (its own steady state before the cycle starts).
+
+Mismatch: ``model_params`` is the controller's robot (``M*``, ``tau_d``, PID inertias);
+``unknown_payload`` adds a payload to the plant only.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.interpolate import make_interp_spline
+
+from ..errors import ParameterError, PmcError
+from ..kinematics import inverse_kinematics, jacobian, joint_derivatives, validate_poses
+from ..params import PMCParameters
+from ..trajectory import PoseTrajectory, adept_cycle, adept_pose
+from .lqr import LQRDesign, design_lqr, design_pose
+from .normalized import check_frequency, position_matrix, velocity_matrix
+from .observer import OBSERVER_POLE_FACTOR, default_observer_poles, design_observer
+from .pid import PID_BANDWIDTH_HZ, PIDGains, tune_pid
+
+__all__ = [
+    "DEFAULT_CONTROL_RATE",
+    "CONTROLLERS",
+    "SimulationResult",
+    "simulate_closed_loop",
+    "simulate_adept",
+    "adept_design_pose",
+]
+
+Array = NDArray[np.float64]
+Controller = Literal["pid", "lqr"]
+
+#: Default controller sampling rate (Hz).
+DEFAULT_CONTROL_RATE = 2000.0
+#: Controllers :func:`simulate_closed_loop` knows.
+CONTROLLERS = ("pid", "lqr")
+#: Spline degree of the desired-motion interpolation.
+_SPLINE_DEGREE = 5
+
+
+def adept_design_pose() -> Array:
+    """Mid pose of the default Adept cycle, ``adept_pose(0.5)`` (lifted), shape (4,)."""
+    return np.asarray(adept_pose(np.array(0.5)), dtype=float)
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Outcome of :func:`simulate_closed_loop`; series at the controller's sample times.
+
+    Attributes
+    ----------
+    time : ndarray (K,)
+        Sample times (s).
+    desired_poses, actual_poses : ndarray (K, 4)
+        ``[xc, yc, zc, phi]`` (m, rad).
+    desired_psi, actual_psi : ndarray (K, 4)
+        Motor angles (rad); ``actual_psi`` is the true (unquantised, noiseless) angle.
+    torques : ndarray (K, 4)
+        Applied (saturated) motor torques (N m), held until the next sample.
+    position_error_mm, orientation_error_mrad : ndarray (K,)
+        ``1000 |xyz - xyz_d|`` and ``1000 |phi - phi_d|``.
+    normalized_error : ndarray (K, 8)
+        ``sigma - sigma_d`` (m/s) of the true state, eq. 9 with the cycle frequency.
+    max_torque, max_torque_demand : ndarray (4,)
+        Peak ``|tau|`` per motor applied, and demanded before saturation (N m).
+    saturation_fraction : float
+        Fraction of samples with at least one motor at ``tau_max``.
+    observer_error : ndarray (K, 4) or None
+        ``sigma_v^ - sigma_v`` (m/s) of the LQR's observer; ``None`` for PID.
+    status : str
+        ``"ok"``, ``"left_workspace"`` or ``"diverged"`` (the series stop there).
+    message : str
+    info : dict
+        Design details (gains, poles, rates, options).
+    """
+
+    controller: str
+    frequency: float
+    control_rate: float
+    velocity_scheduling: bool
+    time: Array
+    desired_poses: Array
+    actual_poses: Array
+    desired_psi: Array
+    actual_psi: Array
+    torques: Array
+    position_error_mm: Array
+    orientation_error_mrad: Array
+    normalized_error: Array
+    max_torque: Array
+    max_torque_demand: Array
+    saturation_fraction: float
+    observer_error: Array | None
+    tau_max: float
+    status: str = "ok"
+    message: str = ""
+    info: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def max_position_error_mm(self) -> float:
+        return float(self.position_error_mm.max())
+
+    @property
+    def rms_position_error_mm(self) -> float:
+        return float(np.sqrt(np.mean(self.position_error_mm**2)))
+
+    @property
+    def max_orientation_error_mrad(self) -> float:
+        return float(self.orientation_error_mrad.max())
+
+    @property
+    def rms_orientation_error_mrad(self) -> float:
+        return float(np.sqrt(np.mean(self.orientation_error_mrad**2)))
+
+    def summary(self) -> dict[str, Any]:
+        """Scalars and per-motor peaks, JSON-ready."""
+        out: dict[str, Any] = {
+            "controller": self.controller,
+            "velocity_scheduling": self.velocity_scheduling,
+            "frequency": self.frequency,
+            "control_rate": self.control_rate,
+            "duration": float(self.time[-1] - self.time[0]) if self.time.size else 0.0,
+            "samples": int(self.time.size),
+            "max_torque": self.max_torque.tolist(),
+            "max_torque_demand": self.max_torque_demand.tolist(),
+            "tau_max": self.tau_max,
+            "saturation_fraction": self.saturation_fraction,
+            "max_position_error_mm": self.max_position_error_mm,
+            "rms_position_error_mm": self.rms_position_error_mm,
+            "max_orientation_error_mrad": self.max_orientation_error_mrad,
+            "rms_orientation_error_mrad": self.rms_orientation_error_mrad,
+            "max_normalized_error": float(np.abs(self.normalized_error).max()),
+            "max_observer_error": (
+                None if self.observer_error is None else float(np.abs(self.observer_error).max())
+            ),
+            "status": self.status,
+            "message": self.message,
+        }
+        return out
+
+
+def _positive(value: float, name: str) -> float:
+    v = float(value)
+    if not (math.isfinite(v) and v > 0):
+        raise ParameterError(f"{name}: must be finite and > 0, got {value}", field=name)
+    return v
+
+
+def _desired(trajectory: PoseTrajectory, times: Array) -> tuple[Array, Array, Array]:
+    spl = make_interp_spline(trajectory.times, trajectory.poses, k=_SPLINE_DEGREE)
+    return spl(times), spl(times, 1), spl(times, 2)
+
+
+def simulate_closed_loop(
+    trajectory: PoseTrajectory,
+    controller: Controller = "lqr",
+    *,
+    params: PMCParameters | None = None,
+    model_params: PMCParameters | None = None,
+    unknown_payload: float = 0.0,
+    velocity_scheduling: bool = False,
+    frequency: float | None = None,
+    pose: ArrayLike | None = None,
+    Q: ArrayLike | None = None,
+    R: ArrayLike | None = None,
+    N: ArrayLike | None = None,
+    observer_poles: ArrayLike | None = None,
+    observer_factor: float = OBSERVER_POLE_FACTOR,
+    observer_initial_error: ArrayLike | None = None,
+    pid_bandwidth: float = PID_BANDWIDTH_HZ,
+    control_rate: float = DEFAULT_CONTROL_RATE,
+    plant_substeps: int = 1,
+    tau_max: float | None = None,
+    encoder_counts: int | None = None,
+    noise_std: float = 0.0,
+    seed: int = 0,
+    wrench: ArrayLike | None = None,
+) -> SimulationResult:
+    """Simulate one pass of ``trajectory`` under sampled feedback (module docstring).
+
+    Parameters
+    ----------
+    trajectory : PoseTrajectory
+        Desired motion; the plant starts at its first pose and velocity.
+    controller : {"lqr", "pid"}
+    params : PMCParameters, optional
+        The plant (default: the trajectory's).
+    model_params : PMCParameters, optional
+        The controller's model (default: ``params`` without ``unknown_payload``).
+    unknown_payload : float
+        Extra payload (kg) on the plant that the controller does not know.
+    velocity_scheduling : bool
+        Track the ``C_t``-scheduled trajectory (``schedule(trajectory, "auto", "torque")``,
+        on the controller's model) instead.
+    frequency : float, optional
+        Cycle frequency ``f`` (Hz) of the normalisation; default ``1 / duration``.
+    pose : array_like (4,), optional
+        Design pose for ``M*`` and the PID inertias; default :func:`~.lqr.design_pose`
+        (middle sample). Pass :func:`adept_design_pose` for the Adept cycle.
+    Q, R, N : array_like, optional
+        LQR weights (:func:`~.lqr.design_lqr`).
+    observer_poles : array_like (4,), optional
+        Default ``-observer_factor |lambda_dominant|`` (:func:`~.observer.default_observer_poles`).
+    observer_initial_error : array_like (4,), optional
+        Initial error of the velocity estimate (m/s); default zero.
+    pid_bandwidth : float
+        PID design bandwidth (Hz).
+    control_rate : float
+        Controller sampling rate (Hz).
+    plant_substeps : int
+        RK4 steps of the plant per controller sample.
+    tau_max : float, optional
+        Torque saturation (N m); default ``params.tau_max``.
+    encoder_counts : int, optional
+        Encoder counts per motor revolution (quantisation); default none.
+    noise_std : float
+        Standard deviation of Gaussian angle noise (rad), drawn from ``numpy.random
+        .default_rng(seed)``.
+    wrench : array_like (6,), optional
+        Constant external wrench ``[n; f]`` at C (plant and model).
+
+    Returns
+    -------
+    SimulationResult
+        ``status`` other than ``"ok"`` when the plant leaves the workspace or diverges.
+    """
+    from .. import dynamics
+
+    if controller not in CONTROLLERS:
+        raise ParameterError(
+            f"controller: expected one of {CONTROLLERS}, got {controller!r}", field="controller"
+        )
+    if not isinstance(trajectory, PoseTrajectory):
+        raise ParameterError("trajectory: expected a PoseTrajectory", field="trajectory")
+    plant = trajectory.params if params is None else params
+    extra_payload = float(unknown_payload)
+    if not (math.isfinite(extra_payload) and extra_payload >= 0):
+        raise ParameterError(
+            f"unknown_payload: must be >= 0 kg, got {unknown_payload}", field="unknown_payload"
+        )
+    model = plant if model_params is None else model_params
+    if extra_payload > 0:
+        plant = plant.replace(payload=plant.payload + extra_payload)
+    rate = _positive(control_rate, "control_rate")
+    if int(plant_substeps) != plant_substeps or plant_substeps < 1:
+        raise ParameterError(
+            f"plant_substeps: must be an integer >= 1, got {plant_substeps}", field="plant_substeps"
+        )
+    tmax = plant.tau_max if tau_max is None else _positive(tau_max, "tau_max")
+    if not (math.isfinite(noise_std) and noise_std >= 0):
+        raise ParameterError(f"noise_std: must be >= 0 rad, got {noise_std}", field="noise_std")
+    if encoder_counts is not None and (int(encoder_counts) != encoder_counts or encoder_counts < 1):
+        raise ParameterError(
+            f"encoder_counts: must be an integer >= 1, got {encoder_counts}", field="encoder_counts"
+        )
+    f = (1.0 / trajectory.duration) if frequency is None else check_frequency(frequency)
+    x_design = design_pose(trajectory.poses) if pose is None else np.asarray(pose, float)
+    validate_poses(x_design[None, :] if x_design.shape == (4,) else x_design, model, field="pose")
+    w = None if wrench is None else np.asarray(wrench, dtype=float).reshape(6)
+
+    info: dict[str, Any] = {
+        "design_pose": x_design.tolist(),
+        "plant_substeps": int(plant_substeps),
+        "encoder_counts": encoder_counts,
+        "noise_std": float(noise_std),
+        "seed": int(seed),
+        "unknown_payload": extra_payload,
+    }
+    if velocity_scheduling:
+        from ..scheduling import schedule
+
+        sched = schedule(trajectory, "auto", basis="torque", params=model, wrench=w)
+        trajectory = sched.trajectory
+        info["critical_points"] = [list(p) for p in sched.critical_points]
+
+    # -- desired motion at the controller's sample times (vectorised, once) ----------------
+    dt = 1.0 / rate
+    n_steps = int(math.floor(trajectory.duration * rate + 1e-9))
+    if n_steps < 2:
+        raise ParameterError(
+            f"control_rate: {rate} Hz gives fewer than 2 samples over {trajectory.duration} s",
+            field="control_rate",
+        )
+    t = trajectory.times[0] + dt * np.arange(n_steps + 1)
+    xd, vd, ad = _desired(trajectory, t)
+    psi_d, psid_d, _, _ = joint_derivatives(xd, vd, ad, None, model, check=False)
+    tau_d = np.asarray(dynamics.inverse_dynamics(xd, vd, ad, model, w, check=False))
+    Jp, Jv = position_matrix(f, model), velocity_matrix(model)
+    K1 = n_steps + 1
+
+    # -- measurement model ----------------------------------------------------------------
+    rng = np.random.default_rng(seed)
+    noise = rng.normal(0.0, noise_std, size=(K1, 4)) if noise_std > 0 else None
+    quantum = None if encoder_counts is None else 2.0 * np.pi / float(encoder_counts)
+
+    design: LQRDesign | None = None
+    gains: PIDGains | None = None
+    if controller == "lqr":
+        design = design_lqr(f, model, pose=x_design, Q=Q, R=R, N=N)
+        poles = (
+            default_observer_poles(design, observer_factor)
+            if observer_poles is None
+            else np.asarray(observer_poles)
+        )
+        obs = design_observer(design.A, design.B, poles)
+        dobs = obs.discretize(dt * 1.0)
+        info.update(
+            K=design.K.tolist(),
+            closed_loop_poles=[complex(p) for p in design.closed_loop_poles],
+            observer_poles=[complex(p) for p in obs.poles],
+            care_residual=design.residual,
+        )
+        Kp, Kv = design.K[:, :4].copy(), design.K[:, 4:].copy()
+        L = obs.L
+        Ad, G0, G1, Gt = dobs.Ad, dobs.G0, dobs.G1, dobs.Gt
+        sp_d = psi_d @ Jp.T
+        ev0 = (
+            np.zeros(4)
+            if observer_initial_error is None
+            else np.asarray(observer_initial_error, float).reshape(4)
+        )
+    else:
+        gains = tune_pid(x_design, model, bandwidth_hz=pid_bandwidth)
+        info.update(
+            kp=gains.kp.tolist(),
+            ki=gains.ki.tolist(),
+            kd=gains.kd.tolist(),
+            bandwidth_hz=gains.bandwidth_hz,
+        )
+        kp, ki, kd, tf = gains.kp, gains.ki, gains.kd, gains.filter_time
+
+    # -- the loop -------------------------------------------------------------------------
+    x = xd[0].copy()
+    xdot = vd[0].copy()
+    X = np.empty((K1, 4))
+    XD = np.empty((K1, 4))
+    PSI = np.empty((K1, 4))
+    TAU = np.empty((K1, 4))
+    DEM = np.empty((K1, 4))
+    EV = np.empty((K1, 4)) if controller == "lqr" else None
+    h = dt / plant_substeps
+    rk4 = dynamics.rk4_step
+    status, message = "ok", ""
+    last = K1
+    if controller == "pid":
+        hold = np.asarray(
+            dynamics.inverse_dynamics(
+                x[None], np.zeros((1, 4)), np.zeros((1, 4)), plant, w, check=False
+            )
+        ).reshape(4)
+        integ = hold / ki
+        wf = psid_d[0].copy()
+    ep_prev = np.zeros(4)
+    v_prev = np.zeros(4)
+    psi_m_prev = np.zeros(4)
+    kappa = np.zeros(4)
+    try:
+        for k in range(K1):
+            psi = inverse_kinematics(x, plant, check=False)
+            X[k] = x
+            XD[k] = xdot
+            PSI[k] = psi
+            psi_m = psi if noise is None else psi + noise[k]
+            if quantum is not None:
+                psi_m = np.round(psi_m / quantum) * quantum
+            if controller == "lqr":
+                ep = Jp @ psi_m - sp_d[k]
+                if k == 0:
+                    kappa = ev0 - L @ ep
+                else:
+                    kappa = Ad @ kappa + G0 @ ep_prev + G1 @ (ep - ep_prev) + Gt @ v_prev
+                ev = kappa + L @ ep
+                EV[k] = ev  # type: ignore[index]
+                dem = tau_d[k] - Kp @ ep - Kv @ ev
+                tau = np.clip(dem, -tmax, tmax)
+                v_prev = tau - tau_d[k]
+                ep_prev = ep
+            else:
+                if k > 0:
+                    wf = (tf * wf + (psi_m - psi_m_prev)) / (tf + dt)
+                psi_m_prev = psi_m
+                e = psi_d[k] - psi_m
+                dem = kp * e + ki * integ + kd * (psid_d[k] - wf)
+                tau = np.clip(dem, -tmax, tmax)
+                # conditional integration: freeze where saturated and e pushes further out
+                integ = integ + dt * e * ~((tau != dem) & (e * dem > 0))
+            DEM[k] = dem
+            TAU[k] = tau
+            if k + 1 < K1:
+                for _ in range(plant_substeps):
+                    x, xdot = rk4(x, xdot, tau, h, plant, w)
+                x = np.asarray(x, float).reshape(4)
+                xdot = np.asarray(xdot, float).reshape(4)
+                if not (np.isfinite(x).all() and np.isfinite(xdot).all()):
+                    last, status = k + 1, "diverged"
+                    message = f"plant state not finite at t = {t[k + 1]:.6g} s"
+                    break
+    except (PmcError, np.linalg.LinAlgError, FloatingPointError) as exc:
+        last, status, message = k + 1, "diverged", f"at t = {t[min(k, K1 - 1)]:.6g} s: {exc}"
+
+    # -- post-processing (vectorised) -----------------------------------------------------
+    try:
+        validate_poses(X[:last], plant, field="actual_poses")
+    except PmcError as exc:
+        bad = getattr(exc, "index", None)
+        if bad is not None and bad < last:
+            last = max(int(bad), 1)
+            status, message = "left_workspace", f"at t = {t[bad]:.6g} s: {exc}"
+    sl = slice(0, last)
+    Xs, XDs, PSIs = X[sl], XD[sl], PSI[sl]
+    psid_true = np.einsum("nij,nj->ni", jacobian(Xs, plant, check=False), XDs)
+    sigma_err = np.hstack(((PSIs - psi_d[sl]) @ Jp.T, (psid_true - psid_d[sl]) @ Jv.T))
+    obs_err = None
+    if EV is not None:
+        obs_err = EV[sl] - sigma_err[:, 4:]
+    pos_err = 1000.0 * np.linalg.norm(Xs[:, :3] - xd[sl, :3], axis=1)
+    ori_err = 1000.0 * np.abs(Xs[:, 3] - xd[sl, 3])
+    torques = TAU[sl]
+    at_limit = (np.abs(torques) >= tmax * (1 - 1e-12)).any(axis=1)
+    if status == "ok" and at_limit.any():
+        message = f"torque saturated at {tmax:g} N m on {100 * at_limit.mean():.1f} % of samples"
+    return SimulationResult(
+        controller=controller,
+        frequency=f,
+        control_rate=rate,
+        velocity_scheduling=bool(velocity_scheduling),
+        time=t[sl],
+        desired_poses=xd[sl],
+        actual_poses=Xs,
+        desired_psi=psi_d[sl],
+        actual_psi=PSIs,
+        torques=torques,
+        position_error_mm=pos_err,
+        orientation_error_mrad=ori_err,
+        normalized_error=sigma_err,
+        max_torque=np.abs(torques).max(axis=0),
+        max_torque_demand=np.abs(DEM[sl]).max(axis=0),
+        saturation_fraction=float(at_limit.mean()),
+        observer_error=obs_err,
+        tau_max=tmax,
+        status=status,
+        message=message,
+        info=info,
+    )
+
+
+def simulate_adept(
+    frequency: float = 1.0,
+    controller: Controller = "lqr",
+    *,
+    velocity_scheduling: bool = False,
+    samples: int = 1001,
+    params: PMCParameters | None = None,
+    **options: Any,
+) -> SimulationResult:
+    """:func:`simulate_closed_loop` on the default Adept cycle at ``frequency`` (Hz).
+
+    The design pose is :func:`adept_design_pose` and ``f`` the cycle frequency; ``options``
+    are passed on.
+    """
+    f = check_frequency(frequency)
+    traj = adept_cycle(f, samples, params=params)
+    options.setdefault("pose", adept_design_pose())
+    return simulate_closed_loop(
+        traj,
+        controller,
+        params=params,
+        frequency=f,
+        velocity_scheduling=velocity_scheduling,
+        **options,
+    )
