@@ -46,7 +46,6 @@ from .kinematics import (
     COS_BETA_MAX,
     as_samples,
     drive_matrix,
-    jacobian,
     limb_motion,
     validate_poses,
 )
@@ -463,7 +462,8 @@ def bias_forces(
 
 
 def _solve(M: Array, b: Array) -> Array:
-    return np.linalg.solve(M, b[..., None])[..., 0]
+    out: Array = np.linalg.solve(M, b[..., None])[..., 0]
+    return out
 
 
 def forward_dynamics(
@@ -491,10 +491,27 @@ def forward_dynamics(
 
 def _pose_acc(x: Array, xd: Array, tau: Array, P: PMCParameters, fext: Array | None,
               coulomb: float = 0.0, friction: bool = True) -> Array:
-    tau0 = _torques(x, xd, np.zeros_like(x), P, P.g, fext, friction, coulomb)
-    # tau = I (J x_ddot + J_dot x_dot) + bias = (I J) x_ddot + tau0
-    IJ = _mass_d(x, P) @ jacobian(x, P, check=False)
-    return _solve(IJ, tau - tau0)
+    """Solve ``A(x) x_ddot = tau - tau(x, x_dot, 0)`` with ``A = I J`` (the x_ddot -> tau map).
+
+    ``tau`` is affine in ``x_ddot``, and at ``x_dot = 0`` without gravity its linear part alone:
+    one fast-path batch of 5N rows gives ``tau(x, x_dot, 0)`` and the four columns of ``A``.
+    """
+    n = x.shape[0]
+    X = np.concatenate([x] * 5)
+    V = np.zeros((5 * n, 4))
+    V[:n] = xd
+    Acc = np.zeros((5 * n, 4))
+    for j in range(4):
+        Acc[(j + 1) * n:(j + 2) * n, j] = 1.0
+    grav = np.zeros(5 * n)
+    grav[:n] = P.g
+    fe = None
+    if fext is not None:
+        fe = np.zeros((5 * n, 4))
+        fe[:n] = fext
+    out = _torques(X, V, Acc, P, grav, fe, friction, coulomb)
+    A = out[n:].reshape(4, n, 4).transpose(1, 2, 0)  # A[n, motor, pose coordinate]
+    return _solve(A, tau - out[:n])
 
 
 def pose_accelerations(
