@@ -462,8 +462,7 @@ def bias_forces(
 
 
 def _solve(M: Array, b: Array) -> Array:
-    out: Array = np.linalg.solve(M, b[..., None])[..., 0]
-    return out
+    return np.asarray(np.linalg.solve(M, b[..., None])[..., 0], dtype=np.float64)
 
 
 def forward_dynamics(
