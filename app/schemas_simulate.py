@@ -1,0 +1,235 @@
+"""Request and response models of ``POST /v1/simulate`` (closed-loop control, issue 6).
+
+Defaults are read from the library (:func:`pmc_core.control.simulate_closed_loop` and
+:func:`pmc_core.adept_cycle`) so the two cannot disagree. Answers are in SI units (m, rad,
+N m, m/s for the normalised states); ``units`` applies to the request's ``trajectory`` only.
+"""
+
+from __future__ import annotations
+
+import inspect
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from pmc_core import adept_cycle
+from pmc_core.control import simulate_closed_loop
+
+from .schemas import Trajectory, Units, Vec4
+
+__all__ = [
+    "MAX_SIMULATION_STEPS",
+    "SIMULATE_DEFAULTS",
+    "AdeptSpec",
+    "MismatchSpec",
+    "NoiseSpec",
+    "SimulateRequest",
+    "SimulateResponse",
+    "SimulateSeries",
+    "SimulateSummary",
+]
+
+
+def _defaults(func: Any) -> dict[str, Any]:
+    return {
+        n: p.default
+        for n, p in inspect.signature(func).parameters.items()
+        if p.default is not inspect.Parameter.empty
+    }
+
+
+#: Defaults of :func:`pmc_core.control.simulate_closed_loop`.
+SIMULATE_DEFAULTS: dict[str, Any] = _defaults(simulate_closed_loop)
+_ADEPT = _defaults(adept_cycle)
+#: Most controller samples (duration x control_rate) one request may simulate (~1 ms each).
+MAX_SIMULATION_STEPS = 20_000
+
+Matrix = list[list[float]]
+Vec8 = Annotated[list[float], Field(min_length=8, max_length=8)]
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class AdeptSpec(_Model):
+    """The reference Adept test cycle (card section 5) as the desired motion."""
+
+    frequency: float = Field(
+        _ADEPT["frequency"],
+        gt=0.0,
+        le=20.0,
+        description="cycle frequency f (Hz), T = 1/f; also the f of the normalised states",
+    )
+    samples: int = Field(
+        _ADEPT["samples"],
+        ge=5,
+        le=100_000,
+        description="samples of the generated cycle (interpolated at the controller rate)",
+    )
+
+
+class NoiseSpec(_Model):
+    """Measurement model of the motor angles."""
+
+    std: float = Field(
+        SIMULATE_DEFAULTS["noise_std"],
+        ge=0.0,
+        description="standard deviation of Gaussian angle noise (rad)",
+    )
+    encoder_counts: int | None = Field(
+        SIMULATE_DEFAULTS["encoder_counts"],
+        ge=1,
+        description="encoder counts per motor revolution (quantisation); none by default",
+    )
+    seed: int = Field(SIMULATE_DEFAULTS["seed"], ge=0, description="seed of the noise")
+
+
+class MismatchSpec(_Model):
+    """What the controller does not know about the plant."""
+
+    payload: float = Field(
+        SIMULATE_DEFAULTS["unknown_payload"],
+        ge=0.0,
+        le=100.0,
+        description="payload at C (kg) carried by the plant and unknown "
+        "to the controller (its M*, tau_d and PID inertias)",
+    )
+
+
+class SimulateRequest(_Model):
+    """Body of ``POST /v1/simulate``: the desired motion (``trajectory`` or ``adept``) and
+    the controller. LQR defaults: Q = diag(1e6 x4, 1e2 x4) on [sigma_p; sigma_v] ((m/s)^-2),
+    R = 1 x4 ((N m)^-2), N = 0; observer poles 3x the dominant closed-loop pole magnitudes."""
+
+    trajectory: Trajectory | None = Field(
+        None, description="desired pose trajectory; exactly one of trajectory and adept"
+    )
+    adept: AdeptSpec | None = Field(None, description="the Adept cycle at a frequency")
+    units: Units = Field(default_factory=Units, description="units of trajectory.poses")
+    controller: Literal["pid", "lqr"] = Field(
+        SIMULATE_DEFAULTS["controller"],
+        description="LQR + observer + feed-forward (eq. 17), or the PID baseline",
+    )
+    velocity_scheduling: bool = Field(
+        SIMULATE_DEFAULTS["velocity_scheduling"],
+        description="track the C_t-scheduled trajectory (automatic critical points on the torque)",
+    )
+    frequency: float | None = Field(
+        SIMULATE_DEFAULTS["frequency"],
+        gt=0.0,
+        description="f of the normalised states (Hz); default "
+        "adept.frequency, or 1 / duration of the trajectory",
+    )
+    pose: Vec4 | None = Field(
+        SIMULATE_DEFAULTS["pose"],
+        description="design pose of M* (m, "
+        "rad); default adept_pose(0.5) for adept, else the middle sample",
+    )
+    Q: Matrix | None = Field(
+        SIMULATE_DEFAULTS["Q"],
+        description="8x8 LQR state weight on [sigma_p; sigma_v]; must not couple the two C-drives",
+    )
+    R: Matrix | None = Field(SIMULATE_DEFAULTS["R"], description="4x4 LQR torque weight")
+    N: Matrix | None = Field(SIMULATE_DEFAULTS["N"], description="8x4 LQR cross term")
+    observer_poles: Vec4 | None = Field(
+        SIMULATE_DEFAULTS["observer_poles"],
+        description="observer poles (1/s, real, < 0), two per C-drive",
+    )
+    observer_factor: float = Field(
+        SIMULATE_DEFAULTS["observer_factor"],
+        gt=0.0,
+        description="default observer poles: this multiple of the "
+        "dominant closed-loop pole magnitudes",
+    )
+    observer_initial_error: Vec4 | None = Field(
+        SIMULATE_DEFAULTS["observer_initial_error"],
+        description="initial error of the sigma_v estimate (m/s)",
+    )
+    pid_bandwidth: float = Field(
+        SIMULATE_DEFAULTS["pid_bandwidth"],
+        gt=0.0,
+        description="PID design bandwidth (Hz), triple pole",
+    )
+    control_rate: float = Field(
+        SIMULATE_DEFAULTS["control_rate"],
+        gt=0.0,
+        le=100_000.0,
+        description="controller sampling rate (Hz), zero-order hold",
+    )
+    plant_substeps: int = Field(
+        SIMULATE_DEFAULTS["plant_substeps"],
+        ge=1,
+        le=20,
+        description="plant RK4 steps per controller sample",
+    )
+    tau_max: float | None = Field(
+        SIMULATE_DEFAULTS["tau_max"],
+        gt=0.0,
+        description="torque saturation (N m); default robot.tau_max",
+    )
+    noise: NoiseSpec = Field(default_factory=NoiseSpec)
+    mismatch: MismatchSpec = Field(default_factory=MismatchSpec)
+    robot: dict[str, float] = Field(
+        default_factory=dict,
+        description="overrides of the default robot parameters (the plant), SI units",
+    )
+    max_points: int = Field(
+        500,
+        ge=2,
+        le=100_000,
+        description="most samples of each decimated time series in the answer",
+    )
+
+    @model_validator(mode="after")
+    def _one_motion(self) -> SimulateRequest:
+        if (self.trajectory is None) == (self.adept is None):
+            raise ValueError("give exactly one of 'trajectory' and 'adept'")
+        return self
+
+
+class SimulateSummary(BaseModel):
+    """Scalars of the run (SI units)."""
+
+    controller: str
+    velocity_scheduling: bool
+    frequency: float = Field(..., description="f of the normalised states (Hz)")
+    control_rate: float = Field(..., description="Hz")
+    duration: float = Field(..., description="simulated time (s)")
+    samples: int = Field(..., description="controller samples")
+    max_torque: Vec4 = Field(..., description="peak |applied torque| per motor (N m)")
+    max_torque_demand: Vec4 = Field(..., description="peak |torque| before saturation (N m)")
+    tau_max: float = Field(..., description="saturation (N m)")
+    saturation_fraction: float = Field(..., description="fraction of samples at tau_max")
+    max_position_error_mm: float
+    rms_position_error_mm: float
+    max_orientation_error_mrad: float
+    rms_orientation_error_mrad: float
+    max_normalized_error: float = Field(..., description="max |sigma - sigma_d| (m/s)")
+    max_observer_error: float | None = Field(
+        ..., description="max |sigma_v~ - sigma_v| (m/s); null for PID"
+    )
+    status: str = Field(..., description="'ok', 'left_workspace' or 'diverged'")
+    message: str
+
+
+class SimulateSeries(BaseModel):
+    """Decimated time series (SI units)."""
+
+    time: list[float] = Field(..., description="s")
+    desired_poses: list[Vec4]
+    actual_poses: list[Vec4]
+    desired_psi: list[Vec4] = Field(..., description="rad")
+    actual_psi: list[Vec4] = Field(..., description="rad")
+    torques: list[Vec4] = Field(..., description="applied motor torques (N m)")
+    position_error_mm: list[float]
+    orientation_error_mrad: list[float]
+    normalized_error: list[Vec8] = Field(..., description="sigma - sigma_d (m/s)")
+    observer_error: list[Vec4] | None = Field(..., description="m/s; null for PID")
+
+
+class SimulateResponse(BaseModel):
+    """Answer of ``POST /v1/simulate``; ``series`` is absent with ``include=summary``."""
+
+    summary: SimulateSummary
+    series: SimulateSeries | None = None
