@@ -66,7 +66,7 @@ from .dynamics import inverse_dynamics, path_coefficients
 from .errors import ParameterError, PmcError
 from .kinematics import jacobian, joint_derivatives
 from .params import PMCParameters
-from .scheduling import AUTO_GAIN, Basis, CriticalPoint, schedule
+from .scheduling import Basis, CriticalPoint, schedule
 from .trajectory import PoseTrajectory
 
 __all__ = [
@@ -558,7 +558,8 @@ def _ct_entry(
     T: float, torque_limit: Array, speed_limit: Array, kw: dict[str, Any],
 ) -> MethodResult:
     t0 = time.perf_counter()
-    res = schedule(trajectory, points, kw["basis"], P, T, wrench=kw["wrench"], gain=kw["gain"])
+    extra = {} if kw["gain"] is None else {"gain": kw["gain"]}
+    res = schedule(trajectory, points, kw["basis"], P, T, wrench=kw["wrench"], **extra)
     tau = res.torque_scheduled
     if tau is None:  # the acceleration basis computes no torques
         tr = res.trajectory
@@ -610,7 +611,7 @@ def compare_toppra(
     compute_limit: float = DEFAULT_COMPUTE_LIMIT,
     discretization: str = "collocation",
     basis: Basis = "torque",
-    gain: float = AUTO_GAIN,
+    gain: float | None = None,
 ) -> ToppraComparison:
     """Re-time one path by C_t and by TOPP-RA and bound the peak torque (module docstring).
 
@@ -637,7 +638,8 @@ def compare_toppra(
         toppra's scheme: constraints at the start of each grid interval (collocation, the
         default: a relaxation, so the bound is a lower bound of the grid's) or at both ends
         (interpolation: far smaller dense excess, about the same cost).
-    basis, gain : as :func:`pmc_core.scheduling.schedule`, for the C_t entries.
+    basis, gain : as :func:`pmc_core.scheduling.schedule`, for the C_t entries (``gain=None``:
+        schedule's default).
 
     Returns
     -------
