@@ -10,6 +10,7 @@ from app.openapi import DEFAULT_PATH, render, spec
 OPERATIONS = {
     ("post", "/v1/schedule"): "schedule_trajectory",
     ("post", "/v1/compare/toppra"): "compare_toppra",
+    ("post", "/v1/simulate"): "simulate_closed_loop",
     ("get", "/v1/trajectories/adept"): "get_adept_cycle",
     ("get", "/v1/robots/default"): "get_default_robot",
     ("get", "/healthz"): "get_health",
