@@ -29,10 +29,13 @@ def _broadcast(value: object) -> object:
     return value
 
 
-#: Four positive limits; one number is accepted for all four.
+_Limit = Annotated[float, Field(gt=0.0)]
+#: Four positive limits; one number is accepted for all four. The length bound sits on the
+#: list itself: on the union it made pydantic raise TypeError (a 500) for an explicit null.
+#: No scalar member: scalars are broadcast first, and a union tag would leak into the field.
 MotorLimits = Annotated[
-    list[Annotated[float, Field(gt=0.0)]] | None,
-    BeforeValidator(_broadcast), Field(min_length=4, max_length=4),
+    Annotated[list[_Limit], Field(min_length=4, max_length=4)] | None,
+    BeforeValidator(_broadcast),
 ]
 
 

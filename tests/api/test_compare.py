@@ -83,3 +83,10 @@ def test_time_varying_wrench_is_422(client):
     body["wrench"] = [[0, 0, 0, 0, 0, 0]] * 1001
     r = post_json(client, URL, body)
     assert r.status_code == 422 and r.json()["detail"]["field"] == "wrench"
+
+
+def test_explicit_null_limits_take_the_defaults(client):
+    r = post_json(client, URL, adept_body(gridpoints=100, torque_limit=None,
+                                          velocity_limit=None))
+    assert r.status_code == 200
+    assert r.json()["torque_limit"] == [10.0] * 4
