@@ -5,6 +5,7 @@ The model is PMC_MODEL.md; equation numbers in docstrings are the paper's.
 """
 
 from .control import control_sweep, design_lqr, simulate_closed_loop
+from .cycle_time import CycleTimeEntry, MinimumCycleTime, minimum_cycle_time
 from .dynamics import (
     SimulationResult,
     bias_forces,
@@ -38,6 +39,7 @@ from .kinematics import (
     joint_derivatives,
     validate_poses,
 )
+from .optimal import optimal_schedule
 from .params import DEFAULT_PARAMETERS, PARAMETER_UNITS, PMCParameters
 from .scheduling import (
     TABLE1_POINTS,
@@ -106,4 +108,8 @@ __all__ = [
     "simulate_closed_loop",
     "ToppraComparison",
     "compare_toppra",
+    "optimal_schedule",
+    "minimum_cycle_time",
+    "CycleTimeEntry",
+    "MinimumCycleTime",
 ]

@@ -368,6 +368,7 @@ def schedule(
     *,
     wrench: ArrayLike | None = None,
     gain: float | None = None,
+    max_jerk_ratio: float | None = None,
 ) -> ScheduleResult:
     """Schedule the velocity along a trajectory with ``C_t`` (eq. 1-2).
 
@@ -375,8 +376,10 @@ def schedule(
     ----------
     trajectory : PoseTrajectory
         The path and its original timing.
-    critical_points : "auto" or sequence of (t_i/T, A_i, B_i/T)
-        ``"auto"`` applies the rule of the module docstring on ``basis``.
+    critical_points : "auto", "optimal" or sequence of (t_i/T, A_i, B_i/T)
+        ``"auto"`` applies the rule of the module docstring on ``basis``; ``"optimal"``
+        minimises the peak of ``basis`` (:func:`pmc_core.optimal.optimal_schedule`, default
+        options).
     basis : {"torque", "acceleration"}
         Signal the automatic rule looks at. Torques use the 11-body dynamics.
     params : PMCParameters, optional
@@ -389,6 +392,8 @@ def schedule(
     gain : float, optional
         Gain of the automatic rule; default :data:`AUTO_GAIN_TORQUE` on torques,
         :data:`AUTO_GAIN` on accelerations.
+    max_jerk_ratio : float, optional
+        ``"optimal"`` only: cap on the peak motor jerk relative to the unscheduled one.
 
     Returns
     -------
@@ -398,6 +403,17 @@ def schedule(
     if basis not in ("torque", "acceleration"):
         raise SchedulingError(
             f"basis: expected 'torque' or 'acceleration', got {basis!r}", field="basis"
+        )
+    if isinstance(critical_points, str) and critical_points == "optimal":
+        from .optimal import optimal_schedule
+
+        return optimal_schedule(
+            trajectory, basis, params, cycle_time, wrench=wrench, gain=gain,
+            max_jerk_ratio=max_jerk_ratio,
+        )  # fmt: skip
+    if max_jerk_ratio is not None:
+        raise SchedulingError(
+            "max_jerk_ratio: applies only to critical_points='optimal'", field="max_jerk_ratio"
         )
     P = trajectory.params if params is None else params
     T = trajectory.duration if cycle_time is None else float(cycle_time)

@@ -1,0 +1,427 @@
+"""The shortest cycle time at which a path keeps the motor torque and speed limits (issue 7).
+
+Four ways to time the same pose path, side by side:
+
+``unscheduled``
+    The trajectory scaled uniformly, ``t' = t / u``. With the path parameter ``s`` = the
+    original time (see :mod:`pmc_core.optimal`), ``s1 = 1/u`` and ``s2 = 0``, so
+    ``tau(u) = b u^2 + f u + c`` per sample and motor and the speed is ``u psi_dot``: the
+    largest ``u`` reached from rest (``u = 0``) before any torque or speed crosses its limit is
+    the first positive root of those quadratics, in closed form. ``T_min = T_0 / u``.
+``ct_auto``
+    :func:`pmc_core.scheduling.schedule` with the automatic critical points at each trial
+    cycle time (the points depend on it), bisected on ``T``: the smallest feasible ``T`` found
+    from a feasible upper bracket (the peak is not guaranteed monotone in ``T``).
+``ct_optimal``
+    One NLP with the spline form of :mod:`pmc_core.optimal` without the cycle-time equality:
+    ``min T = sum_k C_k dt_k`` subject to ``|tau_km| <= tau_max_m``, ``|psi_dot_km / s1_k|
+    <= omega_max_m`` (and optionally the jerk cap, relative to the unscheduled trajectory at
+    the same ``T``), warm-started from the unscheduled minimum (which is feasible).
+``toppra_time_optimal``
+    TOPP-RA's time-optimal duration under the same limits
+    (:func:`pmc_core.toppra_compare.compare_toppra`): the physical limit of any re-timing.
+
+Every entry is measured again on its own re-timed trajectory (peak torque and speed at every
+sample) and says whether it keeps the limits.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import casadi as ca
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import sparse
+
+from .errors import ParameterError, PmcError
+from .optimal import (
+    DEFAULT_KNOTS,
+    TimeMap,
+    _base,
+    _coefficients,
+    _dm,
+    _result,
+    _spline_basis,
+)
+from .params import PMCParameters
+from .scheduling import ScheduleResult, schedule
+from .trajectory import PoseTrajectory
+
+__all__ = [
+    "BISECTION_RTOL",
+    "CYCLE_TIME_LIMIT",
+    "CycleTimeEntry",
+    "MinimumCycleTime",
+    "minimum_cycle_time",
+]
+
+Array = NDArray[np.float64]
+
+#: Relative width at which the bisection of ``ct_auto`` stops.
+BISECTION_RTOL = 1e-5
+#: Default compute budget of the ``ct_optimal`` solve (s).
+CYCLE_TIME_LIMIT = 5.0
+#: Relative slack on the limits when a result is checked (IPOPT's constraint tolerance).
+LIMIT_RTOL = 1e-6
+_SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+@dataclass(frozen=True)
+class CycleTimeEntry:
+    """The minimum cycle time of one method.
+
+    Attributes
+    ----------
+    status : str
+        ``"ok"``, ``"infeasible"`` (no cycle time keeps the limits: the static load exceeds
+        the torque limit), ``"not_converged"`` (the result is feasible but not proven minimal)
+        or ``"failed"``.
+    cycle_time : float or None
+        Shortest cycle time found (s).
+    peak_torque, peak_speed : ndarray (4,) or None
+        Per motor on the trajectory timed to ``cycle_time`` (N m, rad/s).
+    binding : str or None
+        ``"torque"``, ``"speed"`` or ``"torque+speed"``: which limit is reached.
+    within_limits : bool or None
+    compute_ms : float
+    message : str
+    extra : dict
+    """
+
+    status: str
+    cycle_time: float | None = None
+    peak_torque: Array | None = None
+    peak_speed: Array | None = None
+    binding: str | None = None
+    within_limits: bool | None = None
+    compute_ms: float = 0.0
+    message: str = ""
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def frequency(self) -> float | None:
+        """``1 / cycle_time`` (Hz)."""
+        return None if not self.cycle_time else 1.0 / self.cycle_time
+
+
+@dataclass(frozen=True)
+class MinimumCycleTime:
+    """Outcome of :func:`minimum_cycle_time`: ``methods`` keyed ``unscheduled``, ``ct_auto``,
+    ``ct_optimal``, ``toppra_time_optimal``; the limits used (4,) and the total compute time."""
+
+    methods: dict[str, CycleTimeEntry]
+    torque_limit: Array
+    velocity_limit: Array
+    compute_ms: float
+
+
+def _limit_vector(value: ArrayLike | float | None, default: float, name: str) -> Array:
+    arr = np.full(4, float(default)) if value is None else np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        arr = np.full(4, float(arr))
+    if arr.shape != (4,) or not (np.isfinite(arr).all() and (arr > 0).all()):
+        raise ParameterError(
+            f"{name}: expected a positive number or 4 positive values, got {np.asarray(value)!r}",
+            field=name,
+        )
+    return arr
+
+
+def _measure(
+    tau: Array, speed: Array, tau_lim: Array, w_lim: Array
+) -> tuple[Array, Array, str, bool]:
+    pt, ps = np.abs(tau).max(axis=0), np.abs(speed).max(axis=0)
+    rt, rs = float((pt / tau_lim).max()), float((ps / w_lim).max())
+    near = max(rt, rs) * (1.0 - 1e-3)
+    binding = "+".join(n for n, r in (("torque", rt), ("speed", rs)) if r >= near)
+    ok = rt <= 1.0 + LIMIT_RTOL and rs <= 1.0 + LIMIT_RTOL
+    return pt, ps, binding, ok
+
+
+def _first_root(q2: Array, q1: Array, q0: Array) -> Array:
+    """Smallest root ``u > 0`` of ``q2 u^2 + q1 u + q0`` (``inf`` if none), elementwise."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = q1 * q1 - 4.0 * q2 * q0
+        sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
+        quad = np.abs(q2) > 1e-300
+        r1 = np.where(quad, (-q1 - sq) / (2.0 * q2), np.where(q1 != 0, -q0 / q1, np.nan))
+        r2 = np.where(quad, (-q1 + sq) / (2.0 * q2), np.nan)
+    r = np.stack((r1, r2))
+    r = np.where(np.isfinite(r) & (r > 0), r, np.inf)
+    return r.min(axis=0)
+
+
+def _unscheduled(
+    base: PoseTrajectory, abcf: tuple[Array, ...], tau_lim: Array, w_lim: Array
+) -> tuple[float, str]:
+    """Largest uniform speed-up ``u`` from rest keeping the limits (module doc), or a reason."""
+    _, b, c, f = abcf
+    if (np.abs(c) > tau_lim).any():
+        k, m = np.unravel_index(int(np.argmax(np.abs(c) / tau_lim)), c.shape)
+        return 0.0, f"the static load {abs(c[k, m]):.4g} N m at sample {k} exceeds the limit"
+    u_tau = min(
+        float(_first_root(b, f, c - tau_lim).min()), float(_first_root(b, f, c + tau_lim).min())
+    )
+    w = np.abs(base.joints.psi_dot).max(axis=0)
+    u_w = float(np.min(np.where(w > 0, w_lim / np.where(w > 0, w, 1.0), np.inf)))
+    return min(u_tau, u_w), ""
+
+
+def _entry_from(res: ScheduleResult, tau_lim: Array, w_lim: Array, **kw: Any) -> CycleTimeEntry:
+    assert res.torque_scheduled is not None
+    pt, ps, binding, ok = _measure(res.torque_scheduled, res.scheduled.psi_dot, tau_lim, w_lim)
+    return CycleTimeEntry(
+        cycle_time=res.cycle_time, peak_torque=pt, peak_speed=ps, binding=binding,
+        within_limits=ok, **kw,
+    )  # fmt: skip
+
+
+def _auto(
+    trajectory: PoseTrajectory, P: PMCParameters, wrench: Any, tau_lim: Array, w_lim: Array,
+    t_hi: float,
+) -> CycleTimeEntry:  # fmt: skip
+    t0 = time.perf_counter()
+
+    def run(T: float) -> tuple[bool, ScheduleResult]:
+        res = schedule(trajectory, "auto", "torque", P, T, wrench=wrench)
+        assert res.torque_scheduled is not None
+        return _measure(res.torque_scheduled, res.scheduled.psi_dot, tau_lim, w_lim)[3], res
+
+    hi = t_hi
+    ok, best = run(hi)
+    grow = 0
+    while not ok and grow < 40:
+        hi *= 1.1
+        grow += 1
+        ok, best = run(hi)
+    if not ok:
+        return CycleTimeEntry(status="failed", message="no feasible cycle time found")
+    lo = 0.5 * hi
+    while run(lo)[0] and lo > 1e-6:
+        hi, lo = lo, 0.5 * lo
+    ok, best = run(hi)
+    evals = 0
+    while hi - lo > BISECTION_RTOL * hi:
+        mid = 0.5 * (lo + hi)
+        ok, res = run(mid)
+        evals += 1
+        if ok:
+            hi, best = mid, res
+        else:
+            lo = mid
+    return _entry_from(
+        best, tau_lim, w_lim, status="ok",
+        message=f"bisection on T with the automatic critical points ({evals} schedules)",
+        compute_ms=1e3 * (time.perf_counter() - t0),
+        extra={"critical_points": [list(p) for p in best.critical_points]},
+    )  # fmt: skip
+
+
+def _optimal(
+    base: PoseTrajectory, P: PMCParameters, wrench: Any, abcf: tuple[Array, ...],
+    tau_lim: Array, w_lim: Array, t_start: float, knots: int, max_jerk_ratio: float | None,
+    time_limit: float,
+) -> CycleTimeEntry:  # fmt: skip
+    t0 = time.perf_counter()
+    a, b, c, f = abcf
+    t = base.times
+    T0 = base.duration
+    dt = np.diff(t)
+    n = t.shape[0]
+    J = base.joints
+    Bm = _spline_basis(t[:-1] - t[0], T0, knots)
+    Bh = sparse.csr_matrix(Bm * dt[:, None])
+    w = ca.MX.sym("w", knots)
+    s1, s2, s3 = (ca.mtimes(_dm(D @ Bh), w) for D in TimeMap(t).D)
+    Tn = ca.mtimes(ca.DM(dt @ Bm).T, w) / T0  # the new cycle time / T0
+    i1 = 1.0 / s1
+    I1 = ca.repmat(i1, 1, 4)
+    lim = ca.DM(np.broadcast_to(tau_lim, (n, 4)))
+    y = (
+        ca.DM(a) * ca.repmat(-s2 * i1**3, 1, 4) + ca.DM(b) * I1**2 + ca.DM(c) + ca.DM(f) * I1
+    ) / lim
+    # |psi_dot / s1| <= omega_max is linear: s1 >= max_m |psi_dot_m| / omega_max_m
+    smin = (np.abs(J.psi_dot) / w_lim).max(axis=1)
+    g = [ca.vec(y**2), ca.DM(smin) / s1]
+    ubg = [np.ones(4 * n), np.ones(n)]
+    jerk0 = float(np.abs(J.psi_dddot).max())
+    lbg_extra = 0
+    if max_jerk_ratio is not None and jerk0 > 0:
+        q2 = ca.repmat(s2 * i1, 1, 4)
+        q3 = ca.repmat(s3 * i1, 1, 4)
+        jk = (
+            ca.DM(J.psi_dddot / jerk0)
+            - 3.0 * ca.DM(J.psi_ddot / jerk0) * q2
+            - ca.DM(J.psi_dot / jerk0) * (q3 - 3.0 * q2**2)
+        ) * I1**3
+        # unscheduled at the same T: jerk0 / Tn^3, so |jk| Tn^3 <= ratio; Tn enters as its
+        # own variable (one equality) so each row stays local in w (a sparse Jacobian)
+        tv = ca.MX.sym("T")
+        g.append(ca.vec((jk * tv**3) ** 2))
+        ubg.append(np.full(4 * n, max_jerk_ratio**2))
+        g.append(tv - Tn)
+        lbg_extra = 1
+    u0 = _unscheduled(base, abcf, tau_lim, w_lim)[0]
+    x0 = np.full(knots, 1.0 / u0)
+    lbx, ubx = np.full(knots, 1e-3 / u0), np.full(knots, np.inf)
+    lbg = np.full(sum(len(u) for u in ubg), -np.inf)
+    if lbg_extra:
+        w = ca.vertcat(w, tv)
+        x0, lbx, ubx = np.r_[x0, 1.0 / u0], np.r_[lbx, 0.0], np.r_[ubx, np.inf]
+        ubg.append(np.zeros(1))
+        lbg = np.r_[lbg, 0.0]
+    remaining = max(time_limit - (time.perf_counter() - t_start), 1e-3)
+    solver = ca.nlpsol(
+        "min_cycle_time", "ipopt", {"x": w, "f": Tn, "g": ca.vertcat(*g)},
+        {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-9,
+         "ipopt.acceptable_tol": 1e-6, "ipopt.max_iter": 1000,
+         "ipopt.max_wall_time": remaining, "ipopt.max_cpu_time": remaining},
+    )  # fmt: skip
+    sol = solver(
+        x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=np.concatenate(ubg),
+    )  # fmt: skip
+    st = solver.stats()
+    ret = str(st.get("return_status", "unknown"))
+    ws = np.asarray(sol["x"]).ravel()[:knots]
+    factor = Bm @ ws
+    T_opt = float(factor @ dt)
+    if not (np.isfinite(T_opt) and T_opt > 0 and (factor > 0).all()):
+        return CycleTimeEntry(status="failed", message=f"IPOPT {ret}: no usable solution")
+    res = _result(
+        _base(base, P, T_opt), P, wrench, "torque", T_opt, factor, [],
+        _tau_uniform(base, P, wrench, T_opt), "ok", "", {},
+    )  # fmt: skip
+    status = "ok" if ret in _SUCCESS else "not_converged"
+    entry = _entry_from(
+        res, tau_lim, w_lim, status=status,
+        message=f"IPOPT {ret} after {st.get('iter_count')} iterations (spline C_t, {knots} "
+        "coefficients)",
+        compute_ms=1e3 * (time.perf_counter() - t0),
+        extra={"coefficients": (ws * (T0 / T_opt)).tolist(), "knots": knots,
+               "max_jerk_ratio": max_jerk_ratio, "iterations": int(st.get("iter_count", -1)),
+               "times": res.times},
+    )  # fmt: skip
+    if not entry.within_limits:
+        msg = entry.message + "; the result breaks a limit"
+        entry = CycleTimeEntry(**{**entry.__dict__, "status": "failed", "message": msg})
+    return entry
+
+
+def _tau_uniform(base: PoseTrajectory, P: PMCParameters, wrench: Any, T: float) -> Array:
+    from .dynamics import inverse_dynamics
+
+    u = base.duration / T
+    return inverse_dynamics(
+        base.poses, base.velocities * u, base.accelerations * u * u, P, wrench, check=False
+    )
+
+
+def _toppra(
+    trajectory: PoseTrajectory, P: PMCParameters, wrench: Any, tau_lim: Array, w_lim: Array,
+    compute_limit: float,
+) -> CycleTimeEntry:  # fmt: skip
+    t0 = time.perf_counter()
+    try:
+        from .toppra_compare import compare_toppra
+
+        cmp = compare_toppra(
+            trajectory, params=P, wrench=wrench, torque_limit=tau_lim, velocity_limit=w_lim,
+            compute_limit=compute_limit,
+        )  # fmt: skip
+    except PmcError as exc:
+        return CycleTimeEntry(status="failed", message=str(exc),
+                              compute_ms=1e3 * (time.perf_counter() - t0))  # fmt: skip
+    m = cmp.methods["toppra_time_optimal"]
+    return CycleTimeEntry(
+        status=m.status, cycle_time=m.duration, peak_torque=m.peak_torque_dense,
+        peak_speed=m.peak_speed, within_limits=m.within_limits, message=m.message,
+        compute_ms=1e3 * (time.perf_counter() - t0),
+        extra={"limit_exceedance": m.limit_exceedance, "gridpoints": cmp.gridpoints},
+    )  # fmt: skip
+
+
+def minimum_cycle_time(
+    trajectory: PoseTrajectory,
+    params: PMCParameters | None = None,
+    *,
+    wrench: ArrayLike | None = None,
+    torque_limit: ArrayLike | float | None = None,
+    velocity_limit: ArrayLike | float | None = None,
+    max_jerk_ratio: float | None = None,
+    knots: int = DEFAULT_KNOTS,
+    time_limit: float = CYCLE_TIME_LIMIT,
+    toppra: bool = True,
+    toppra_compute_limit: float = 10.0,
+) -> MinimumCycleTime:
+    """Shortest cycle time keeping the motor torque and speed limits, four ways (module doc).
+
+    Parameters
+    ----------
+    trajectory : PoseTrajectory
+        The path (its poses; its timing is the unscheduled shape, scaled).
+    params : PMCParameters, optional
+        Robot; defaults to the trajectory's.
+    wrench : array_like (6,), optional
+        Constant external wrench ``[n; f]`` on the peppermill at C.
+    torque_limit, velocity_limit : float or array_like (4,), optional
+        Motor limits (N m, rad/s); defaults ``params.tau_max``, ``params.omega_max``.
+    max_jerk_ratio : float, optional
+        ``ct_optimal`` only: peak motor jerk at most this times the unscheduled trajectory's
+        at the same cycle time.
+    knots : int
+        Spline coefficients of ``ct_optimal``.
+    time_limit : float
+        Compute budget of the ``ct_optimal`` solve (s).
+    toppra : bool
+        Include TOPP-RA's time-optimal duration.
+
+    Returns
+    -------
+    MinimumCycleTime
+    """
+    t_start = time.perf_counter()
+    if not isinstance(trajectory, PoseTrajectory):
+        raise ParameterError("trajectory: expected a PoseTrajectory", field="trajectory")
+    if max_jerk_ratio is not None and not (np.isfinite(max_jerk_ratio) and max_jerk_ratio > 0):
+        raise ParameterError(f"max_jerk_ratio: must be > 0, got {max_jerk_ratio}",
+                             field="max_jerk_ratio")  # fmt: skip
+    if isinstance(knots, bool) or int(knots) != knots or not 4 <= knots <= 400:
+        raise ParameterError(f"knots: expected an integer in [4, 400], got {knots}", field="knots")
+    if not (np.isfinite(time_limit) and time_limit > 0):
+        raise ParameterError(f"time_limit: must be > 0 s, got {time_limit}", field="time_limit")
+    P = trajectory.params if params is None else params
+    tau_lim = _limit_vector(torque_limit, P.tau_max, "torque_limit")
+    w_lim = _limit_vector(velocity_limit, P.omega_max, "velocity_limit")
+    base = _base(trajectory, P, trajectory.duration)
+    abcf = _coefficients(base, P, wrench, "torque")
+    methods: dict[str, CycleTimeEntry] = {}
+
+    t0 = time.perf_counter()
+    u, why = _unscheduled(base, abcf, tau_lim, w_lim)
+    if u <= 0:
+        for name in ("unscheduled", "ct_auto", "ct_optimal"):
+            methods[name] = CycleTimeEntry(status="infeasible", message=why)
+    else:
+        T_u = base.duration / u
+        res = schedule(trajectory, [], "torque", P, T_u, wrench=wrench)
+        methods["unscheduled"] = _entry_from(
+            res, tau_lim, w_lim, status="ok",
+            message="uniform time scaling, first crossing of a limit in closed form",
+            compute_ms=1e3 * (time.perf_counter() - t0),
+        )  # fmt: skip
+        methods["ct_auto"] = _auto(trajectory, P, wrench, tau_lim, w_lim, T_u)
+        methods["ct_optimal"] = _optimal(
+            base, P, wrench, abcf, tau_lim, w_lim, time.perf_counter(), int(knots),
+            max_jerk_ratio, float(time_limit),
+        )  # fmt: skip
+    if toppra:
+        methods["toppra_time_optimal"] = _toppra(
+            trajectory, P, wrench, tau_lim, w_lim, toppra_compute_limit
+        )
+    return MinimumCycleTime(
+        methods=methods, torque_limit=tau_lim, velocity_limit=w_lim,
+        compute_ms=1e3 * (time.perf_counter() - t_start),
+    )  # fmt: skip

@@ -1,0 +1,511 @@
+"""The C_t that minimises the peak motor torque at a fixed cycle time (issue 7).
+
+The scheduled motion keeps every pose sample and changes only the time steps,
+``dt'_k = C_k dt_k`` (card section 6). Take the path parameter ``s`` to be the *original* time
+``t``. A re-timing ``t'(t)`` with ``s1 = dt'/dt``, ``s2 = d^2t'/dt^2`` at each sample has
+``s_dot = 1/s1`` and ``s_ddot = -s2/s1^3``, so the scheduled torque at sample ``k`` is
+
+    tau_k = a_k (-s2_k / s1_k^3) + b_k / s1_k^2 + c_k + f_k / s1_k,
+
+with ``a, b, c`` from **one** call of :func:`pmc_core.dynamics.path_coefficients` on the original
+samples and ``f = b_motor psi_dot`` the viscous term (eq. 4, ``delta``). The time map's
+derivatives ``s_n`` are the grid derivatives (:class:`pmc_core.differentiation.GridDerivative`)
+of the scheduled grid ``t' = t_0 + cumsum(C dt)``, exactly as :func:`pmc_core.scheduling.schedule`
+computes them, so ``s_n = D_n (C dt)`` with banded matrices ``D_n``: the torque is an explicit,
+exactly differentiable function of the parameters of ``C``, and the optimum's torque is the
+one :func:`~pmc_core.scheduling.schedule` itself would report for that grid. The motor jerk
+follows the same way (:func:`pmc_core.scheduling.retime_profiles`).
+
+Minimax in epigraph form, solved by IPOPT through casadi (MX graph, exact Hessian)::
+
+    min Z   s.t.  (tau_km / tau_ref)^2 <= Z                      every sample k, motor m
+                  (jerk_km / jerk_0)^2 <= max_jerk_ratio^2       (optional)
+                  sum_k C_k dt_k = T,   C_k >= ct_min > 0,   C_k <= ct_max (optional)
+
+Two forms of ``C``:
+
+``form="spline"`` (default)
+    ``C = sum_j w_j B_j(t)``, a clamped cubic B-spline with ``knots`` coefficients on uniform
+    knots over ``[0, T]``. ``B_j >= 0`` and ``sum_j B_j = 1``, so ``ct_min <= w_j <= ct_max``
+    bounds ``C`` everywhere (the convex-hull property) with simple bounds, and the cycle time
+    is one linear equality. Warm start: the least-squares fit of the automatic ``C_t``.
+``form="eq2"``
+    The paper's eq. 2 with ``bumps`` critical points ``(t_i/T, A_i, B_i/T)``, normalised on the
+    grid as :func:`~pmc_core.scheduling.scale_steps` does; warm start: the automatic points.
+
+The result is a normal :class:`~pmc_core.scheduling.ScheduleResult` with ``status``:
+``"optimal"`` (IPOPT converged), ``"improved"`` (stopped early, e.g. by the time limit, at a
+feasible point better than the automatic schedule) or ``"not_improved"`` (the automatic
+schedule is returned, the message says why); ``extra["optimizer"]`` holds the details.
+Deterministic: the same input gives the same result, unless the time limit cuts the solve.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Literal
+
+import casadi as ca
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import sparse
+from scipy.interpolate import BSpline
+
+from .differentiation import STENCIL, GridDerivative
+from .errors import SchedulingError
+from .params import PMCParameters
+from .scheduling import (
+    Basis,
+    ScheduleResult,
+    _limits,
+    _peaks,
+    _rms,
+    retime_profiles,
+    schedule,
+)
+from .trajectory import PoseTrajectory
+
+__all__ = [
+    "DEFAULT_TIME_LIMIT",
+    "DEFAULT_KNOTS",
+    "CT_MIN",
+    "SPLINE_DEGREE",
+    "IMPROVEMENT_RTOL",
+    "JERK_RTOL",
+    "TimeMap",
+    "optimal_schedule",
+]
+
+Array = NDArray[np.float64]
+Form = Literal["spline", "eq2"]
+
+#: Compute budget of one optimisation (s): IPOPT's ``max_wall_time`` and ``max_cpu_time``.
+DEFAULT_TIME_LIMIT = 2.0
+#: Coefficients of the spline form (uniform knots). 40 brings the Adept cycle within 2 %
+#: of the TOPP-RA bound at 1-4 Hz in well under the time limit (bench/bench_optimal.py).
+DEFAULT_KNOTS = 40
+#: Degree of the spline form (cubic: C_t is C^2, the motor jerk stays continuous).
+SPLINE_DEGREE = 3
+#: Default lower bound on C_t: the scheduled steps stay positive (``C_t > 0``).
+CT_MIN = 1e-2
+#: The optimum must beat the automatic schedule's peak by this fraction to be kept.
+IMPROVEMENT_RTOL = 1e-6
+#: Tolerance on the jerk cap, checked on the full grid after the solve.
+JERK_RTOL = 1e-4
+#: Bounds of the eq. 2 parameters in the optimiser: t/T, A, B/T. The lower bound of A is
+#: divided by the number of bumps, so ``1 + sum A_i exp(..) >= 0.05``: C_t > 0 without a
+#: constraint per sample (those are added only for explicit ``ct_bounds``).
+_EQ2_BOUNDS = ((0.0, 1.0), (-0.95, 20.0), (0.01, 2.0))
+_SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+class TimeMap:
+    """The time map's grid derivatives as linear maps of the scheduled steps.
+
+    For the grid ``times`` (N,) and scheduled steps ``h = C dt`` (N-1,), the new grid is
+    ``t' = t_0 + cumsum(h)`` and ``s_n = GridDerivative(times)(t')[n-1] = D_n h`` (n = 1, 2, 3)
+    with ``D_n`` sparse (N, N-1): row ``k`` only touches the four steps of its five-sample
+    stencil (the stencil's weights sum to zero, so the constant ``t_0`` drops out).
+
+    Parameters
+    ----------
+    times : ndarray, shape (N,)
+        The original grid (strictly increasing).
+    """
+
+    def __init__(self, times: Array):
+        n = times.shape[0]
+        # stencil weights w_kj on nodes start_k + j, read off the public operator with five
+        # indicator signals (each stencil has five consecutive nodes, distinct modulo 5)
+        ind = (np.arange(n)[:, None] % STENCIL == np.arange(STENCIL)).astype(float)
+        W = np.stack(GridDerivative(times)(ind))  # (3, N, 5): by residue
+        start = np.clip(np.arange(n) - STENCIL // 2, 0, n - STENCIL)
+        nodes = start[:, None] + np.arange(STENCIL)  # (N, 5)
+        Wn = np.take_along_axis(W, (nodes % STENCIL)[None], axis=2)  # (3, N, 5): by node
+        # t'_{start+j} - t'_start = sum_{i<j} h_{start+i}  =>  D[k, start+i] = sum_{j>i} w_kj
+        tail = np.cumsum(Wn[..., ::-1], axis=2)[..., ::-1][..., 1:]  # (3, N, 4)
+        rows = np.repeat(np.arange(n), STENCIL - 1)
+        cols = (start[:, None] + np.arange(STENCIL - 1)).ravel()
+        self.D = [
+            sparse.csr_matrix((tail[p].ravel(), (rows, cols)), shape=(n, n - 1)) for p in range(3)
+        ]
+
+    def __call__(self, steps: Array) -> list[Array]:
+        """``[s1, s2, s3]`` for the scheduled steps ``steps`` (N-1,)."""
+        return [D @ steps for D in self.D]
+
+
+def _dm(m: sparse.spmatrix) -> ca.DM:
+    c = sparse.csc_matrix(m)
+    c.sort_indices()
+    sp = ca.Sparsity(c.shape[0], c.shape[1], c.indptr.tolist(), c.indices.tolist())
+    return ca.DM(sp, c.data)
+
+
+def _base(trajectory: PoseTrajectory, P: PMCParameters, T: float) -> PoseTrajectory:
+    """The trajectory re-timed uniformly to ``T`` with robot ``P`` (as :func:`schedule`)."""
+    if P is trajectory.params and abs(T - trajectory.duration) <= 1e-15 * T:
+        return trajectory
+    t = trajectory.times
+    base = PoseTrajectory.__new__(PoseTrajectory)
+    base.params = P
+    base.poses = trajectory.poses
+    base.times = t[0] + (t - t[0]) * (T / trajectory.duration)
+    return base
+
+
+def _spline_basis(t: Array, T: float, knots: int) -> Array:
+    """Clamped B-spline design matrix (len(t), knots) of degree :data:`SPLINE_DEGREE`."""
+    d = SPLINE_DEGREE
+    inner = np.linspace(0.0, T, knots - d + 1)
+    kv = np.r_[np.zeros(d), inner, np.full(d, T)]
+    return BSpline.design_matrix(np.clip(t, 0.0, T), kv, d).toarray()
+
+
+def _coefficients(
+    base: PoseTrajectory, P: PMCParameters, wrench: ArrayLike | None, basis: Basis
+) -> tuple[Array, Array, Array, Array]:
+    """``(a, b, c, f)`` (N, 4) with ``y = a (-s2/s1^3) + b/s1^2 + c + f/s1`` (module doc)."""
+    J = base.joints
+    if basis == "acceleration":  # psi_ddot' = v (-s2/s1^3) + psi_ddot / s1^2
+        z = np.zeros_like(J.psi_dot)
+        return J.psi_dot, J.psi_ddot, z, z
+    from .dynamics import path_coefficients
+
+    a, b, c = path_coefficients(
+        base.poses, base.velocities, base.accelerations, P, wrench, check=False
+    )
+    return a, b, c, P.b_motor * J.psi_dot
+
+
+def _result(
+    base: PoseTrajectory,
+    P: PMCParameters,
+    wrench: ArrayLike | None,
+    basis: Basis,
+    T: float,
+    factor: Array,
+    points: list[tuple[float, float, float]],
+    tau0: Array | None,
+    status: str,
+    message: str,
+    extra: dict[str, Any],
+) -> ScheduleResult:
+    """A :class:`ScheduleResult` for per-step factors ``factor``, built as :func:`schedule`."""
+    dt = np.diff(base.times)
+    factor = factor * (T / float(np.dot(factor, dt)))  # the cycle time on the grid exactly
+    new_times = np.empty_like(base.times)
+    new_times[0] = base.times[0]
+    np.cumsum(factor * dt, out=new_times[1:])
+    new_times[1:] += base.times[0]
+    new_times[-1] = base.times[0] + T
+    use_torque = basis == "torque"
+    scheduled, xv, xa = retime_profiles(base, new_times, poses=use_torque)
+    original = base.joints
+    peaks = {"acceleration": _peaks(original.psi_ddot, scheduled.psi_ddot)}
+    rms = {
+        "acceleration": {
+            "original": _rms(base.times, original.psi_ddot),
+            "scheduled": _rms(new_times, scheduled.psi_ddot),
+        }
+    }
+    tau1 = torques = None
+    if use_torque:
+        from .dynamics import inverse_dynamics
+
+        assert tau0 is not None and xv is not None and xa is not None
+        tau1 = inverse_dynamics(base.poses, xv, xa, P, wrench, check=False)
+        peaks["torque"] = _peaks(tau0, tau1)
+        rms["torque"] = {"original": _rms(base.times, tau0), "scheduled": _rms(new_times, tau1)}
+        torques = {"original": tau0, "scheduled": tau1}
+    limits = _limits(P, torques, {"original": original.psi_dot, "scheduled": scheduled.psi_dot})
+    return ScheduleResult(
+        times=new_times,
+        ct=factor,
+        critical_points=points,
+        cycle_time=T,
+        basis=basis,
+        original=original,
+        scheduled=scheduled,
+        peaks=peaks,
+        rms=rms,
+        trajectory=base.with_times(new_times),
+        torque_original=tau0,
+        torque_scheduled=tau1,
+        limits=limits,
+        status=status,
+        message=message,
+        extra=extra,
+    )
+
+
+def _check_options(
+    form: str,
+    knots: int,
+    bumps: int | None,
+    max_jerk_ratio: float | None,
+    ct_bounds: tuple[float | None, float | None],
+    time_limit: float,
+) -> tuple[float, float]:
+    if form not in ("spline", "eq2"):
+        raise SchedulingError(f"form: expected 'spline' or 'eq2', got {form!r}", field="form")
+    if isinstance(knots, bool) or int(knots) != knots or not 4 <= knots <= 400:
+        raise SchedulingError(f"knots: expected an integer in [4, 400], got {knots}", field="knots")
+    if bumps is not None and (
+        isinstance(bumps, bool) or int(bumps) != bumps or not 1 <= bumps <= 20
+    ):
+        raise SchedulingError(f"bumps: expected an integer in [1, 20], got {bumps}", field="bumps")
+    if max_jerk_ratio is not None and not (np.isfinite(max_jerk_ratio) and max_jerk_ratio > 0):
+        raise SchedulingError(
+            f"max_jerk_ratio: must be > 0, got {max_jerk_ratio}", field="max_jerk_ratio"
+        )
+    if not (np.isfinite(time_limit) and time_limit > 0):
+        raise SchedulingError(f"time_limit: must be > 0 s, got {time_limit}", field="time_limit")
+    lo = CT_MIN if ct_bounds[0] is None else float(ct_bounds[0])
+    hi = np.inf if ct_bounds[1] is None else float(ct_bounds[1])
+    if not (np.isfinite(lo) and lo > 0 and lo < hi):
+        raise SchedulingError(
+            f"ct_bounds: expected 0 < lower < upper, got {ct_bounds}", field="ct_bounds"
+        )
+    if not lo <= 1.0 <= hi:
+        raise SchedulingError(
+            f"ct_bounds: {ct_bounds} must contain 1 (C_t averages 1 over the cycle)",
+            field="ct_bounds",
+        )
+    return lo, hi
+
+
+def _eq2_start(points: list[tuple[float, float, float]], bumps: int | None) -> Array:
+    """Warm start of the eq. 2 form: the automatic points (largest A first), padded with flat
+    bumps spread over the cycle when more are asked for."""
+    n = (len(points) or 4) if bumps is None else bumps
+    pts = sorted(points, key=lambda p: -p[1])[:n]
+    m = n - len(pts)
+    pts += [((k + 0.5) / m, 0.0, 0.1) for k in range(m)]
+    return np.array(sorted(pts), dtype=float).ravel()
+
+
+def optimal_schedule(
+    trajectory: PoseTrajectory,
+    basis: Basis = "torque",
+    params: PMCParameters | None = None,
+    cycle_time: float | None = None,
+    *,
+    wrench: ArrayLike | None = None,
+    gain: float | None = None,
+    form: Form = "spline",
+    knots: int = DEFAULT_KNOTS,
+    bumps: int | None = None,
+    max_jerk_ratio: float | None = None,
+    ct_bounds: tuple[float | None, float | None] = (None, None),
+    time_limit: float = DEFAULT_TIME_LIMIT,
+) -> ScheduleResult:
+    """The ``C_t`` that minimises the peak motor torque at the cycle time (module doc).
+
+    Parameters
+    ----------
+    trajectory, basis, params, cycle_time, wrench, gain
+        As :func:`pmc_core.scheduling.schedule`; ``basis`` is the minimised quantity (motor
+        torque, or motor acceleration) and ``gain`` that of the automatic warm start.
+    form : {"spline", "eq2"}
+        The family of ``C_t`` (module doc).
+    knots : int
+        Coefficients of the spline form, 4-400.
+    bumps : int, optional
+        Critical points of the eq. 2 form; default: as many as the automatic rule finds.
+    max_jerk_ratio : float, optional
+        Cap on the peak motor jerk (largest over the motors) relative to the unscheduled
+        trajectory's, e.g. 2.0.
+    ct_bounds : (lower, upper)
+        Bounds on ``C_t`` (each ``None`` for the default :data:`CT_MIN` / none); must
+        contain 1.
+    time_limit : float
+        Compute budget of the solve (s), default :data:`DEFAULT_TIME_LIMIT`.
+
+    Returns
+    -------
+    ScheduleResult
+        ``status`` ``"optimal"``, ``"improved"`` or ``"not_improved"`` (then the automatic
+        schedule), ``extra["optimizer"]`` with the solver's report.
+    """
+    t_start = time.perf_counter()
+    lo, hi = _check_options(form, knots, bumps, max_jerk_ratio, ct_bounds, time_limit)
+    auto = schedule(trajectory, "auto", basis, params, cycle_time, wrench=wrench, gain=gain)
+    P = trajectory.params if params is None else params
+    T = auto.cycle_time
+    base = _base(trajectory, P, T)
+    t = base.times
+    n = t.shape[0]
+    dt = np.diff(t)
+    a, b, c, f = _coefficients(base, P, wrench, basis)
+    J = base.joints
+    y_auto = auto.torque_scheduled if basis == "torque" else auto.scheduled.psi_ddot
+    assert y_auto is not None
+    peak_auto = float(np.abs(y_auto).max())
+    jerk0 = float(np.abs(J.psi_dddot).max())
+    jerk_auto = float(np.abs(auto.scheduled.psi_dddot).max()) / jerk0 if jerk0 > 0 else 0.0
+    ref = max(float(np.abs(auto.torque_original if basis == "torque" else J.psi_ddot).max()), 1e-12)
+    tmap = TimeMap(t)
+
+    # ---- the parameterisation of C and the warm start
+    if form == "spline":
+        Bm = _spline_basis(t[:-1] - t[0], T, knots)
+        w0 = np.linalg.lstsq(Bm, auto.ct, rcond=None)[0]
+        w0 = np.clip(w0, lo, hi)
+        w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
+        x = ca.MX.sym("w", knots)
+        Bh = sparse.csr_matrix(Bm * dt[:, None])
+        s1, s2, s3 = (ca.mtimes(_dm(D @ Bh), x) for D in tmap.D)
+        g_extra = [ca.mtimes(ca.DM(dt @ Bm).T, x) - T]
+        g_lb, g_ub = [0.0], [0.0]
+        x0, lbx, ubx = w0, np.full(knots, lo), np.full(knots, hi)
+    else:
+        p0 = _eq2_start(auto.critical_points, bumps)
+        nb = p0.size // 3
+        x = ca.MX.sym("p", 3 * nb)
+        tau = ca.DM((t[:-1] - t[0]) / T)
+        raw = 1.0
+        for i in range(nb):
+            ti, Ai, Bi = x[3 * i], x[3 * i + 1], x[3 * i + 2]
+            raw = raw + Ai * ca.exp(-3.0 * ((tau - ti) / Bi) ** 2)
+        fac = raw * (T / ca.dot(raw, ca.DM(dt)))
+        h = fac * ca.DM(dt)
+        s1, s2, s3 = (ca.mtimes(_dm(D), h) for D in tmap.D)
+        explicit = ct_bounds != (None, None)
+        g_extra = [fac] if explicit else []
+        g_lb, g_ub = ([lo] * (n - 1), [hi] * (n - 1)) if explicit else ([], [])
+        bounds = (_EQ2_BOUNDS[0], (_EQ2_BOUNDS[1][0] / nb, _EQ2_BOUNDS[1][1]), _EQ2_BOUNDS[2])
+        bl = np.array([b_[0] for b_ in bounds] * nb)
+        bu = np.array([b_[1] for b_ in bounds] * nb)
+        x0, lbx, ubx = np.clip(p0, bl, bu), bl, bu
+
+    # ---- epigraph of the peak (module doc)
+    Z = ca.MX.sym("Z")
+    i1 = 1.0 / s1
+    I1 = ca.repmat(i1, 1, 4)
+    y = (
+        ca.DM(a / ref) * ca.repmat(-s2 * i1**3, 1, 4)
+        + ca.DM(b / ref) * I1**2
+        + ca.DM(c / ref)
+        + ca.DM(f / ref) * I1
+    )
+    g = [ca.vec(y**2) - Z]
+    lbg: list[Any] = [np.full(4 * n, -np.inf)]
+    ubg: list[Any] = [np.zeros(4 * n)]
+    cap = max_jerk_ratio
+    if cap is not None and jerk0 > 0:
+        q2 = ca.repmat(s2 * i1, 1, 4)
+        q3 = ca.repmat(s3 * i1, 1, 4)
+        jk = (
+            ca.DM(J.psi_dddot / jerk0)
+            - 3.0 * ca.DM(J.psi_ddot / jerk0) * q2
+            - ca.DM(J.psi_dot / jerk0) * (q3 - 3.0 * q2**2)
+        ) * I1**3
+        g.append(ca.vec(jk**2))
+        lbg.append(np.full(4 * n, -np.inf))
+        ubg.append(np.full(4 * n, cap * cap))
+    g += g_extra
+    lbg.append(np.array(g_lb))
+    ubg.append(np.array(g_ub))
+    nlp = {"x": ca.vertcat(x, Z), "f": Z, "g": ca.vertcat(*g)}
+    remaining = max(time_limit - (time.perf_counter() - t_start), 1e-3)
+    opts = {
+        "print_time": False,
+        "ipopt.print_level": 0,
+        "ipopt.sb": "yes",
+        "ipopt.tol": 1e-8,
+        "ipopt.acceptable_tol": 1e-6,
+        "ipopt.max_iter": 1000,
+        "ipopt.max_wall_time": remaining,
+        "ipopt.max_cpu_time": remaining,
+    }
+    solver = ca.nlpsol("optimal_ct", "ipopt", nlp, opts)
+    # a feasible start for Z: the warm start's own peak (the cap may make it infeasible)
+    fz = ca.Function("fz", [x], [ca.mmax(y**2)])
+    z0 = float(fz(x0)) * 1.01
+    t_solve = time.perf_counter()
+    sol = solver(
+        x0=np.r_[x0, z0],
+        lbx=np.r_[lbx, 0.0],
+        ubx=np.r_[ubx, np.inf],
+        lbg=np.concatenate(lbg),
+        ubg=np.concatenate(ubg),
+    )
+    stats = solver.stats()
+    solve_s = time.perf_counter() - t_solve
+    xs = np.asarray(sol["x"]).ravel()
+    model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
+    ret = str(stats.get("return_status", "unknown"))
+    if form == "spline":
+        factor = Bm @ xs[:-1]
+        points: list[tuple[float, float, float]] = []
+        params_out: dict[str, Any] = {
+            "coefficients": xs[:-1].tolist(),
+            "knots": np.linspace(0.0, 1.0, knots - SPLINE_DEGREE + 1).tolist(),
+            "degree": SPLINE_DEGREE,
+        }
+    else:
+        pts = xs[:-1].reshape(-1, 3)
+        points = [(float(p[0]), float(p[1]), float(p[2])) for p in pts]
+        tr = (t[:-1] - t[0]) / T
+        raw_np = 1.0 + sum(A * np.exp(-3.0 * ((tr - ti) / Bi) ** 2) for ti, A, Bi in points)
+        factor = raw_np * (T / float(raw_np @ dt))
+        params_out = {"critical_points": [list(p) for p in points]}
+    info: dict[str, Any] = {
+        "form": form,
+        "solver": "ipopt",
+        "return_status": ret,
+        "iterations": int(stats.get("iter_count", -1)),
+        "time_limit_s": float(time_limit),
+        "solve_s": solve_s,
+        "max_jerk_ratio": cap,
+        "ct_bounds": [lo, None if not np.isfinite(hi) else hi],
+        "model_peak": model_peak,
+        "auto_peak": peak_auto,
+        "auto_jerk_ratio": jerk_auto,
+        "basis": basis,
+        **params_out,
+    }
+    tau0 = auto.torque_original
+    ok_factor = bool(np.isfinite(factor).all() and (factor > 0).all())
+    cand = None
+    if ok_factor:
+        cand = _result(base, P, wrench, basis, T, factor, points, tau0, "optimal", "", {})
+        y1 = cand.torque_scheduled if basis == "torque" else cand.scheduled.psi_ddot
+        assert y1 is not None
+        peak = float(np.abs(y1).max())
+        jr = float(np.abs(cand.scheduled.psi_dddot).max()) / jerk0 if jerk0 > 0 else 0.0
+        info.update(peak=peak, jerk_ratio=jr)
+        auto_breaks_cap = cap is not None and jerk_auto > cap * (1.0 + JERK_RTOL)
+        reason = None
+        if cap is not None and jr > cap * (1.0 + JERK_RTOL):
+            reason = f"its peak jerk is {jr:.4g} x the unscheduled one, above max_jerk_ratio"
+        elif ct_bounds != (None, None) and (
+            factor.min() < lo * (1.0 - 1e-6) or factor.max() > hi * (1.0 + 1e-6)
+        ):
+            reason = "its C_t leaves ct_bounds"
+        elif not (peak < peak_auto * (1.0 - IMPROVEMENT_RTOL) or auto_breaks_cap):
+            reason = f"its peak {peak:.6g} does not beat the automatic {peak_auto:.6g}"
+    else:
+        reason = "the optimiser returned a non-positive C_t"
+    info["compute_s"] = time.perf_counter() - t_start
+    if cand is not None and reason is None:
+        status = "optimal" if ret in _SUCCESS else "improved"
+        msg = (
+            f"IPOPT {ret} after {info['iterations']} iterations: peak "
+            f"{info['peak']:.6g} vs automatic {peak_auto:.6g}"
+        )
+        return _result(
+            base, P, wrench, basis, T, factor, points, tau0, status, msg, {"optimizer": info}
+        )
+    msg = f"IPOPT {ret}; the automatic schedule is kept: {reason}"
+    if cap is not None and jerk_auto > cap * (1.0 + JERK_RTOL):
+        msg += f" (the automatic schedule's peak jerk is {jerk_auto:.4g} x, above the cap)"
+    return ScheduleResult(
+        **{
+            **{k: getattr(auto, k) for k in auto.__dataclass_fields__},
+            "status": "not_improved",
+            "message": msg,
+            "extra": {"optimizer": info},
+        }
+    )
