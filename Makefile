@@ -1,5 +1,5 @@
 # Two commands set everything up on a fresh machine with Python >= 3.11:
-#   make run    install into .venv and start the main job
+#   make run    install into .venv and start the service (127.0.0.1:8000, prints the docs URL)
 #   make test   install into .venv (with the dev extra) and run every test
 PYTHON ?= python3
 VENV   ?= .venv
@@ -23,6 +23,9 @@ $(DEVSTAMP): pyproject.toml | $(PY)
 
 run: $(STAMP)
 	$(PY) -m pmc_core
+
+openapi: $(STAMP)
+	$(PY) -m app.openapi
 
 test: $(DEVSTAMP)
 	$(PY) -m pytest -n 2 -q

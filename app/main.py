@@ -6,6 +6,7 @@ Run it with ``python -m pmc_core`` (see :mod:`app.server`) or
 
 from __future__ import annotations
 
+import gc
 import logging
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
@@ -42,6 +43,12 @@ When the service runs with `PMC_API_KEY`, every `/v1` route needs header `X-API-
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
     app.state.checks = await run_in_threadpool(warm_up)
+    # Everything alive now (modules, numpy/scipy/casadi state) lives as long as the process:
+    # move it out of the collector's generations, so that a full collection, which the
+    # many short-lived lists of a request body trigger now and then, does not scan ~1e5
+    # objects (a 25 ms pause, the p99 latency otherwise).
+    gc.collect()
+    gc.freeze()
     log = logging.getLogger("app")
     for basis, state in app.state.checks.items():
         if state != "ok":

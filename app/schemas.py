@@ -121,8 +121,11 @@ class ScheduleRequest(_Model):
         "peppermill at C, world frame: one constant wrench or one per sample",
     )
     units: Units = Field(default_factory=Units)
-    gain: float = Field(
-        SCHEDULE_DEFAULTS["gain"], ge=0.0, description="gain of the automatic rule"
+    gain: float | None = Field(
+        SCHEDULE_DEFAULTS["gain"],
+        ge=0.0,
+        description="gain of the automatic rule; default: the library's gain for the basis "
+        "(pmc_core.scheduling.AUTO_GAIN_TORQUE for torque, AUTO_GAIN for acceleration)",
     )
     cos_beta_max: float = Field(
         SCHEDULE_DEFAULTS["cos_beta_max"],

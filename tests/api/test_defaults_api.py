@@ -15,7 +15,6 @@ from pmc_core import (
     adept_cycle,
     schedule,
 )
-from pmc_core.scheduling import AUTO_GAIN
 
 from .helpers import post_json
 
@@ -33,7 +32,7 @@ def test_schedule_request_defaults_equal_library_signature():
     assert req.basis == lib["basis"] == "torque"
     assert req.cycle_time is lib["cycle_time"] is None
     assert req.wrench is lib["wrench"] is None
-    assert req.gain == lib["gain"] == AUTO_GAIN
+    assert req.gain is lib["gain"]  # None: the library picks its gain per basis
     assert req.cos_beta_max == _library_defaults(PoseTrajectory.__init__)["cos_beta_max"]
     assert req.cos_beta_max == COS_BETA_MAX
     assert req.robot == {} and req.payload is None  # -> PMCParameters() unchanged
@@ -45,7 +44,7 @@ def test_openapi_shows_the_library_defaults(client):
         "properties"]
     assert props["basis"]["default"] == "torque"
     assert props["critical_points"]["default"] == "auto"
-    assert props["gain"]["default"] == AUTO_GAIN
+    assert props["gain"].get("default") == _library_defaults(schedule)["gain"]
     assert props["cos_beta_max"]["default"] == COS_BETA_MAX
 
 

@@ -10,7 +10,6 @@ from app.openapi import DEFAULT_PATH, render, spec
 OPERATIONS = {
     ("post", "/v1/schedule"): "schedule_trajectory",
     ("post", "/v1/compare/toppra"): "compare_toppra",
-    ("post", "/v1/simulate"): "simulate_closed_loop",
     ("get", "/v1/trajectories/adept"): "get_adept_cycle",
     ("get", "/v1/robots/default"): "get_default_robot",
     ("get", "/healthz"): "get_health",
@@ -27,9 +26,14 @@ def test_committed_spec_matches_the_app(client):
 
 
 def test_operation_ids_are_stable(client):
+    """These ids are what generated clients call; other routes may come, these stay."""
     doc = client.get("/openapi.json").json()
     found = {(m, p): op["operationId"] for p, ops in doc["paths"].items() for m, op in ops.items()}
-    assert found == OPERATIONS
+    assert {k: found.get(k) for k in OPERATIONS} == OPERATIONS
+    ids = list(found.values())
+    assert len(ids) == len(set(ids))
+    # every id is written by hand, none generated from the path ("..._v1_schedule_post")
+    assert not [i for i in ids if i.endswith(("_get", "_post")) or "_v1_" in i], ids
 
 
 def test_spec_does_not_depend_on_settings(make_client):

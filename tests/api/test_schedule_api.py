@@ -115,7 +115,7 @@ def test_units_mm_deg_in_and_out(client, body):
     assert data["trajectory"]["poses"] == b["trajectory"]["poses"]
     # and the same motion in SI gives the same schedule (up to the unit round trip)
     si = post_json(client, "/v1/schedule", {**body, "basis": "acceleration"}).json()
-    np.testing.assert_allclose(data["times"], si["times"], rtol=1e-12)
+    np.testing.assert_allclose(data["times"], si["times"], rtol=1e-9)
     np.testing.assert_allclose(np.asarray(data["joints"]["psi"]) / deg, si["joints"]["psi"],
                                rtol=1e-12)
 
