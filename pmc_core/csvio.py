@@ -1,0 +1,282 @@
+"""Pose trajectories as CSV: the header ``t,x,y,z,phi``, one sample per line.
+
+The format a PLC log or a spreadsheet export produces::
+
+    t,x,y,z,phi
+    0.0,0.15,0.362132,-0.45,0.0
+    0.001,...
+
+``t`` is in seconds; ``x, y, z`` (the point C) in metres or millimetres and ``phi`` in radians
+or degrees, as the caller says (``length_unit``, ``angle_unit``): a CSV file carries no units
+of its own. Blank lines and lines starting with ``#`` are skipped; a UTF-8 byte-order mark is
+accepted. Every error names the line of the file (1-based, the header is line 1) where it
+was found, including the library's own checks (a pose out of the workspace, a time that does
+not increase), whose sample index is translated back to its line.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import PmcError, TrajectoryError
+from .kinematics import COS_BETA_MAX
+from .params import PMCParameters
+from .trajectory import PoseTrajectory
+
+__all__ = [
+    "ANGLE_TO_RAD",
+    "CSV_HEADER",
+    "LENGTH_TO_M",
+    "CsvError",
+    "csv_trajectory",
+    "parse_csv",
+    "read_csv",
+    "to_csv",
+    "write_csv",
+]
+
+Array = NDArray[np.float64]
+LengthUnit = Literal["m", "mm"]
+AngleUnit = Literal["rad", "deg"]
+
+#: The columns, in order.
+CSV_HEADER = ("t", "x", "y", "z", "phi")
+#: Factor from a length unit to metres.
+LENGTH_TO_M = {"m": 1.0, "mm": 1e-3}
+#: Factor from an angle unit to radians.
+ANGLE_TO_RAD = {"rad": 1.0, "deg": math.pi / 180.0}
+
+
+class CsvError(TrajectoryError):
+    """A CSV trajectory cannot be read; ``.line`` is the 1-based line of the file.
+
+    The message starts with ``<source> line <n>:`` so that it can be shown as is.
+    """
+
+    code = "invalid_csv"
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        line: int | None,
+        source: str = "csv",
+        field: str | None = "csv",
+        index: int | None = None,
+    ):
+        where = f"{source} line {line}" if line is not None else source
+        super().__init__(f"{where}: {message}", field=field, index=index)
+        self.line = line
+        self.source = source
+
+    def to_detail(self) -> dict[str, object]:
+        d = super().to_detail()
+        if self.line is not None:
+            d["line"] = self.line
+        return d
+
+
+def _unit_scale(length_unit: str, angle_unit: str) -> Array:
+    if length_unit not in LENGTH_TO_M:
+        raise CsvError(
+            f"length unit must be 'm' or 'mm', got {length_unit!r}", line=None, field="length_unit"
+        )
+    if angle_unit not in ANGLE_TO_RAD:
+        raise CsvError(
+            f"angle unit must be 'rad' or 'deg', got {angle_unit!r}", line=None, field="angle_unit"
+        )
+    lf, af = LENGTH_TO_M[length_unit], ANGLE_TO_RAD[angle_unit]
+    return np.array([lf, lf, lf, af])
+
+
+def parse_csv(
+    text: str | Iterable[str],
+    *,
+    length_unit: LengthUnit = "m",
+    angle_unit: AngleUnit = "rad",
+    source: str = "csv",
+) -> tuple[Array, Array, Array]:
+    """Parse CSV text into SI arrays, checking the header, every field and the time order.
+
+    Parameters
+    ----------
+    text : str or iterable of str
+        The whole file, or its lines.
+    length_unit : {"m", "mm"}
+        Unit of the ``x, y, z`` columns.
+    angle_unit : {"rad", "deg"}
+        Unit of the ``phi`` column.
+    source : str
+        Name used in error messages (the file name).
+
+    Returns
+    -------
+    times : ndarray (N,)
+        Seconds.
+    poses : ndarray (N, 4)
+        ``[xc, yc, zc, phi]`` in metres and radians.
+    lines : ndarray of int (N,)
+        The file line of each sample (for error messages).
+
+    Raises
+    ------
+    CsvError
+        Missing or wrong header, a row without five numbers, a NaN or inf, a time that does
+        not increase; the message names the line.
+    """
+    scale = _unit_scale(length_unit, angle_unit)
+    lines_in = text.splitlines() if isinstance(text, str) else text
+    header_seen = False
+    rows: list[list[float]] = []
+    numbers: list[int] = []
+    for n, raw in enumerate(lines_in, start=1):
+        line = raw.strip()
+        if n == 1:
+            line = line.lstrip("\ufeff")
+        if not line or line.startswith("#"):
+            continue
+        cells = [c.strip() for c in line.split(",")]
+        if not header_seen:
+            names = tuple(c.lower() for c in cells)
+            if names != CSV_HEADER:
+                raise CsvError(
+                    f"expected the header 't,x,y,z,phi', found {line[:60]!r}",
+                    line=n,
+                    source=source,
+                )
+            header_seen = True
+            continue
+        if len(cells) != len(CSV_HEADER):
+            raise CsvError(
+                f"expected 5 values (t,x,y,z,phi), found {len(cells)}", line=n, source=source
+            )
+        values: list[float] = []
+        for name, cell in zip(CSV_HEADER, cells, strict=True):
+            try:
+                v = float(cell)
+            except ValueError:
+                raise CsvError(
+                    f"column {name}: {cell[:30]!r} is not a number", line=n, source=source
+                ) from None
+            if not math.isfinite(v):
+                raise CsvError(f"column {name}: {cell!r} is not finite", line=n, source=source)
+            values.append(v)
+        if rows and not values[0] > rows[-1][0]:
+            raise CsvError(
+                f"column t: times must be strictly increasing "
+                f"({rows[-1][0]:.9g} s on line {numbers[-1]}, then {values[0]:.9g} s)",
+                line=n,
+                source=source,
+            )
+        rows.append(values)
+        numbers.append(n)
+    if not header_seen:
+        raise CsvError("empty file: expected the header 't,x,y,z,phi'", line=1, source=source)
+    data = np.asarray(rows, dtype=float).reshape(-1, 5)
+    poses = data[:, 1:] * scale if data.size else data[:, 1:]
+    return data[:, 0].copy(), np.ascontiguousarray(poses), np.asarray(numbers, dtype=int)
+
+
+def csv_trajectory(
+    text: str | Iterable[str],
+    *,
+    length_unit: LengthUnit = "m",
+    angle_unit: AngleUnit = "rad",
+    params: PMCParameters | None = None,
+    cos_beta_max: float = COS_BETA_MAX,
+    source: str = "csv",
+) -> PoseTrajectory:
+    """A validated :class:`PoseTrajectory` from CSV text.
+
+    The library's checks (at least 5 samples, every pose reachable and away from a
+    singularity) run on the parsed samples; their errors are re-raised as :class:`CsvError`
+    naming the line of the offending sample.
+
+    Raises
+    ------
+    CsvError
+        Bad data, with the line number.
+    """
+    times, poses, lines = parse_csv(
+        text, length_unit=length_unit, angle_unit=angle_unit, source=source
+    )
+    try:
+        return PoseTrajectory(times, poses, params, cos_beta_max=cos_beta_max)
+    except PmcError as exc:
+        idx = exc.index
+        if idx is not None and 0 <= idx < len(lines):
+            line: int | None = int(lines[idx])
+        else:  # not about one sample (too few samples): point at the last line read
+            line = int(lines[-1]) if len(lines) else None
+        raise CsvError(exc.message, line=line, source=source, field=exc.field, index=idx) from exc
+
+
+def read_csv(
+    path: str | Path,
+    *,
+    length_unit: LengthUnit = "m",
+    angle_unit: AngleUnit = "rad",
+    params: PMCParameters | None = None,
+    cos_beta_max: float = COS_BETA_MAX,
+) -> PoseTrajectory:
+    """Read and validate a CSV trajectory file (see :func:`csv_trajectory`).
+
+    Raises
+    ------
+    CsvError
+        Bad data; the message starts with ``<path> line <n>:``.
+    OSError
+        The file cannot be read.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source=str(p)) from None
+    return csv_trajectory(
+        text,
+        length_unit=length_unit,
+        angle_unit=angle_unit,
+        params=params,
+        cos_beta_max=cos_beta_max,
+        source=str(p),
+    )
+
+
+def to_csv(
+    times: Array,
+    poses: Array,
+    *,
+    length_unit: LengthUnit = "m",
+    angle_unit: AngleUnit = "rad",
+) -> str:
+    """CSV text of a trajectory given in SI units (``repr`` precision: it reads back exactly
+    in the units it was written in)."""
+    scale = _unit_scale(length_unit, angle_unit)
+    t = np.asarray(times, dtype=float)
+    x = np.asarray(poses, dtype=float)
+    if scale.tolist() != [1.0, 1.0, 1.0, 1.0]:
+        x = x / scale
+    out = [",".join(CSV_HEADER)]
+    out.extend(",".join(repr(float(v)) for v in (ti, *xi)) for ti, xi in zip(t, x, strict=True))
+    return "\n".join(out) + "\n"
+
+
+def write_csv(
+    path: str | Path,
+    trajectory: PoseTrajectory,
+    *,
+    length_unit: LengthUnit = "m",
+    angle_unit: AngleUnit = "rad",
+) -> None:
+    """Write ``trajectory`` as CSV with the header ``t,x,y,z,phi`` in the given units."""
+    Path(path).write_text(
+        to_csv(trajectory.times, trajectory.poses, length_unit=length_unit, angle_unit=angle_unit),
+        encoding="utf-8",
+    )

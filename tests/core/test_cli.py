@@ -1,0 +1,235 @@
+"""The ``pmc`` CLI and the CSV format: round trips against the library, clean errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pmc_core import adept_cycle, schedule
+from pmc_core.cli import Progress, main
+from pmc_core.csvio import CsvError, csv_trajectory, parse_csv, to_csv
+
+N = 201
+
+
+@pytest.fixture
+def cycle_csv(tmp_path: Path) -> Path:
+    p = tmp_path / "cycle.csv"
+    assert main(["-q", "adept", "--frequency", "2", "--samples", str(N), "-o", str(p)]) == 0
+    return p
+
+
+def _lines(path: Path) -> list[str]:
+    return path.read_text().splitlines()
+
+
+def _error(capsys) -> str:
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err  # one line, no traceback
+    assert err[0].startswith("pmc: error: ")
+    return err[0]
+
+
+# --------------------------------------------------------------------------- round trips
+
+
+def test_adept_csv_is_the_library_cycle(cycle_csv):
+    assert _lines(cycle_csv)[0] == "t,x,y,z,phi"
+    times, poses, lines = parse_csv(cycle_csv.read_text())
+    ref = adept_cycle(2.0, N)
+    np.testing.assert_array_equal(times, ref.times)  # repr precision: exact
+    np.testing.assert_array_equal(poses, ref.poses)
+    assert lines[0] == 2 and lines[-1] == N + 1
+
+
+@pytest.mark.parametrize("basis", ["torque", "acceleration"])
+def test_schedule_round_trip_equals_the_library(tmp_path, cycle_csv, basis):
+    out = tmp_path / "result.json"
+    assert main(["-q", "schedule", str(cycle_csv), "--points", "auto", "--basis", basis,
+                 "-o", str(out)]) == 0
+    got = json.loads(out.read_text())
+    ref = schedule(adept_cycle(2.0, N), "auto", basis)  # not through the CSV reader
+    np.testing.assert_allclose(got["times"], ref.times, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(got["ct"], ref.ct, rtol=1e-14)
+    assert [(p["t"], p["A"], p["B"]) for p in got["critical_points"]] == ref.critical_points
+    np.testing.assert_allclose(got["joints"]["psi_ddot"], ref.scheduled.psi_ddot, rtol=1e-12)
+    for key in ref.peaks:
+        np.testing.assert_allclose(got["peaks"][key]["scheduled"], ref.peaks[key]["scheduled"])
+        assert got["peaks"][key]["reduction"] == pytest.approx(ref.peaks[key]["reduction"])
+    if basis == "torque":
+        np.testing.assert_allclose(got["torque"], ref.torque_scheduled, rtol=1e-12, atol=1e-15)
+    else:
+        assert got["torque"] is None
+    assert got["limits"]["scheduled"]["ok"] == ref.limits["scheduled"]["ok"]
+
+
+def test_units_flags_read_mm_and_degrees(tmp_path):
+    p = tmp_path / "mm.csv"
+    assert main(["-q", "adept", "--samples", str(N), "--length-unit", "mm", "--angle-unit",
+                 "deg", "-o", str(p)]) == 0
+    row = [float(v) for v in _lines(p)[-1].split(",")]
+    assert row[1] == pytest.approx(150.0) and row[4] == pytest.approx(0.0, abs=1e-9)
+    mid = [float(v) for v in _lines(p)[1 + N // 2].split(",")]
+    assert mid[4] == pytest.approx(-180.0)  # the 180 degree turn, in degrees
+    out = tmp_path / "r.json"
+    assert main(["-q", "schedule", str(p), "--length-unit", "mm", "--angle-unit", "deg",
+                 "--basis", "acceleration", "-o", str(out)]) == 0
+    ref = schedule(adept_cycle(1.0, N), "auto", "acceleration")
+    np.testing.assert_allclose(json.loads(out.read_text())["ct"], ref.ct, rtol=1e-9)
+
+
+def test_json_in_and_given_points(tmp_path):
+    tr = adept_cycle(1.0, N)
+    body = {"trajectory": {"times": tr.times.tolist(), "poses": (tr.poses * [1e3, 1e3, 1e3, 1]
+                                                                   ).tolist()},
+            "units": {"length": "mm"}}
+    src = tmp_path / "body.json"
+    src.write_text(json.dumps(body))
+    out = tmp_path / "r.json"
+    assert main(["-q", "schedule", str(src), "--points", "table1", "--basis", "acceleration",
+                 "-o", str(out)]) == 0
+    from pmc_core import TABLE1_POINTS
+
+    ref = schedule(tr, TABLE1_POINTS, "acceleration")
+    got = json.loads(out.read_text())
+    np.testing.assert_allclose(got["times"], ref.times, atol=1e-12)
+    assert main(["-q", "schedule", str(src), "--points", "0.15,0.5,0.15;0.85,0.5,0.15",
+                 "--basis", "acceleration", "-o", str(out)]) == 0
+    assert len(json.loads(out.read_text())["critical_points"]) == 2
+
+
+def test_schedule_plot_and_summary(tmp_path, cycle_csv, capsys):
+    pytest.importorskip("matplotlib")
+    fig = tmp_path / "fig.svg"
+    assert main(["schedule", str(cycle_csv), "--plot", str(fig), "--width", "800",
+                 "--height", "500"]) == 0
+    out = capsys.readouterr()
+    assert "peak torque" in out.out and "critical points" in out.out
+    assert f"wrote {fig}" in out.err
+    assert b'width="800px" height="500px"' in fig.read_bytes()[:600]
+
+
+# --------------------------------------------------------------------------- bad input
+
+
+def _write_bad(cycle_csv: Path, line: int, new: str) -> Path:
+    rows = _lines(cycle_csv)
+    rows[line - 1] = new.format(t=rows[line - 1].split(",")[0])
+    cycle_csv.write_text("\n".join(rows) + "\n")
+    return cycle_csv
+
+
+@pytest.mark.parametrize("line,new,expect", [
+    (1, "time,x,y,z,phi", "line 1: expected the header"),
+    (7, "0.1,0.2,0.3", "line 7: expected 5 values"),
+    (9, "0.02,abc,0.3,-0.45,0", "line 9: column x: 'abc' is not a number"),
+    (12, "0.02,0.15,0.36,-0.45,nan", "line 12: column phi"),
+    (20, "0.0,0.15,0.36,-0.45,0", "line 20: column t: times must be strictly increasing"),
+    (30, "{t},-0.15,0.36,-0.45,0", "line 30: poses[28], limb 2: outside_quadrant"),
+    (40, "{t},0.15,0.36,-2.45,0", "line 40: poses[38], limb 1: unreachable"),
+])
+def test_bad_csv_gives_one_line_with_the_line_number(cycle_csv, capsys, line, new, expect):
+    bad = _write_bad(cycle_csv, line, new)
+    assert main(["schedule", str(bad)]) == 2
+    msg = _error(capsys)
+    assert f"{bad} {expect}" in msg
+
+
+def test_bad_csv_in_a_subprocess_exit_code_and_no_traceback(cycle_csv):
+    bad = _write_bad(cycle_csv, 7, "0.03,0.15,0.36,-0.45")
+    proc = subprocess.run([sys.executable, "-m", "pmc_core.cli", "schedule", str(bad)],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    expect = f"pmc: error: {bad} line 7: expected 5 values (t,x,y,z,phi), found 4"
+    assert proc.stderr.strip() == expect
+
+
+def test_other_bad_input(tmp_path, capsys):
+    assert main(["schedule", str(tmp_path / "missing.csv")]) == 2
+    assert "no such file" in _error(capsys)
+    few = tmp_path / "few.csv"
+    few.write_text(to_csv(adept_cycle(samples=5).times[:3], adept_cycle(samples=5).poses[:3]))
+    assert main(["schedule", str(few)]) == 2
+    assert "line 4: times: at least 5 samples" in _error(capsys)
+    empty = tmp_path / "empty.csv"
+    empty.write_text("# only a comment\n")
+    assert main(["schedule", str(empty)]) == 2
+    assert "empty file" in _error(capsys)
+    assert main(["adept", "--frequency", "-1"]) == 2
+    assert "frequency" in _error(capsys)
+    body = tmp_path / "b.json"
+    body.write_text("{not json")
+    assert main(["schedule", str(body)]) == 2
+    assert "line 1: invalid JSON" in _error(capsys)
+    ok = tmp_path / "ok.csv"
+    ok.write_text(to_csv(adept_cycle(samples=N).times, adept_cycle(samples=N).poses))
+    assert main(["schedule", str(ok), "--points", "0.5,oops"]) == 2
+    assert "--points" in _error(capsys)
+    assert main(["schedule", str(ok), "--points", "0.5,-2,0.1", "--basis", "acceleration"]) == 2
+    assert "critical_points[0].A" in _error(capsys)
+
+
+def test_csv_comments_blank_lines_and_bom():
+    tr = adept_cycle(samples=11)
+    text = "\ufeff# exported by a PLC\n" + to_csv(tr.times, tr.poses).replace("\n", "\n\n", 3)
+    got = csv_trajectory(text)
+    np.testing.assert_array_equal(got.poses, tr.poses)
+    with pytest.raises(CsvError) as ei:
+        csv_trajectory(text.replace("0.1,", "0.1x,", 1), source="plc.csv")
+    assert ei.value.line is not None and str(ei.value).startswith(f"plc.csv line {ei.value.line}:")
+    assert ei.value.to_detail()["line"] == ei.value.line
+
+
+# --------------------------------------------------------------------------- other commands
+
+
+def test_simulate_and_compare(tmp_path, capsys, cycle_csv):
+    pytest.importorskip("pmc_core.control.simulate")
+    out = tmp_path / "sim.json"
+    assert main(["simulate", "--controller", "lqr", "--frequency", "4", "--samples", "201",
+                 "-o", str(out)]) == 0
+    sim = json.loads(out.read_text())
+    assert sim["status"] == "ok" and len(sim["max_torque"]) == 4
+    assert "lqr at 4 Hz: ok" in capsys.readouterr().out
+    pytest.importorskip("pmc_core.toppra_compare")
+    assert main(["compare", str(cycle_csv), "--gridpoints", "200"]) == 0
+    text = capsys.readouterr().out
+    assert "toppra_time_optimal" in text and "min_peak_bound" in text
+
+
+def test_progress_bar_lines_when_not_a_tty(capsys):
+    import io
+
+    buf = io.StringIO()
+    bar = Progress(3, "sweep", stream=buf)
+    for k in range(3):
+        bar.step(f"run {k}")
+    lines = buf.getvalue().splitlines()
+    assert len(lines) == 3 and lines[-1].startswith("sweep [" + "#" * 24 + "] 3/3")
+    quiet = io.StringIO()
+    Progress(3, "x", enabled=False, stream=quiet).step()
+    assert quiet.getvalue() == ""
+
+
+def test_figures_writes_every_paper_figure(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    from PIL import Image
+
+    from pmc_core.plots import PAPER_FIGURES
+
+    out = tmp_path / "figs"
+    rc = main(["figures", str(out), "--samples", "201", "--width", "600", "--height", "400",
+               "--frequencies", "4"])
+    err = capsys.readouterr().err
+    assert rc == 0, err
+    assert "figures [" in err  # the progress bar, on stderr
+    for name in PAPER_FIGURES:
+        with Image.open(out / f"{name}.png") as img:
+            img.load()
+            assert img.size == (600, 400)
