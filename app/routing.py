@@ -22,8 +22,13 @@ class _FastJSONRequest(Request):
             body = await self.body()
             try:
                 self._json = orjson.loads(body)
-            except orjson.JSONDecodeError:
-                self._json = json.loads(body)  # raises json.JSONDecodeError -> 422
+            except orjson.JSONDecodeError as strict:  # a json.JSONDecodeError: 422
+                try:
+                    self._json = json.loads(body)  # NaN, Infinity; raises JSONDecodeError
+                except json.JSONDecodeError:
+                    raise
+                except (ValueError, RecursionError):  # not UTF-8, too deep, int too long
+                    raise strict from None  # orjson's message says why
         return self._json
 
 

@@ -1,0 +1,61 @@
+"""Regressions for bugs the fuzz run found; each answered 500 or an undocumented 400 before."""
+
+from __future__ import annotations
+
+import pytest
+
+from .helpers import adept_body
+from .leaks import leaks
+
+
+@pytest.mark.parametrize("field", ["torque_limit", "velocity_limit"])
+def test_compare_accepts_an_explicit_null_limit(make_client, field):
+    """``{"torque_limit": null}`` raised TypeError inside pydantic (length bound on the
+    ``list | None`` union) and answered 500; null means "the robot's limit"."""
+    c = make_client()
+    body = adept_body(samples=11, **{field: None}, gridpoints=40, compute_limit=0.001)
+    r = c.post("/v1/compare/toppra", json=body)
+    assert r.status_code in (200, 504), r.text
+    assert not leaks(r.text)
+
+
+@pytest.mark.parametrize(("value", "ok"), [
+    (5.0, True), ([1, 2, 3, 4], True), ([1, 2], False), ([1, 2, 3, 0], False), (0, False),
+    ("x", False),
+])
+def test_compare_limit_shapes(make_client, value, ok):
+    """One positive number or four; anything else is a 422 naming the field, never a 500."""
+    r = make_client().post(
+        "/v1/compare/toppra",
+        json=adept_body(samples=11, torque_limit=value, gridpoints=40, compute_limit=0.001),
+    )
+    if ok:
+        assert r.status_code in (200, 504), r.text
+    else:
+        assert r.status_code == 422, r.text
+        assert r.json()["detail"]["field"] == "torque_limit"
+
+
+def test_compare_spec_states_the_limit_length(make_client):
+    """The bound was written as minLength/maxLength on the anyOf (string keywords, ignored
+    for arrays); the array branch carries minItems/maxItems now."""
+    doc = make_client().get("/openapi.json").json()
+    prop = doc["components"]["schemas"]["CompareToppraRequest"]["properties"]["torque_limit"]
+    arrays = [s for s in prop["anyOf"] if s.get("type") == "array"]
+    assert arrays and arrays[0]["minItems"] == arrays[0]["maxItems"] == 4
+    assert "minLength" not in prop
+
+
+@pytest.mark.parametrize("url", ["/v1/schedule", "/v1/simulate", "/v1/compare/toppra"])
+@pytest.mark.parametrize("data", [
+    b"\xff\xfe\x00",  # not UTF-8
+    b"[" * 100_000,  # nested deeper than json's recursion limit (RecursionError)
+    b'{"trajectory": {"times": [' + b"9" * 5000 + b"]}}",  # int over 4300 digits (ValueError)
+], ids=["not-utf8", "too-deep", "int-too-long"])
+def test_unparsable_bodies_are_422_invalid_json(make_client, url, data):
+    """Bodies orjson rejects were re-read by ``json``; its UnicodeDecodeError, RecursionError
+    and ValueError escaped as FastAPI's undocumented 400 "error parsing the body"."""
+    r = make_client().post(url, content=data, headers={"content-type": "application/json"})
+    assert r.status_code == 422, r.text
+    assert r.json()["code"] == "invalid_json"
+    assert not leaks(r.text)
