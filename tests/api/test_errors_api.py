@@ -292,3 +292,8 @@ def test_library_value_error_outside_pmc_errors_is_500_not_leaked(make_client, s
     r = post_json(make_client(raise_server_exceptions=False), "/v1/schedule", small)
     check_error(r, 500, "internal_error")
     assert "broadcast" not in r.text
+
+
+def test_body_not_utf8_is_invalid_json(client):
+    r = post_json(client, "/v1/schedule", b'{"trajectory": "\xff\xfe"}')
+    check_error(r, 422, "invalid_json", field="body")
