@@ -37,6 +37,7 @@ __all__ = [
     "csv_trajectory",
     "parse_csv",
     "read_csv",
+    "rows_trajectory",
     "to_csv",
     "write_csv",
 ]
@@ -206,6 +207,23 @@ def csv_trajectory(
     times, poses, lines = parse_csv(
         text, length_unit=length_unit, angle_unit=angle_unit, source=source
     )
+    return rows_trajectory(
+        times, poses, lines, params=params, cos_beta_max=cos_beta_max, source=source
+    )
+
+
+def rows_trajectory(
+    times: Array,
+    poses: Array,
+    lines: NDArray[np.int_],
+    *,
+    params: PMCParameters | None = None,
+    cos_beta_max: float = COS_BETA_MAX,
+    source: str = "csv",
+) -> PoseTrajectory:
+    """:class:`PoseTrajectory` of parsed rows (SI units), the library's errors re-raised as
+    :class:`CsvError` with the line of the offending sample (``lines`` from
+    :func:`parse_csv`)."""
     try:
         return PoseTrajectory(times, poses, params, cos_beta_max=cos_beta_max)
     except PmcError as exc:

@@ -1,7 +1,8 @@
 """``POST /v1/schedule/plot`` and ``POST /v1/compare/toppra/plot``: the figures of a request.
 
 The body is the JSON endpoint's own (:class:`~app.schemas.ScheduleRequest`,
-:class:`~app.schemas_compare.CompareToppraRequest`), converted by the same helpers; the answer
+:class:`~app.schemas_compare.CompareToppraRequest`, or ``text/csv`` as ``POST /v1/schedule``
+takes it), converted by the same helpers; the answer
 is ``image/png`` or ``image/svg+xml``, chosen by ``format=`` or else by ``Accept``, of
 ``width`` x ``height`` pixels. Figures are in SI units and radians whatever the request's
 ``units`` (the axes say so). Drawing is :mod:`pmc_core.plots`; matplotlib is the optional
@@ -23,10 +24,12 @@ from ..deps import SettingsDep
 from ..errors import ApiError
 from ..schemas import ErrorBody, ScheduleRequest
 from ..service import _check_size, _robot, build_trajectory
+from .schedule import CSV_OPENAPI, CsvOrJSONRoute
 
 __all__ = ["choose_format", "router"]
 
-router = APIRouter(tags=["plots"])
+# bodies as the JSON endpoints take them, or text/csv as POST /v1/schedule does
+router = APIRouter(tags=["plots"], route_class=CsvOrJSONRoute)
 
 Format = Literal["png", "svg"]
 _MEDIA = {"png": "image/png", "svg": "image/svg+xml"}
@@ -139,6 +142,7 @@ def render_schedule(
     summary="Figure of a velocity schedule (torques, accelerations or C_t)",
     response_class=Response,
     responses=_IMAGE_RESPONSES,
+    openapi_extra=CSV_OPENAPI,
 )
 async def plot_schedule(
     body: ScheduleRequest,
@@ -210,6 +214,7 @@ if CompareToppraRequest is not None:
             **_IMAGE_RESPONSES,
             504: {"model": ErrorBody, "description": "the compute budget ran out"},
         },
+        openapi_extra=CSV_OPENAPI,
     )
     async def plot_compare_toppra(
         body: CompareToppraRequest,  # type: ignore[valid-type]

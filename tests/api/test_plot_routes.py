@@ -83,3 +83,65 @@ def test_schedule_plot_errors_are_the_json_endpoint_errors(client):
 def test_compare_plot(client):
     body = adept_body(SMALL, gridpoints=200)
     _png(client.post("/v1/compare/toppra/plot?width=800&height=600", json=body), (800, 600))
+
+
+# --------------------------------------------------------------------------- text/csv bodies
+
+
+def _csv(samples=SMALL, **units):
+    from pmc_core import adept_cycle
+    from pmc_core.csvio import to_csv
+
+    tr = adept_cycle(samples=samples)
+    return to_csv(tr.times, tr.poses, **units)
+
+
+def test_schedule_csv_body_answers_as_the_json_body(client):
+    csv = _csv()
+    r = client.post("/v1/schedule?basis=acceleration", content=csv,
+                    headers={"content-type": "text/csv"})
+    assert r.status_code == 200, r.text
+    # repr-precision CSV holds the same floats as the JSON body: the same answer, exactly
+    ref = client.post("/v1/schedule", json=adept_body(SMALL, basis="acceleration"))
+    assert r.json() == ref.json()
+
+
+def test_schedule_csv_units_and_options(client):
+    csv = _csv(length_unit="mm", angle_unit="deg")
+    r = client.post("/v1/schedule?length_unit=mm&angle_unit=deg&cycle_time=0.5&include=summary",
+                    content=csv, headers={"content-type": "text/csv; charset=utf-8"})
+    assert r.status_code == 200, r.text
+    got = r.json()
+    assert got["units"] == {"length": "mm", "angle": "deg"} and got["cycle_time"] == 0.5
+    ref = client.post("/v1/schedule?include=summary", json=adept_body(SMALL, cycle_time=0.5)).json()
+    assert got["peaks"]["torque"]["scheduled"] == pytest.approx(
+        ref["peaks"]["torque"]["scheduled"], rel=1e-9)
+
+
+@pytest.mark.parametrize("edit,line,code", [
+    (lambda rows: rows.__setitem__(0, "t,x,y,z"), 1, "invalid_csv"),
+    (lambda rows: rows.__setitem__(6, "0.1,0.2"), 7, "invalid_csv"),
+    (lambda rows: rows.__setitem__(9, rows[9].replace(",", ",-", 1)), 10, "invalid_csv"),
+])
+def test_schedule_csv_errors_name_the_line(client, edit, line, code):
+    rows = _csv().splitlines()
+    edit(rows)
+    r = client.post("/v1/schedule", content="\n".join(rows), headers={"content-type": "text/csv"})
+    assert r.status_code == 422
+    err = r.json()
+    assert err["code"] == code and err["detail"]["line"] == line
+    assert err["message"].startswith(f"body line {line}: ")
+
+
+def test_plot_routes_take_csv_bodies(client):
+    r = client.post("/v1/schedule/plot?format=svg&width=700&height=500", content=_csv(),
+                    headers={"content-type": "text/csv"})
+    _svg(r, (700, 500))
+
+
+def test_spec_documents_the_csv_body(client):
+    op = client.get("/openapi.json").json()["paths"]["/v1/schedule"]["post"]
+    assert set(op["requestBody"]["content"]) == {"application/json", "text/csv"}
+    assert {"length_unit", "angle_unit"} <= {p["name"] for p in op["parameters"]}
+    plot = client.get("/openapi.json").json()["paths"]["/v1/schedule/plot"]["post"]
+    assert {"image/png", "image/svg+xml"} <= set(plot["responses"]["200"]["content"])
