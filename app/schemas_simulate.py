@@ -10,7 +10,7 @@ from __future__ import annotations
 import inspect
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
 
 from pmc_core import adept_cycle
 from pmc_core.control import simulate_closed_loop
@@ -44,7 +44,15 @@ _ADEPT = _defaults(adept_cycle)
 #: Most controller samples (duration x control_rate) one request may simulate (~1 ms each).
 MAX_SIMULATION_STEPS = 20_000
 
-Matrix = list[list[float]]
+
+def _rectangular(rows: list[list[float]]) -> list[list[float]]:
+    if rows and any(len(r) != len(rows[0]) for r in rows):
+        raise ValueError("every row of a matrix must have the same length")
+    return rows
+
+
+#: A matrix as a list of rows; ragged rows are a 422 here (numpy raised ValueError: a 500).
+Matrix = Annotated[list[list[float]], AfterValidator(_rectangular)]
 Vec8 = Annotated[list[float], Field(min_length=8, max_length=8)]
 
 

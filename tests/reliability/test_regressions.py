@@ -59,3 +59,26 @@ def test_unparsable_bodies_are_422_invalid_json(make_client, url, data):
     assert r.status_code == 422, r.text
     assert r.json()["code"] == "invalid_json"
     assert not leaks(r.text)
+
+
+@pytest.mark.parametrize("matrix", ["Q", "R", "N"])
+def test_simulate_ragged_matrix_is_422(make_client, matrix):
+    """A ragged ``R`` (``[[], [1, 2]]``) reached ``np.asarray`` and answered 500."""
+    r = make_client().post("/v1/simulate?include=summary", json={
+        "adept": {"samples": 11}, "controller": "lqr", "control_rate": 100,
+        matrix: [[], [1.0, 2.0]],
+    })
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"]["field"] == matrix
+
+
+@pytest.mark.parametrize("bandwidth", [1e60, 1e120, 1e200, 1.6e308])
+def test_simulate_huge_pid_bandwidth_is_422(make_client, bandwidth):
+    """``pid_bandwidth`` 1e120 overflowed ``w**3`` (OverflowError: 500); 1.6e308 gave inf
+    gains, NaN torques and ``null`` peaks (a response-schema violation)."""
+    r = make_client().post("/v1/simulate?include=summary", json={
+        "adept": {"samples": 11}, "controller": "pid", "control_rate": 100,
+        "pid_bandwidth": bandwidth,
+    })
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"]["field"] == "pid_bandwidth"
