@@ -19,23 +19,27 @@ class Settings(BaseSettings):
 
     model_config = SettingsConfigDict(env_prefix="PMC_", extra="ignore", frozen=True)
 
-    host: str = Field("127.0.0.1", description="interface uvicorn binds to")
-    port: int = Field(8000, ge=0, le=65535, description="TCP port")
+    host: str = Field(default="127.0.0.1", description="interface uvicorn binds to")
+    port: int = Field(default=8000, ge=0, le=65535, description="TCP port")
     workers: int = Field(
-        1, ge=1, le=64, validation_alias=AliasChoices("PMC_WORKERS", "WORKERS"),
+        default=1, ge=1, le=64, validation_alias=AliasChoices("PMC_WORKERS", "WORKERS"),
         description="uvicorn worker processes",
     )
-    max_samples: int = Field(100_000, ge=5, description="most samples a trajectory may have")
+    max_samples: int = Field(
+        default=100_000, ge=5, description="most samples a trajectory may have"
+    )
     max_body_bytes: int = Field(
-        16 * 1024 * 1024, ge=1024, description="largest request body (bytes); larger gets 413"
+        default=16 * 1024 * 1024, ge=1024,
+        description="largest request body (bytes); larger gets 413",
     )
     cors_origins: str = Field(
-        "", description="allowed CORS origins, comma separated ('*' for any); empty: no CORS"
+        default="",
+        description="allowed CORS origins, comma separated ('*' for any); empty: no CORS",
     )
-    access_log: bool = Field(True, description="log one line per request")
+    access_log: bool = Field(default=True, description="log one line per request")
     log_level: Literal["critical", "error", "warning", "info", "debug", "trace"] = "info"
     api_key: SecretStr | None = Field(
-        None, description="when set, every /v1 route needs header X-API-Key with this value"
+        default=None, description="when set, every /v1 route needs header X-API-Key with this value"
     )
 
     @field_validator("api_key", mode="after")

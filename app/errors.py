@@ -122,7 +122,7 @@ def validation_detail(errors: list[dict[str, Any]]) -> tuple[str, dict[str, Any]
         })
     if not cleaned:
         return "invalid request", {}
-    lead = max(cleaned, key=lambda e: e["depth"])
+    lead = max(cleaned, key=lambda e: int(e["depth"] or 0))
     detail: dict[str, Any] = {"field": lead["field"], "path": lead["path"], "type": lead["type"]}
     if lead["index"] is not None:
         detail["index"] = lead["index"]
