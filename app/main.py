@@ -23,7 +23,17 @@ from .deps import require_api_key
 from .errors import install_error_handlers
 from .limits import BodyLimitMiddleware
 from .metrics import Metrics, MetricsMiddleware
-from .routes import compare, docs, health, plots, robots, schedule, simulate, trajectories
+from .routes import (
+    compare,
+    cycle_time,
+    docs,
+    health,
+    plots,
+    robots,
+    schedule,
+    simulate,
+    trajectories,
+)
 from .schemas import ErrorBody
 from .service import warm_up
 
@@ -81,6 +91,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     v1.include_router(robots.router)
     v1.include_router(simulate.router)
     v1.include_router(compare.router)
+    v1.include_router(cycle_time.router)
     v1.include_router(plots.router)
     app.include_router(v1)
     app.include_router(health.router)

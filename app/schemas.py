@@ -99,9 +99,16 @@ class ScheduleRequest(_Model):
         description="cycle time T (s); default: last minus first time. A different T first "
         "re-times the trajectory uniformly",
     )
-    critical_points: Literal["auto"] | list[CriticalPoint] = Field(
+    critical_points: Literal["auto", "optimal"] | list[CriticalPoint] = Field(
         SCHEDULE_DEFAULTS["critical_points"],
-        description="'auto' (peak/RMS rule on the basis signal) or explicit points",
+        description="'auto' (peak/RMS rule on the basis signal), 'optimal' (the C_t that "
+        "minimises the basis peak, pmc_core.optimal) or explicit points",
+    )
+    max_jerk_ratio: float | None = Field(
+        SCHEDULE_DEFAULTS["max_jerk_ratio"],
+        gt=0.0,
+        description="'optimal' only: cap on the peak motor jerk relative to the unscheduled "
+        "trajectory's",
     )
     basis: Basis = Field(
         SCHEDULE_DEFAULTS["basis"], description="signal the automatic rule lowers"
@@ -186,6 +193,9 @@ class ScheduleSummary(BaseModel):
     status: str
     message: str
     units: Units
+    optimizer: dict[str, Any] | None = Field(
+        None, description="'optimal' only: the optimiser's report (pmc_core.optimal)"
+    )
 
 
 class Joints(BaseModel):

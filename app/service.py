@@ -121,6 +121,8 @@ def result_body(
         "message": result.message,
         "units": req.units.model_dump(),
     }
+    if "optimizer" in result.extra:
+        body["optimizer"] = result.extra["optimizer"]
     if summary:
         return body
     J = result.scheduled
@@ -151,6 +153,8 @@ def run_schedule(req: ScheduleRequest, *, max_samples: int, summary: bool = Fals
     if not isinstance(points, str):
         points = [(p.t, p.A, p.B) for p in points]
     kwargs: dict[str, Any] = {"gain": req.gain}
+    if req.max_jerk_ratio is not None:
+        kwargs["max_jerk_ratio"] = req.max_jerk_ratio
     if req.wrench is not None:
         kwargs["wrench"] = np.asarray(req.wrench, dtype=float)
     result = schedule(

@@ -559,6 +559,8 @@ def _ct_entry(
 ) -> MethodResult:
     t0 = time.perf_counter()
     extra = {} if kw["gain"] is None else {"gain": kw["gain"]}
+    if isinstance(points, str) and points == "optimal":
+        extra["max_jerk_ratio"] = kw.get("max_jerk_ratio")
     res = schedule(trajectory, points, kw["basis"], P, T, wrench=kw["wrench"], **extra)
     tau = res.torque_scheduled
     if tau is None:  # the acceleration basis computes no torques
@@ -569,8 +571,9 @@ def _ct_entry(
     speed = np.abs(res.scheduled.psi_dot).max(axis=0)
     return MethodResult(
         status="ok",
-        message=f"C_t with {len(res.critical_points)} critical points, evaluated at every "
-        "sample of the scheduled trajectory",
+        message=(f"optimal C_t ({res.status}: {res.message}), " if points == "optimal" else
+                 f"C_t with {len(res.critical_points)} critical points, ") + "evaluated at "
+        "every sample of the scheduled trajectory",
         duration=float(res.times[-1] - res.times[0]),
         peak_torque_dense=dense,
         peak_speed=speed,
@@ -612,6 +615,7 @@ def compare_toppra(
     discretization: str = "collocation",
     basis: Basis = "torque",
     gain: float | None = None,
+    max_jerk_ratio: float | None = None,
 ) -> ToppraComparison:
     """Re-time one path by C_t and by TOPP-RA and bound the peak torque (module docstring).
 
@@ -619,8 +623,9 @@ def compare_toppra(
     ----------
     trajectory : PoseTrajectory
         The path (its poses) and its original timing; it must start and end at rest.
-    critical_points : "auto" or sequence of (t_i/T, A_i, B_i/T)
-        For ``ct_given``; ``ct_auto`` is always computed.
+    critical_points : "auto", "optimal" or sequence of (t_i/T, A_i, B_i/T)
+        For ``ct_given``, or ``"optimal"`` for ``ct_optimal`` (:mod:`pmc_core.optimal`, with
+        ``max_jerk_ratio``); ``ct_auto`` is always computed.
     params : PMCParameters, optional
         Robot; defaults to the trajectory's.
     wrench : array_like (6,), optional
@@ -683,11 +688,13 @@ def compare_toppra(
     deadline = _Deadline(float(compute_limit))
 
     methods: dict[str, MethodResult] = {}
-    ct_kw = {"basis": basis, "gain": gain, "wrench": wrench}
+    ct_kw = {"basis": basis, "gain": gain, "wrench": wrench, "max_jerk_ratio": max_jerk_ratio}
     methods["ct_auto"] = _ct_entry(trajectory, "auto", P, T, tau_lim, w_lim, ct_kw)
     if not isinstance(critical_points, str):
         methods["ct_given"] = _ct_entry(trajectory, critical_points, P, T, tau_lim, w_lim,
                                         ct_kw)
+    elif critical_points == "optimal":
+        methods["ct_optimal"] = _ct_entry(trajectory, "optimal", P, T, tau_lim, w_lim, ct_kw)
     elif critical_points != "auto":
         raise ParameterError(
             f"critical_points: expected 'auto' or a list of (t/T, A, B/T), got "

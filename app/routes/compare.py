@@ -53,7 +53,7 @@ def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
             cycle_time=req.cycle_time, torque_limit=req.torque_limit,
             velocity_limit=req.velocity_limit, gridpoints=req.gridpoints,
             compute_limit=req.compute_limit, discretization=req.discretization,
-            basis=req.basis, gain=req.gain,
+            basis=req.basis, gain=req.gain, max_jerk_ratio=req.max_jerk_ratio,
         )
     except ComputeLimitError as exc:
         raise ApiError(504, exc.code, exc.message, exc.to_detail()) from exc

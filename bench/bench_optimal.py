@@ -1,0 +1,82 @@
+"""Benchmark of the optimal C_t (issue 7), printed, not a timed test.
+
+1. Compute time at 1 Hz of the optimal schedule (spline and eq. 2 forms, with and without a
+   jerk cap), against the automatic schedule measured in the same run (the ratio).
+2. The trade-off: peak torque / TOPP-RA's ``min_peak_bound`` for jerk caps 1.5, 2, 4 and none
+   at 1, 2, 3 and 4 Hz (each peak re-evaluated on the trajectory rebuilt from the grid).
+3. The minimum cycle time of every method for the default motors.
+
+Run: ``.venv/bin/python bench/bench_optimal.py``.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+from pmc_core import PoseTrajectory, adept_cycle, schedule
+from pmc_core.cycle_time import minimum_cycle_time
+from pmc_core.dynamics import motor_torques
+from pmc_core.optimal import optimal_schedule
+from pmc_core.toppra_compare import compare_toppra
+
+CAPS = (1.5, 2.0, 4.0, None)
+FREQUENCIES = (1.0, 2.0, 3.0, 4.0)
+
+
+def timed(fn, repeats: int) -> tuple[float, object]:
+    out, times = None, []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def peak(res, poses) -> float:
+    return float(np.abs(motor_torques(PoseTrajectory(res.times, poses))).max())
+
+
+def main() -> None:
+    tr = adept_cycle(1.0)
+    t_auto, _ = timed(lambda: schedule(tr), 7)
+    print(f"compute time at 1 Hz (median), auto schedule = {1e3 * t_auto:.1f} ms")
+    print(f"{'method':<28}{'ms':>9}{'x auto':>9}{'status':>14}{'iter':>6}")
+    for form, cap in (("spline", None), ("spline", 2.0), ("eq2", None), ("eq2", 2.0)):
+        t, res = timed(lambda: optimal_schedule(tr, form=form, max_jerk_ratio=cap), 3)
+        info = res.extra["optimizer"]
+        print(f"{form + ' cap ' + str(cap):<28}{1e3 * t:>9.1f}{t / t_auto:>9.0f}"
+              f"{res.status:>14}{info['iterations']:>6}")  # fmt: skip
+
+    print("\npeak torque / min_peak_bound (spline form), compute s in brackets")
+    head = "".join(f"{'cap ' + str(c):>18}" for c in CAPS)
+    print(f"{'Hz':<4}{'bound N m':>10}{'unsched':>9}{'auto':>9}{head}")
+    for f in FREQUENCIES:
+        tr = adept_cycle(f)
+        bound = compare_toppra(tr).methods["min_peak_bound"].value
+        row = f"{f:<4g}{bound:>10.4f}"
+        row += f"{np.abs(motor_torques(tr)).max() / bound:>9.3f}"
+        row += f"{peak(schedule(tr), tr.poses) / bound:>9.3f}"
+        for cap in CAPS:
+            res = optimal_schedule(tr, max_jerk_ratio=cap)
+            s = res.extra["optimizer"]["compute_s"]
+            flag = "" if res.status == "optimal" else "*"
+            row += f"{peak(res, tr.poses) / bound:>9.3f}{flag:1}({s:4.2f})  "
+        print(row)
+    print("* = not 'optimal' (improved within the time limit, or auto kept)")
+
+    print("\nminimum cycle time, default motors (10 N m, 628 rad/s)")
+    for cap in (None, 2.0):
+        t0 = time.perf_counter()
+        mct = minimum_cycle_time(adept_cycle(1.0), max_jerk_ratio=cap, toppra=cap is None)
+        print(f"  ct_optimal jerk cap {cap}: total {time.perf_counter() - t0:.2f} s")
+        for name, e in mct.methods.items():
+            print(f"    {name:<22}{e.status:<14}T = {e.cycle_time:.5f} s  "
+                  f"({e.frequency:.3f} Hz)  binding {e.binding}  within {e.within_limits}  "
+                  f"{e.compute_ms:7.0f} ms")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
