@@ -68,11 +68,27 @@ class Units(_Model):
     )
 
 
+#: A valid small trajectory (the Adept cycle, N = 11) for the docs' "Try it out".
+EXAMPLE_TRAJECTORY: dict[str, Any] = {
+    "times": [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0],
+    "poses": [
+        [0.15, 0.362132, -0.45, 0.0], [0.157073, 0.355059, -0.439393, -0.104753],
+        [0.211474, 0.300658, -0.425024, -0.910408], [0.300658, 0.211474, -0.425024, -2.231184],
+        [0.355059, 0.157073, -0.439393, -3.036839], [0.362132, 0.15, -0.45, -3.141593],
+        [0.355059, 0.157073, -0.439393, -3.036839], [0.300658, 0.211474, -0.425024, -2.231184],
+        [0.211474, 0.300658, -0.425024, -0.910408], [0.157073, 0.355059, -0.439393, -0.104753],
+        [0.15, 0.362132, -0.45, 0.0],
+    ],
+}
+
+
 class Trajectory(_Model):
     """A sampled pose trajectory of the peppermill."""
 
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE_TRAJECTORY]})
+
     times: list[float] = Field(
-        ..., description="strictly increasing sample times (s), N >= 5", examples=[[0, 0.25]]
+        ..., description="strictly increasing sample times (s), N >= 5"
     )
     poses: list[Vec4] = Field(
         ...,
@@ -98,6 +114,7 @@ class ScheduleRequest(_Model):
         gt=0.0,
         description="cycle time T (s); default: last minus first time. A different T first "
         "re-times the trajectory uniformly",
+        examples=[1.0],
     )
     critical_points: Literal["auto", "optimal"] | list[CriticalPoint] = Field(
         SCHEDULE_DEFAULTS["critical_points"],

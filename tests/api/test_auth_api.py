@@ -74,3 +74,33 @@ def test_key_is_in_the_spec_and_not_in_settings_repr(make_client):
         "type": "apiKey", "in": "header", "name": "X-API-Key",
         "description": spec["components"]["securitySchemes"]["ApiKey"]["description"]}
     assert "s3cret" not in repr(c.app.state.settings)
+
+
+def test_key_is_checked_before_the_body_is_read(make_client):
+    """No key and a huge body: 401 at once, the body is never consumed."""
+    c = make_client(api_key="s3cret-key", max_body_bytes=4096)
+    consumed = []
+
+    def body():
+        for i in range(100):
+            consumed.append(i)
+            yield b"x" * 1000
+
+    r = c.post("/v1/schedule", content=body(), headers={"content-type": "application/json"})
+    assert r.status_code == 401 and r.json()["code"] == "unauthorized"
+    assert len(consumed) <= 1
+    # with the key, the same body is measured: 413
+    r = c.post("/v1/schedule", content=body(), headers={"content-type": "application/json",
+                                                         "X-API-Key": "s3cret-key"})
+    assert r.status_code == 413
+
+
+def test_cors_preflight_needs_no_key(make_client):
+    c = make_client(api_key="s3cret-key", cors_origins="http://hmi.local")
+    r = c.options("/v1/schedule", headers={"Origin": "http://hmi.local",
+                                           "Access-Control-Request-Method": "POST",
+                                           "Access-Control-Request-Headers": "X-API-Key"})
+    assert r.status_code == 200
+    r = c.get("/v1/robots/default", headers={"Origin": "http://hmi.local"})
+    assert r.status_code == 401
+    assert r.headers["access-control-allow-origin"] == "http://hmi.local"

@@ -54,3 +54,11 @@ def test_docs_respect_root_path(make_client):
 
 def test_oauth_redirect_page(client):
     assert client.get("/docs/oauth2-redirect").status_code == 200
+
+
+def test_the_docs_example_trajectory_schedules(client):
+    """"Try it out" in /docs starts from the schema's example: it must be a valid request."""
+    spec = client.get("/openapi.json").json()
+    example = spec["components"]["schemas"]["Trajectory"]["examples"][0]
+    r = client.post("/v1/schedule", json={"trajectory": example})
+    assert r.status_code == 200, r.text
