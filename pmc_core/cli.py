@@ -166,9 +166,10 @@ def load_trajectory(
 
 
 def parse_points(text: str) -> str | list[tuple[float, float, float]]:
-    """``auto``, ``table1``, a JSON file, or ``t,A,B;t,A,B`` (t and B as fractions of T)."""
-    if text == "auto":
-        return "auto"
+    """``auto``, ``optimal``, ``table1``, a JSON file, or ``t,A,B;t,A,B`` (t and B as fractions
+    of T)."""
+    if text in ("auto", "optimal"):
+        return text
     if text.lower() == "table1":
         return [tuple(p) for p in TABLE1_POINTS]  # type: ignore[misc]
     if text.endswith(".json"):
@@ -606,17 +607,34 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("-q", "--quiet", action="store_true", help="no progress bars or messages")
     ap.add_argument("--debug", action="store_true", help="show tracebacks")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    # -q / --debug also after the command (``pmc figures out -q``)
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument(
+        "-q",
+        "--quiet",
+        action="store_true",
+        default=argparse.SUPPRESS,
+        help="no progress bars or messages",
+    )
+    common.add_argument(
+        "--debug", action="store_true", default=argparse.SUPPRESS, help="show tracebacks"
+    )
 
-    p = sub.add_parser("adept", help="write the reference Adept cycle (CSV, or JSON by suffix)")
+    def command(name: str, **kw: Any) -> argparse.ArgumentParser:
+        return sub.add_parser(name, parents=[common], **kw)
+
+    p = command("adept", help="write the reference Adept cycle (CSV, or JSON by suffix)")
     p.add_argument("--frequency", type=float, default=1.0, help="cycles per second (Hz)")
     p.add_argument("--samples", type=int, default=1001, help="samples, both ends included")
     p.add_argument("-o", "--output", help="file (.csv or .json); default: CSV on stdout")
     _add_units(p)
     p.set_defaults(func=cmd_adept)
 
-    p = sub.add_parser("schedule", help="velocity scheduling with C_t (eq. 1-2)")
+    p = command("schedule", help="velocity scheduling with C_t (eq. 1-2)")
     p.add_argument("input", help="trajectory: .csv (t,x,y,z,phi), .json, or - (CSV on stdin)")
-    p.add_argument("--points", help="'auto' (default), 'table1', 't,A,B;t,A,B' or a .json file")
+    p.add_argument(
+        "--points", help="'auto' (default), 'optimal', 'table1', 't,A,B;t,A,B' or a .json file"
+    )
     p.add_argument("--basis", choices=("torque", "acceleration"), help="default torque")
     p.add_argument("--cycle-time", type=float, help="T (s); default: the trajectory's duration")
     p.add_argument("--gain", type=float, help="gain of the automatic rule (default: the library's)")
@@ -631,7 +649,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_figure(p, "the torques (or --plot-kind) before and after")
     p.set_defaults(func=cmd_schedule)
 
-    p = sub.add_parser("compare", help="C_t against TOPP-RA and the peak-torque bound")
+    p = command("compare", help="C_t against TOPP-RA and the peak-torque bound")
     p.add_argument("input", help="trajectory: .csv, .json or -")
     p.add_argument("--points", help="critical points for 'ct_given' (see schedule)")
     p.add_argument("--gridpoints", type=int, default=1000, help="TOPP-RA gridpoints")
@@ -642,7 +660,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_figure(p, "torque against normalised time per method")
     p.set_defaults(func=cmd_compare)
 
-    p = sub.add_parser("simulate", help="closed loop on the Adept cycle (PID, LQR, LQR+VS)")
+    p = command("simulate", help="closed loop on the Adept cycle (PID, LQR, LQR+VS)")
     p.add_argument("--controller", choices=tuple(_CONTROLLERS), default="lqr")
     p.add_argument("--frequency", type=float, default=1.0, help="cycle frequency (Hz)")
     p.add_argument("--vs", action="store_true", help="with velocity scheduling")
@@ -651,23 +669,28 @@ def build_parser() -> argparse.ArgumentParser:
     _add_figure(p, "the tracking error")
     p.set_defaults(func=cmd_simulate)
 
-    p = sub.add_parser("sweep", help="PID / LQR / LQR+VS over frequencies (paper Fig. 8)")
+    p = command("sweep", help="PID / LQR / LQR+VS over frequencies (paper Fig. 8)")
     p.add_argument("--frequencies", type=float, nargs="+", default=[1.0, 2.0, 3.0, 4.0])
     p.add_argument("-o", "--output", help="rows as JSON (- for stdout)")
     _add_figure(p, "the max torque per scheme and frequency")
     p.set_defaults(func=cmd_sweep)
 
-    p = sub.add_parser("figures", help="every figure of the paper's sections 2-5")
+    p = command("figures", help="every figure of the paper's sections 2-5")
     p.add_argument("directory")
     p.add_argument("--format", choices=("png", "svg"), default="png")
     p.add_argument("--width", type=int, default=1200)
     p.add_argument("--height", type=int, default=800)
     p.add_argument("--samples", type=int, default=1001, help="samples of the Adept cycle")
-    p.add_argument("--frequencies", type=float, nargs="+", default=[1.0, 2.0, 3.0, 4.0],
-                   help="cycle frequencies of the controller sweep (Hz)")
+    p.add_argument(
+        "--frequencies",
+        type=float,
+        nargs="+",
+        default=[1.0, 2.0, 3.0, 4.0],
+        help="cycle frequencies of the controller sweep (Hz)",
+    )
     p.set_defaults(func=cmd_figures)
 
-    p = sub.add_parser("serve", help="run the HTTP service (settings from PMC_* variables)")
+    p = command("serve", help="run the HTTP service (settings from PMC_* variables)")
     p.add_argument("--host", help="interface (PMC_HOST)")
     p.add_argument("--port", type=int, help="TCP port (PMC_PORT)")
     p.set_defaults(func=cmd_serve)

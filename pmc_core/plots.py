@@ -109,8 +109,21 @@ def _font(width: int, height: int) -> dict[str, float]:
     return {"title": base * 1.2, "label": base, "tick": base * 0.9, "legend": base * 0.85}
 
 
+def _wrap(text: str, width_px: float, pt: float) -> str:
+    """``text`` broken into lines that fit ``width_px`` at ``pt`` points (mean glyph 0.5 em)."""
+    import textwrap
+
+    per_line = max(20, int(width_px / (0.5 * pt * _DPI / 72.0)))
+    return "\n".join(textwrap.wrap(text, per_line, break_on_hyphens=False)) if text else text
+
+
+def _suptitle(fig: Figure, text: str, f: Mapping[str, float]) -> None:
+    fig.suptitle(_wrap(text, fig.get_figwidth() * _DPI * 0.95, f["title"]), fontsize=f["title"])
+
+
 def _style(ax: Axes, f: Mapping[str, float], title: str, xlabel: str, ylabel: str) -> None:
-    ax.set_title(title, fontsize=f["title"])
+    width = ax.figure.get_figwidth() * _DPI * ax.get_position().width
+    ax.set_title(_wrap(title, width, f["title"]), fontsize=f["title"])
     ax.set_xlabel(xlabel, fontsize=f["label"])
     ax.set_ylabel(ylabel, fontsize=f["label"])
     ax.tick_params(labelsize=f["tick"])
@@ -247,7 +260,7 @@ def _profile_panels(
         fontsize=f["legend"],
         frameon=False,
     )
-    fig.suptitle(title, fontsize=f["title"])
+    _suptitle(fig, title, f)
 
 
 def _prepare(fmt: str, width: int, height: int) -> dict[str, float]:
@@ -324,7 +337,7 @@ def ct_construction(
             fontsize=f["legend"],
         )
     a.plot([], [], color=_COLORS[1], lw=1.4, label="scheduled region $2B_i$ (to 5 % of $A_i$)")
-    a.set_ylim(0.5, 1.0 + 1.35 * max([p[1] for p in pts] + [0.1]))
+    a.set_ylim(0.5, 1.0 + 1.5 * max([p[1] for p in pts] + [0.1]))
     _style(
         a,
         f,
@@ -360,7 +373,7 @@ def ct_construction(
         ax.axhline(1.0, color="k", lw=1, ls="--")
         ax.set_xlim(0, T)
         ax.legend(fontsize=f["legend"], loc=loc, ncols=3, framealpha=0.9)
-    fig.suptitle("Time-step scaling function for velocity scheduling", fontsize=f["title"])
+    _suptitle(fig, "Time-step scaling function for velocity scheduling", f)
     return _render(fig, fmt, width, height, path)
 
 
@@ -373,27 +386,38 @@ def ct_figure(
     path: str | Path | None = None,
 ) -> bytes:
     """Paper Fig. 4: the normalised ``C_t`` of a schedule against the original time, each
-    critical point marked with its ``t_i``, ``A_i`` and ``B_i``; above 1 is slowed down."""
+    critical point marked with its ``t_i``, ``A_i`` and ``B_i``; above 1 is slowed down.
+
+    A schedule without critical points (``critical_points="optimal"``, whose ``C_t`` is not of
+    the eq. 2 form) is drawn from the factor it applied, ``dt'_k / dt_k``."""
     f = _prepare(fmt, width, height)
     T, pts = result.cycle_time, result.critical_points
     t0 = float(result.times[0])
     tg = _original_times(result)
     fig = _new_figure(width, height)
     (ax,) = fig.axes
-    tt = np.linspace(0.0, T, 2001)
-    c = ct(tt, T, pts) if pts else np.ones_like(tt)
-    ax.fill_between(t0 + tt, 1.0, c, where=c > 1, color="0.3", alpha=0.35, label="slowed down")
-    ax.fill_between(t0 + tt, c, 1.0, where=c < 1, color="0.7", alpha=0.35, label="sped up")
-    ax.plot(t0 + tt, c, color=_COLORS[0], lw=2.2, label="$C_t$ (eq. 2)")
-    ax.step(
-        tg[:-1],
-        result.ct,
-        where="post",
-        color=_COLORS[4],
-        lw=1,
-        alpha=0.9,
-        label="applied $dt'_k/dt_k$",
-    )
+    if pts:
+        tt = t0 + np.linspace(0.0, T, 2001)
+        c = ct(tt - t0, T, pts)
+        label = "$C_t$ (eq. 2)"
+    else:  # the applied factor is the curve
+        tt = np.repeat(tg, 2)[1:-1]
+        c = np.repeat(result.ct, 2)
+        label = "$C_t$ as applied" + (" (optimised)" if result.status == "optimal" else "")
+    ax.fill_between(tt, 1.0, c, where=c > 1, color="0.3", alpha=0.35, label="slowed down")
+    ax.fill_between(tt, c, 1.0, where=c < 1, color="0.7", alpha=0.35, label="sped up")
+    ax.plot(tt, c, color=_COLORS[0], lw=2.2, label=label)
+    if pts:
+        ax.step(
+            tg[:-1],
+            result.ct,
+            where="post",
+            color=_COLORS[4],
+            lw=1,
+            alpha=0.9,
+            label="applied $dt'_k/dt_k$",
+        )
+    c = np.concatenate([c, result.ct])
     ax.axhline(1.0, color="k", lw=1, ls="--")
     for i, (tr, A, B) in enumerate(pts, start=1):
         ti = t0 + tr * T
@@ -657,15 +681,15 @@ def tracking_figure(
     ftxt = " / ".join(f"{fr:g}" for fr in freqs)
     _style(a1, f, "position error of C", "", r"$|\mathbf{p} - \mathbf{p}_d|$ (mm)")
     _style(a2, f, "orientation error of the peppermill", "time t (s)", r"$|\phi - \phi_d|$ (mrad)")
-    fig.suptitle(f"Trajectory-tracking error at {ftxt} Hz", fontsize=f["title"])
+    _suptitle(fig, f"Trajectory-tracking error at {ftxt} Hz", f)
     return _render(fig, fmt, width, height, path)
 
 
 # --------------------------------------------------------------------------- TOPP-RA
 
 _METHOD_LABELS = {
-    "ct_auto": "C_t, automatic points",
-    "ct_given": "C_t, given points",
+    "ct_auto": "$C_t$, automatic points",
+    "ct_given": "$C_t$, given points",
     "toppra_fixed_duration": "TOPP-RA at the cycle time",
     "min_peak_bound": "TOPP-RA at the bound (lowest peak at T)",
     "toppra_time_optimal": "TOPP-RA time-optimal",
@@ -692,7 +716,8 @@ def toppra_profiles(
     :func:`~pmc_core.scheduling.schedule`); TOPP-RA entries are rebuilt from their
     ``extra["grid"]`` and ``extra["sd"]`` on each rest-to-rest segment path, with a constant
     ``sdd`` per grid interval (as toppra's ``ParametrizeConstAccel``) sampled ``per_interval``
-    times, and the full inverse dynamics. A method without those data is left out.
+    times, and the full inverse dynamics; a method with ``extra["times"]`` and
+    ``extra["torque"]`` is taken as it is. A method without any of those is left out.
     """
     from .dynamics import inverse_dynamics
     from .scheduling import schedule
@@ -704,7 +729,11 @@ def toppra_profiles(
         if m.status != "ok":
             continue
         extra = m.extra or {}
-        if "critical_points" in extra:
+        if "times" in extra and "torque" in extra:  # a method that kept its own profile
+            t = np.asarray(extra["times"], dtype=float)
+            out[name] = (t - t[0], np.asarray(extra["torque"], dtype=float))
+            continue
+        if extra.get("critical_points"):  # a C_t of eq. 2 (an optimised one has none)
             r = schedule(
                 trajectory,
                 [tuple(p) for p in extra["critical_points"]],
@@ -812,15 +841,14 @@ def toppra_figure(
         "normalised time t / duration (–)",
         "max |motor torque| (N·m)",
     )
+    ncols = 2 if width >= 1000 else 1  # long labels: one column on small figures
     for ax in (a, b):
         ax.set_xlim(0, 1)
-        lo, hi = ax.get_ylim()
-        ax.set_ylim(0, hi + 0.35 * (hi - 0))  # room for the legend above the curves
-        ax.legend(fontsize=f["legend"], loc="upper center", ncols=2, framealpha=0.9)
-    fig.suptitle(
-        "Velocity scheduling (C_t) against TOPP-RA on the same path and dynamics",
-        fontsize=f["title"],
-    )
+        hi = ax.get_ylim()[1]
+        rows = -(-len(ax.get_legend_handles_labels()[1]) // ncols)
+        ax.set_ylim(0, hi * (1.0 + 0.17 * rows))  # room for the legend above the curves
+        ax.legend(fontsize=f["legend"], loc="upper center", ncols=ncols, framealpha=0.9)
+    _suptitle(fig, "Velocity scheduling ($C_t$) against TOPP-RA on the same path and dynamics", f)
     return _render(fig, fmt, width, height, path)
 
 

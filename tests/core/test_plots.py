@@ -115,3 +115,10 @@ def test_matplotlib_is_not_imported_by_the_library():
             "print('matplotlib' in sys.modules, 'fastapi' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["False", "False"]
+
+
+def test_ct_figure_of_a_schedule_without_critical_points():
+    # 'optimal' schedules have no (t_i, A_i, B_i): the figure draws the applied factor
+    r = schedule(adept_cycle(4.0, 101), "optimal")
+    assert r.critical_points == []
+    assert png_size(plots.ct_figure(r, width=600, height=400)) == (600, 400)
