@@ -7,7 +7,10 @@ here are synchronous; the routes run them in a worker thread so the event loop s
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -33,6 +36,28 @@ LENGTH_TO_M = {"m": 1.0, "mm": 1e-3}
 ANGLE_TO_RAD = {"rad": 1.0, "deg": math.pi / 180.0}
 
 _ORJSON_OPTS = orjson.OPT_SERIALIZE_NUMPY
+
+#: After a request with at least this many samples, freed memory goes back to the OS.
+TRIM_SAMPLES = 20_000
+
+
+def _load_malloc_trim() -> Callable[[int], int] | None:
+    try:  # glibc only; elsewhere a no-op
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        trim: Callable[[int], int] = libc.malloc_trim
+    except (OSError, AttributeError):
+        return None
+    return trim
+
+
+_malloc_trim = _load_malloc_trim()
+
+
+def release_memory(samples: int) -> None:
+    """Give the heap of a large request back to the OS (glibc keeps freed memory in
+    per-thread arenas; the worker threads would otherwise hold ~100 MB after N = 1e5)."""
+    if _malloc_trim is not None and samples >= TRIM_SAMPLES:
+        _malloc_trim(0)
 
 
 def _default(obj: Any) -> Any:

@@ -8,6 +8,7 @@ from typing import Annotated, Any, Literal
 import orjson
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import Response
+from starlette.background import BackgroundTask
 from starlette.concurrency import run_in_threadpool
 
 from pmc_core.csvio import ANGLE_TO_RAD, LENGTH_TO_M, CsvError, parse_csv, rows_trajectory
@@ -15,7 +16,7 @@ from pmc_core.csvio import ANGLE_TO_RAD, LENGTH_TO_M, CsvError, parse_csv, rows_
 from ..deps import SettingsDep
 from ..routing import FastJSONRoute
 from ..schemas import ErrorBody, ScheduleRequest, ScheduleResponse, ScheduleSummary
-from ..service import run_schedule
+from ..service import release_memory, run_schedule
 
 #: Query parameters of a ``text/csv`` body (a JSON body has these fields in itself).
 CSV_OPTIONS = ("basis", "cycle_time", "gain", "payload")
@@ -128,4 +129,6 @@ async def schedule_trajectory(
     content = await run_in_threadpool(
         run_schedule, body, max_samples=settings.max_samples, summary=include == "summary"
     )
-    return Response(content, media_type="application/json")
+    samples = len(body.trajectory.times)
+    return Response(content, media_type="application/json",
+                    background=BackgroundTask(release_memory, samples))
