@@ -100,17 +100,17 @@ class Progress:
 # --------------------------------------------------------------------------- input
 
 
-def _units(args: argparse.Namespace) -> dict[str, str]:
+def _units(args: argparse.Namespace) -> dict[str, Any]:
     return {"length": args.length_unit, "angle": args.angle_unit}
 
 
-def _scale(units: dict[str, str]) -> np.ndarray:
+def _scale(units: dict[str, Any]) -> np.ndarray:
     lf, af = LENGTH_TO_M[units["length"]], ANGLE_TO_RAD[units["angle"]]
     return np.array([lf, lf, lf, af])
 
 
 def _json_trajectory(
-    text: str, source: str, units: dict[str, str], params: PMCParameters | None
+    text: str, source: str, units: dict[str, Any], params: PMCParameters | None
 ) -> tuple[PoseTrajectory, dict[str, Any]]:
     """A trajectory from a ``/v1/schedule``-style JSON body (its ``units`` win over flags)."""
     try:
@@ -136,13 +136,13 @@ def _json_trajectory(
 
 
 def load_trajectory(
-    path: str, units: dict[str, str], params: PMCParameters | None = None
+    path: str, units: dict[str, Any], params: PMCParameters | None = None
 ) -> tuple[PoseTrajectory, dict[str, Any]]:
     """A CSV or JSON file (by its suffix; ``-`` reads CSV from stdin)."""
     if path == "-":
         tr = csv_trajectory(
             sys.stdin.read(),
-            length_unit=units["length"],  # type: ignore[arg-type]
+            length_unit=units["length"],
             angle_unit=units["angle"],
             params=params,
             source="stdin",
@@ -159,7 +159,7 @@ def load_trajectory(
     tr = read_csv(
         p,
         length_unit=units["length"],
-        angle_unit=units["angle"],  # type: ignore[arg-type]
+        angle_unit=units["angle"],
         params=params,
     )
     return tr, {}
@@ -306,9 +306,9 @@ def cmd_adept(args: argparse.Namespace) -> int:
         text = to_csv(
             tr.times,
             tr.poses,
-            length_unit=units["length"],  # type: ignore[arg-type]
+            length_unit=units["length"],
             angle_unit=units["angle"],
-        )  # type: ignore[arg-type]
+        )
         if out in (None, "-"):
             sys.stdout.write(text)
         else:
@@ -325,7 +325,7 @@ def cmd_adept(args: argparse.Namespace) -> int:
 def _schedule_from_args(args: argparse.Namespace) -> tuple[ScheduleResult, PoseTrajectory]:
     params = _params(args)
     tr, body = load_trajectory(args.input, _units(args), params)
-    points = parse_points(args.points) if args.points else body.get("critical_points", "auto")
+    points: Any = parse_points(args.points) if args.points else body.get("critical_points", "auto")
     if isinstance(points, list) and points and isinstance(points[0], dict):
         points = [(p["t"], p["A"], p["B"]) for p in points]
     basis = args.basis or body.get("basis", "torque")

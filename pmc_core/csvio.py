@@ -102,7 +102,7 @@ def parse_csv(
     length_unit: LengthUnit = "m",
     angle_unit: AngleUnit = "rad",
     source: str = "csv",
-) -> tuple[Array, Array, Array]:
+) -> tuple[Array, Array, NDArray[np.int_]]:
     """Parse CSV text into SI arrays, checking the header, every field and the time order.
 
     Parameters

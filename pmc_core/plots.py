@@ -96,17 +96,20 @@ def _check_size(fmt: str, width: int, height: int) -> None:
 
 def _new_figure(width: int, height: int, nrows: int = 1, ncols: int = 1, **kw: Any) -> Figure:
     from matplotlib.figure import Figure
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
 
-    fig = Figure(figsize=(width / _DPI, height / _DPI), dpi=_DPI, layout="constrained")
-    fig.get_layout_engine().set(h_pad=0.08, w_pad=0.08)  # type: ignore[union-attr]
+    layout = ConstrainedLayoutEngine(h_pad=0.08, w_pad=0.08)
+    fig = Figure(figsize=(width / _DPI, height / _DPI), dpi=_DPI, layout=layout)
     fig.subplots(nrows, ncols, squeeze=False, **kw)
     return fig
 
 
 def _font(width: int, height: int) -> dict[str, float]:
-    """Font sizes (pt) that stay readable from 600 x 400 to 4000 x 3000 pixels."""
+    """Font sizes (pt) that stay readable from 600 x 400 to 4000 x 3000 pixels (and the
+    figure width, px, for wrapping titles)."""
     base = float(np.clip(min(width / 1200.0, height / 800.0) * 13.0, 8.0, 26.0))
-    return {"title": base * 1.2, "label": base, "tick": base * 0.9, "legend": base * 0.85}
+    return {"title": base * 1.2, "label": base, "tick": base * 0.9, "legend": base * 0.85,
+            "width": float(width)}
 
 
 def _wrap(text: str, width_px: float, pt: float) -> str:
@@ -122,7 +125,7 @@ def _suptitle(fig: Figure, text: str, f: Mapping[str, float]) -> None:
 
 
 def _style(ax: Axes, f: Mapping[str, float], title: str, xlabel: str, ylabel: str) -> None:
-    width = ax.figure.get_figwidth() * _DPI * ax.get_position().width
+    width = f["width"] * ax.get_position().width
     ax.set_title(_wrap(title, width, f["title"]), fontsize=f["title"])
     ax.set_xlabel(xlabel, fontsize=f["label"])
     ax.set_ylabel(ylabel, fontsize=f["label"])
@@ -221,7 +224,7 @@ def _profile_panels(
                 ax.plot(
                     result.times, scheduled[:, m], _STYLES["scheduled"], color=_COLORS[m], lw=1.6
                 )
-        if limit_shown:
+        if limit is not None and limit_shown:
             ax.axhline(limit, color="k", lw=1.4)
             ax.axhline(-limit, color="k", lw=1.4)
         _mark_points(ax, result.critical_points, result.cycle_time, float(result.times[0]))
@@ -369,7 +372,8 @@ def ct_construction(
     _style(
         b, f, f"(b) modified: integral {np.trapezoid(c2, t):.4g} s = T", "time t (s)", "$C_t$ (–)"
     )
-    for ax, loc in ((a, "lower center"), (b, "upper center")):
+    locs: dict[Any, Any] = {a: "lower center", b: "upper center"}
+    for ax, loc in locs.items():
         ax.axhline(1.0, color="k", lw=1, ls="--")
         ax.set_xlim(0, T)
         ax.legend(fontsize=f["legend"], loc=loc, ncols=3, framealpha=0.9)
@@ -897,12 +901,12 @@ def paper_figures(
     kw: dict[str, Any] = {"fmt": fmt, "width": width, "height": height}
     cache: dict[str, Any] = {}
 
-    def sched(freq: float, basis: str) -> ScheduleResult:
+    def sched(freq: float, basis: Any) -> ScheduleResult:
         from .scheduling import schedule
 
         key = f"{freq}-{basis}"
         if key not in cache:
-            cache[key] = schedule(adept_cycle(freq, samples), "auto", basis)  # type: ignore[arg-type]
+            cache[key] = schedule(adept_cycle(freq, samples), "auto", basis)
         return cache[key]
 
     def sweep() -> Any:

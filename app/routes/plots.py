@@ -23,6 +23,7 @@ from pmc_core import schedule
 from ..deps import SettingsDep
 from ..errors import ApiError
 from ..schemas import ErrorBody, ScheduleRequest
+from ..schemas_compare import CompareToppraRequest
 from ..service import _check_size, _robot, build_trajectory
 from .schedule import CSV_OPENAPI, CsvOrJSONRoute
 
@@ -170,7 +171,9 @@ async def plot_schedule(
     return _image(data, fmt)
 
 
-def render_compare(req: Any, *, fmt: str, width: int, height: int, max_samples: int) -> bytes:
+def render_compare(
+    req: CompareToppraRequest, *, fmt: str, width: int, height: int, max_samples: int
+) -> bytes:
     """Compare as ``POST /v1/compare/toppra`` does, then draw torque per method."""
     from pmc_core.toppra_compare import ComputeLimitError, compare_toppra
 
@@ -198,37 +201,30 @@ def render_compare(req: Any, *, fmt: str, width: int, height: int, max_samples: 
     return data
 
 
-try:  # the comparison's request model lives with its route; without it, no plot route
-    from ..schemas_compare import CompareToppraRequest
-except ImportError:  # pragma: no cover
-    CompareToppraRequest = None  # type: ignore[assignment,misc]
-
-if CompareToppraRequest is not None:
-
-    @router.post(
-        "/compare/toppra/plot",
-        operation_id="plot_compare_toppra",
-        summary="Figure of C_t against TOPP-RA: torque against normalised time per method",
-        response_class=Response,
-        responses={
-            **_IMAGE_RESPONSES,
-            504: {"model": ErrorBody, "description": "the compute budget ran out"},
-        },
-        openapi_extra=CSV_OPENAPI,
+@router.post(
+    "/compare/toppra/plot",
+    operation_id="plot_compare_toppra",
+    summary="Figure of C_t against TOPP-RA: torque against normalised time per method",
+    response_class=Response,
+    responses={
+        **_IMAGE_RESPONSES,
+        504: {"model": ErrorBody, "description": "the compute budget ran out"},
+    },
+    openapi_extra=CSV_OPENAPI,
+)
+async def plot_compare_toppra(
+    body: CompareToppraRequest,
+    settings: SettingsDep,
+    format: FormatQuery = None,
+    width: WidthQuery = 1200,
+    height: HeightQuery = 800,
+    accept: AcceptHeader = None,
+) -> Response:
+    """The body of ``POST /v1/compare/toppra``; the answer is the largest motor torque
+    against normalised time per method, the bound and the torque limit as lines."""
+    fmt = choose_format(format, accept)
+    data = await run_in_threadpool(
+        render_compare, body, fmt=fmt, width=width, height=height,
+        max_samples=settings.max_samples,
     )
-    async def plot_compare_toppra(
-        body: CompareToppraRequest,  # type: ignore[valid-type]
-        settings: SettingsDep,
-        format: FormatQuery = None,
-        width: WidthQuery = 1200,
-        height: HeightQuery = 800,
-        accept: AcceptHeader = None,
-    ) -> Response:
-        """The body of ``POST /v1/compare/toppra``; the answer is the largest motor torque
-        against normalised time per method, the bound and the torque limit as lines."""
-        fmt = choose_format(format, accept)
-        data = await run_in_threadpool(
-            render_compare, body, fmt=fmt, width=width, height=height,
-            max_samples=settings.max_samples,
-        )
-        return _image(data, fmt)
+    return _image(data, fmt)
