@@ -133,22 +133,24 @@ def latencies(port: int, path: bytes, body: bytes, n: int) -> np.ndarray:
     return out
 
 
-def _client(port: int, body: bytes, seconds: float, q: mp.Queue) -> None:
+def _client(port: int, path: bytes, body: bytes, seconds: float, q: mp.Queue) -> None:
     c = Conn(port)
-    c.request(b"POST", b"/v1/schedule", body)
+    c.request(b"POST", path, body)
     n = 0
     end = time.perf_counter() + seconds
     while time.perf_counter() < end:
-        status, _ = c.request(b"POST", b"/v1/schedule", body)
+        status, _ = c.request(b"POST", path, body)
         assert status == 200
         n += 1
     c.close()
     q.put(n)
 
 
-def throughput(port: int, body: bytes, clients: int, seconds: float) -> float:
+def throughput(port: int, body: bytes, clients: int, seconds: float,
+               path: bytes = b"/v1/schedule") -> float:
     q: mp.Queue = mp.Queue()
-    procs = [mp.Process(target=_client, args=(port, body, seconds, q)) for _ in range(clients)]
+    procs = [mp.Process(target=_client, args=(port, path, body, seconds, q))
+             for _ in range(clients)]
     t0 = time.perf_counter()
     for p in procs:
         p.start()
@@ -215,8 +217,11 @@ def main() -> int:
     proc, port = start(workers=2)
     try:
         rate = throughput(port, body, args.clients, args.seconds)
-        print(f"  2 workers, {args.clients} clients            {rate:7.0f} req/s   "
+        print(f"  2 workers, {args.clients} clients, full      {rate:7.0f} req/s   "
               f"(target >= 300; clients share the {os.cpu_count()} CPUs)")
+        rate = throughput(port, body, args.clients, args.seconds,
+                          b"/v1/schedule?include=summary")
+        print(f"  2 workers, {args.clients} clients, summary   {rate:7.0f} req/s")
     finally:
         stop(proc)
     return 0
