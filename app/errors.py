@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import json
 import logging
 from dataclasses import fields
 from typing import Any
@@ -71,12 +72,19 @@ def error_body(code: str, message: str, detail: dict[str, Any] | None = None) ->
     return {"code": code, "message": message, "detail": detail or {}}
 
 
+def _dumps(body: dict[str, Any]) -> bytes:
+    try:
+        return orjson.dumps(body)
+    except TypeError:  # an int beyond 64 bits echoed from the request (?samples=10**30)
+        return json.dumps(body, default=str).encode("utf-8")
+
+
 def error_response(
     status: int, code: str, message: str, detail: dict[str, Any] | None = None,
     headers: dict[str, str] | None = None,
 ) -> Response:
     return Response(
-        orjson.dumps(error_body(code, message, detail)), status_code=status,
+        _dumps(error_body(code, message, detail)), status_code=status,
         media_type="application/json", headers=headers,
     )
 

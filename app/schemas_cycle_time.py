@@ -30,11 +30,11 @@ def _broadcast(value: object) -> object:
     return value
 
 
-#: Four positive limits; one number is accepted for all four.
+#: Four positive limits; one number is accepted for all four. The length bound sits on the
+#: list (on the union, an explicit null raised TypeError inside pydantic: a 500).
 MotorLimits = Annotated[
-    list[Annotated[float, Field(gt=0.0)]] | None,
+    Annotated[list[Annotated[float, Field(gt=0.0)]], Field(min_length=4, max_length=4)] | None,
     BeforeValidator(_broadcast),
-    Field(min_length=4, max_length=4),
 ]
 
 

@@ -359,6 +359,22 @@ def _limits(
     return out
 
 
+def _check_finite(
+    motion: Sequence[Array], torques: Sequence[Array | None], wrench: ArrayLike | None,
+    *, times_field: str,
+) -> None:
+    """Raise when float64 overflowed: a time scale far from seconds (a 1e100 s cycle), or a
+    wrench or robot parameter near the float range; the result would carry NaN peaks."""
+    if not all(np.isfinite(a).all() for a in motion):
+        raise SchedulingError(
+            f"{times_field}: the motor profiles overflow float64 at this time scale",
+            field=times_field,
+        )
+    if not all(t is None or np.isfinite(t).all() for t in torques):
+        field = "wrench" if wrench is not None else "robot"
+        raise SchedulingError(f"{field}: the motor torques overflow float64", field=field)
+
+
 def schedule(
     trajectory: PoseTrajectory,
     critical_points: str | Sequence[CriticalPoint] = "auto",
@@ -468,6 +484,10 @@ def schedule(
         peaks["torque"] = _peaks(tau0, tau1)
         rms["torque"] = {"original": _rms(base.times, tau0), "scheduled": _rms(new_times, tau1)}
         torques = {"original": tau0, "scheduled": tau1}
+    _check_finite(
+        (original.psi_dot, original.psi_ddot, scheduled.psi_dot, scheduled.psi_ddot),
+        (tau0, tau1), wrench, times_field="times" if cycle_time is None else "cycle_time",
+    )
     limits = _limits(P, torques, {"original": original.psi_dot, "scheduled": scheduled.psi_dot})
     return ScheduleResult(
         times=new_times,

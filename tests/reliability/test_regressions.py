@@ -82,3 +82,35 @@ def test_simulate_huge_pid_bandwidth_is_422(make_client, bandwidth):
     })
     assert r.status_code == 422, r.text
     assert r.json()["detail"]["field"] == "pid_bandwidth"
+
+
+def test_error_body_with_an_int_beyond_64_bits(make_client):
+    """``?samples=4666791711077551848254603264`` is echoed in the 422 detail; orjson raised
+    TypeError (Integer exceeds 64-bit range) inside the error handler: a 500."""
+    r = make_client().get("/v1/trajectories/adept?samples=4666791711077551848254603264")
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"]["samples"] == 4666791711077551848254603264
+
+
+@pytest.mark.parametrize("field", ["torque_limit", "velocity_limit"])
+def test_cycle_time_accepts_an_explicit_null_limit(make_client, field):
+    """Same union/length-bound bug as compare had: ``null`` answered 500."""
+    r = make_client().post("/v1/cycle-time/minimum", json=adept_body(samples=21, **{field: None}))
+    assert r.status_code == 200, r.text
+
+
+@pytest.mark.parametrize("url", ["/v1/schedule", "/v1/compare/toppra"])
+@pytest.mark.parametrize(("extra", "field"), [
+    ({"cycle_time": 7.8e307}, "cycle_time"),  # NaN peaks (schema violation); brentq 500
+    ({"cycle_time": 1e-300}, "cycle_time"),
+    ({"wrench": [1e308] * 6}, "wrench"),
+    ({"robot": {"m_pm": 1e308}}, "robot"),
+])
+def test_float_overflow_is_422_not_nan(make_client, url, extra, field):
+    """Time scales or loads at the edge of float64 made the motor profiles inf/NaN: peaks
+    came back as ``null`` (a response-schema violation) and TOPP-RA's bound bracket failed
+    (ValueError from brentq: a 500). ``schedule`` now raises naming the field."""
+    kw = {"gridpoints": 40, "compute_limit": 2.0} if "compare" in url else {}
+    r = make_client().post(url, json=adept_body(samples=21, **kw, **extra))
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"]["field"] == field
