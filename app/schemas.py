@@ -54,7 +54,8 @@ Vec6 = Annotated[list[float], Field(min_length=6, max_length=6)]
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # strict: the spec says number / boolean, so `false` is no 0.0 and `0` no False
+    model_config = ConfigDict(extra="forbid", strict=True)
 
 
 class Units(_Model):

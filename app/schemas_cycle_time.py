@@ -41,7 +41,7 @@ MotorLimits = Annotated[
 class MinimumCycleTimeRequest(BaseModel):
     """Body of ``POST /v1/cycle-time/minimum``: a path, the robot and the motor limits."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", strict=True)  # as the spec: no bool as 0
 
     trajectory: Trajectory = Field(
         ..., description="the pose path; its timing is the shape the unscheduled method scales"

@@ -57,7 +57,8 @@ Vec8 = Annotated[list[float], Field(min_length=8, max_length=8)]
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # strict: the spec says number / boolean, so `false` is no 0.0 and `0` no False
+    model_config = ConfigDict(extra="forbid", strict=True)
 
 
 class AdeptSpec(_Model):

@@ -114,3 +114,20 @@ def test_float_overflow_is_422_not_nan(make_client, url, extra, field):
     r = make_client().post(url, json=adept_body(samples=21, **kw, **extra))
     assert r.status_code == 422, r.text
     assert r.json()["detail"]["field"] == field
+
+
+@pytest.mark.parametrize(("url", "extra", "field"), [
+    ("/v1/schedule", {"wrench": [False, 0, 0, 0, 0, 0]}, "wrench"),
+    ("/v1/schedule", {"payload": "1.5"}, "payload"),
+    ("/v1/compare/toppra", {"wrench": [[False, 0, 0, 0, 0, 0]] * 21}, "wrench"),
+    ("/v1/cycle-time/minimum", {"toppra": 0}, "toppra"),
+    ("/v1/simulate", {"velocity_scheduling": 1}, "velocity_scheduling"),
+])
+def test_types_are_as_strict_as_the_spec(make_client, url, extra, field):
+    """The spec says number or boolean; pydantic's lax mode took ``false`` as 0.0 and ``0``
+    as False (schemathesis: "schema-violating request accepted")."""
+    body = {"adept": {"samples": 11}, **extra} if "simulate" in url else adept_body(
+        samples=21, **extra)
+    r = make_client().post(url, json=body)
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"]["field"] == field
