@@ -1,0 +1,99 @@
+"""Schemathesis against the running service's own OpenAPI: every ``/v1`` operation.
+
+Two CLI runs against one real uvicorn (API key on, so the auth checks mean something):
+
+1. ``mode=all`` (valid and invalid data), every check but ``positive_data_acceptance``
+   (reachability, singularity margins and the sample count cannot be written in a JSON
+   schema, so schema-valid trajectories are mostly and rightly 422) and the built-in
+   ``not_a_server_error`` (replaced by ``no_server_error``, which allows only the documented
+   504 of a spent ``compute_limit``);
+2. ``mode=positive`` with ``PMC_FUZZ_VALID=1``: a reachable trajectory in every body, so the
+   fuzzed options reach the library (this run found the NaN and overflow bugs).
+
+Both add ``no_internal_leak`` (no traceback or path in any error body). The response log
+written by the hooks counts the cases and the 5xx independently of the CLI's summary.
+The seed is fixed; the README has the same commands.
+"""
+
+from __future__ import annotations
+
+import collections
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from .conftest import API_KEY, REPO
+
+pytestmark = pytest.mark.slow
+
+HOOKS = Path(__file__).with_name("st_hooks.py")
+SEED = 20261214
+#: Cases per operation of each run (the coverage phase adds its boundary cases on top).
+MAX_EXAMPLES = {"all": 60, "valid": 12}
+CHECKS = "all"
+EXCLUDE = "positive_data_acceptance,not_a_server_error"
+VALID_CHECKS = ("status_code_conformance,content_type_conformance,"
+                "response_schema_conformance,no_server_error,no_internal_leak")
+
+
+def schemathesis_cmd(url: str, mode: str, report_dir: Path) -> list[str]:
+    """The CLI call of one run (what the README shows)."""
+    exe = Path(sys.executable).with_name("schemathesis")
+    cmd = [
+        str(exe), "run", f"{url}/openapi.json", "--include-path-regex", "^/v1/",
+        "-H", f"X-API-Key: {API_KEY}", "--seed", str(SEED),
+        "--max-examples", str(MAX_EXAMPLES[mode]), "--workers", "2",
+        "--request-timeout", "60", "--generation-database", "none", "--no-color",
+        "--report", "junit", "--report-dir", str(report_dir),
+    ]
+    if mode == "all":
+        cmd += ["--mode", "all", "--checks", CHECKS, "--exclude-checks", EXCLUDE]
+    else:
+        cmd += ["--mode", "positive", "--checks", VALID_CHECKS]
+    return cmd
+
+
+def run(url: str, mode: str, tmp: Path) -> tuple[subprocess.CompletedProcess[str], list[str]]:
+    log = tmp / f"responses-{mode}.log"
+    env = {**os.environ, "SCHEMATHESIS_HOOKS": str(HOOKS), "PMC_FUZZ_LOG": str(log)}
+    if mode == "valid":
+        env["PMC_FUZZ_VALID"] = "1"
+    proc = subprocess.run(schemathesis_cmd(url, mode, tmp / f"report-{mode}"), cwd=REPO,
+                          env=env, capture_output=True, text=True, timeout=300)
+    lines = log.read_text().splitlines() if log.exists() else []
+    return proc, lines
+
+
+def test_fuzz_every_v1_operation(served, tmp_path):
+    srv = served(PMC_API_KEY=API_KEY)
+    t0 = time.monotonic()
+    results = {mode: run(srv.url, mode, tmp_path) for mode in ("all", "valid")}
+    wall = time.monotonic() - t0
+    statuses: collections.Counter[str] = collections.Counter()
+    ops: set[str] = set()
+    for _proc, lines in results.values():
+        for line in lines:
+            method, path, status, _ = line.split()
+            statuses[status] += 1
+            ops.add(f"{method} {path}")
+    total = sum(statuses.values())
+    five = {s: n for s, n in statuses.items() if s.startswith("5")}
+    summary = (f"fuzz: {total} cases in {wall:.0f} s, statuses {dict(sorted(statuses.items()))}, "
+               f"5xx {five}")
+    print(summary)
+    (tmp_path / "summary.txt").write_text(summary + "\n")
+    for mode, (proc, _) in results.items():
+        assert proc.returncode == 0, f"{mode} run failed:\n{proc.stdout[-6000:]}{proc.stderr}"
+    assert total >= 1000, summary
+    # the only 5xx allowed is the documented 504 of compute_limit (checked per case by
+    # no_server_error); every /v1 operation of the spec was called
+    assert set(five) <= {"504"}, summary
+    assert srv.process.poll() is None
+    spec_ops = {l.split()[0] + " " + l.split()[1] for l in results["all"][1]
+                if l.split()[0] in ("GET", "POST")}
+    assert {"POST /v1/schedule", "GET /v1/trajectories/adept", "GET /v1/robots/default",
+            "POST /v1/simulate", "POST /v1/compare/toppra"} <= spec_ops, sorted(ops)
