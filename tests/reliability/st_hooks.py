@@ -84,18 +84,31 @@ def _adept_in(units: Any) -> dict[str, Any]:
     return {"times": _ADEPT.times.tolist(), "poses": poses.tolist()}
 
 
-def _cap(body: dict[str, Any], key: str, hi: float) -> None:
+def _cap(body: dict[str, Any], key: str, hi: float, top: float = math.inf) -> None:
+    """Lower ``body[key]`` to ``hi`` when it lies in ``(hi, top]`` (valid but costly); values
+    above ``top`` are invalid and stay, so negative cases keep their meaning."""
     v = body.get(key)
-    if isinstance(v, (int, float)) and not isinstance(v, bool) and v > hi:
+    if isinstance(v, (int, float)) and not isinstance(v, bool) and hi < v <= top:
         body[key] = type(v)(hi)
+
+
+#: Compute knobs lowered in every body (key, cheap value, largest valid value): the
+#: compare, cycle-time and plot routes otherwise spend up to 60 s per case.
+COST_CAPS = (
+    ("compute_limit", 0.5, 60.0), ("gridpoints", 100, 20000), ("knots", 40, 400),
+    ("time_limit", 1.0, 30.0),
+)
+#: Routes whose absent knobs get the cheap value too (their defaults: 10 s, 1000 points).
+DEFAULTS_OF = {
+    "/v1/compare/toppra": ("compute_limit", "gridpoints"),
+    "/v1/compare/toppra/plot": ("compute_limit", "gridpoints"),
+    "/v1/cycle-time/minimum": ("time_limit", "knots"),
+}
 
 
 def _valid(body: dict[str, Any]) -> dict[str, Any]:
     if isinstance(body.get("trajectory"), dict):
         body["trajectory"] = _adept_in(body.get("units"))
-    # /v1/compare/toppra: budget and grid small (the 504 path is tested on its own)
-    _cap(body, "compute_limit", 1.0)
-    _cap(body, "gridpoints", 100)
     # /v1/simulate: at most ~400 controller samples x 2 plant substeps
     adept = body.get("adept")
     if isinstance(adept, dict):
@@ -113,6 +126,21 @@ def _valid(body: dict[str, Any]) -> dict[str, Any]:
 @schemathesis.hook
 def map_body(ctx: Any, body: Any) -> Any:
     body = _shrink(body)
-    if _VALID and isinstance(body, dict):
-        body = _valid(body)
+    if isinstance(body, dict):
+        path = getattr(getattr(ctx, "operation", None), "path", "") or ""
+        for key, hi, top in COST_CAPS:
+            if key in DEFAULTS_OF.get(path, ()):
+                body.setdefault(key, hi)  # an absent knob means the costly default
+            _cap(body, key, hi, top)
+        if _VALID:
+            body = _valid(body)
     return body
+
+
+@schemathesis.hook
+def map_query(ctx: Any, query: Any) -> Any:
+    """Figures of at most 400 x 300 pixels (the plot routes accept up to 4000 x 3000)."""
+    if isinstance(query, dict):
+        _cap(query, "width", 400, 4000)
+        _cap(query, "height", 300, 3000)
+    return query

@@ -26,14 +26,14 @@ from pathlib import Path
 
 import pytest
 
-from .conftest import API_KEY, REPO
+from .conftest import API_KEY
 
 pytestmark = pytest.mark.slow
 
 HOOKS = Path(__file__).with_name("st_hooks.py")
 SEED = 20261214
 #: Cases per operation of each run (the coverage phase adds its boundary cases on top).
-MAX_EXAMPLES = {"all": 60, "valid": 12}
+MAX_EXAMPLES = {"all": 50, "valid": 10}
 CHECKS = "all"
 EXCLUDE = "positive_data_acceptance,not_a_server_error"
 VALID_CHECKS = ("status_code_conformance,content_type_conformance,"
@@ -62,7 +62,7 @@ def run(url: str, mode: str, tmp: Path) -> tuple[subprocess.CompletedProcess[str
     env = {**os.environ, "SCHEMATHESIS_HOOKS": str(HOOKS), "PMC_FUZZ_LOG": str(log)}
     if mode == "valid":
         env["PMC_FUZZ_VALID"] = "1"
-    proc = subprocess.run(schemathesis_cmd(url, mode, tmp / f"report-{mode}"), cwd=REPO,
+    proc = subprocess.run(schemathesis_cmd(url, mode, tmp / f"report-{mode}"), cwd=tmp,
                           env=env, capture_output=True, text=True, timeout=300)
     lines = log.read_text().splitlines() if log.exists() else []
     return proc, lines
