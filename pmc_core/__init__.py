@@ -4,8 +4,6 @@ A plain numerical library (numpy, scipy, casadi, toppra); the HTTP service lives
 The model is PMC_MODEL.md; equation numbers in docstrings are the paper's.
 """
 
-from .control import control_sweep, design_lqr, simulate_closed_loop
-from .cycle_time import CycleTimeEntry, MinimumCycleTime, minimum_cycle_time
 from .dynamics import (
     SimulationResult,
     bias_forces,
@@ -39,7 +37,6 @@ from .kinematics import (
     joint_derivatives,
     validate_poses,
 )
-from .optimal import optimal_schedule
 from .params import DEFAULT_PARAMETERS, PARAMETER_UNITS, PMCParameters
 from .scheduling import (
     TABLE1_POINTS,
@@ -54,13 +51,31 @@ from .trajectory import JointProfiles, PoseTrajectory, adept_cycle
 __version__ = "0.1.0"
 
 
-def __getattr__(name: str) -> object:
-    """``compare_toppra`` and ``ToppraComparison`` load toppra (and its matplotlib) on first use."""
-    if name in ("compare_toppra", "ToppraComparison"):
-        from . import toppra_compare
+# Heavy optional parts (casadi/IPOPT, toppra with its matplotlib, scipy.signal) load on first
+# use, so that importing the library for kinematics or scheduling stays light.
+_LAZY: dict[str, str] = {
+    "compare_toppra": "toppra_compare",
+    "ToppraComparison": "toppra_compare",
+    "control_sweep": "control",
+    "design_lqr": "control",
+    "simulate_closed_loop": "control",
+    "optimal_schedule": "optimal",
+    "minimum_cycle_time": "cycle_time",
+    "CycleTimeEntry": "cycle_time",
+    "MinimumCycleTime": "cycle_time",
+}
 
-        return getattr(toppra_compare, name)
-    raise AttributeError(f"module 'pmc_core' has no attribute {name!r}")
+
+def __getattr__(name: str) -> object:
+    """Resolve the lazily loaded names of :data:`_LAZY` on first access."""
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'pmc_core' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
 
 
 __all__ = [

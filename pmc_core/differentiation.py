@@ -37,12 +37,10 @@ def _lagrange_weights(T: list[Array], te: Array) -> Array:
     d = {(i, j): T[i] - T[j] for i in range(n) for j in range(i + 1, n)}
     W = np.empty((3, te.shape[0], n))
     for j in range(n):
-        den = None
+        den = np.ones_like(te)
         for i in range(n):
-            if i == j:
-                continue
-            f = d[(j, i)] if j < i else -d[(i, j)]
-            den = f if den is None else den * f
+            if i != j:
+                den = den * (d[(j, i)] if j < i else -d[(i, j)])
         inv = 1.0 / den
         e1j = s1 - a[j]
         e2j = e2 - a[j] * e1j

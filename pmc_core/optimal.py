@@ -344,7 +344,9 @@ def optimal_schedule(
     peak_auto = float(np.abs(y_auto).max())
     jerk0 = float(np.abs(J.psi_dddot).max())
     jerk_auto = float(np.abs(auto.scheduled.psi_dddot).max()) / jerk0 if jerk0 > 0 else 0.0
-    ref = max(float(np.abs(auto.torque_original if basis == "torque" else J.psi_ddot).max()), 1e-12)
+    y_orig = auto.torque_original if basis == "torque" else J.psi_ddot
+    assert y_orig is not None
+    ref = max(float(np.abs(y_orig).max()), 1e-12)
     tmap = TimeMap(t)
 
     # ---- the parameterisation of C and the warm start
@@ -364,12 +366,12 @@ def optimal_schedule(
         nb = p0.size // 3
         x = ca.MX.sym("p", 3 * nb)
         tau = ca.DM((t[:-1] - t[0]) / T)
-        raw = 1.0
+        raw: Any = 1.0
         for i in range(nb):
             ti, Ai, Bi = x[3 * i], x[3 * i + 1], x[3 * i + 2]
             raw = raw + Ai * ca.exp(-3.0 * ((tau - ti) / Bi) ** 2)
         fac = raw * (T / ca.dot(raw, ca.DM(dt)))
-        h = fac * ca.DM(dt)
+        h: Any = fac * ca.DM(dt)
         s1, s2, s3 = (ca.mtimes(_dm(D), h) for D in tmap.D)
         explicit = ct_bounds != (None, None)
         g_extra = [fac] if explicit else []
@@ -419,7 +421,7 @@ def optimal_schedule(
         "ipopt.max_wall_time": remaining,
         "ipopt.max_cpu_time": remaining,
     }
-    solver = ca.nlpsol("optimal_ct", "ipopt", nlp, opts)
+    solver = ca.nlpsol("optimal_ct", "ipopt", nlp, opts)  # type: ignore[arg-type]
     # a feasible start for Z: the warm start's own peak (the cap may make it infeasible)
     fz = ca.Function("fz", [x], [ca.mmax(y**2)])
     z0 = float(fz(x0)) * 1.01
