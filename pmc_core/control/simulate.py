@@ -11,6 +11,10 @@ The desired motion is interpolated once, before the loop, at the controller's sa
 (quintic interpolating spline of the trajectory's poses, differentiated exactly); the motor
 profiles (chain rule) and the feed-forward torque ``tau_d`` (inverse dynamics of the
 controller's model) are precomputed on that grid. The loop does only small fixed-size work.
+``tau_d[k]`` is the desired torque at the middle of the hold interval, ``t_k + dt / 2``: the
+held torque then matches the continuous profile to O(dt^2). Sampling it at ``t_k`` instead
+delays the feed-forward by half a sample, an O(dt) tracking error that, with a perfect
+model, was ~99 % of LQR's error at 4 Hz (0.013 mm against 8e-5 mm).
 
 LQR (eq. 17): ``tau = tau_d - K e^``, ``e^ = [e_p; e_v^]`` with the measured normalised
 position error ``e_p = J_p psi_m - sigma_p,d`` and the velocity error ``e_v^`` from the
@@ -311,7 +315,11 @@ def simulate_closed_loop(
     t = trajectory.times[0] + dt * np.arange(n_steps + 1)
     xd, vd, ad = _desired(trajectory, t)
     psi_d, psid_d, _, _ = joint_derivatives(xd, vd, ad, None, model, check=False)
-    tau_d = np.asarray(dynamics.inverse_dynamics(xd, vd, ad, model, w, check=False))
+    # feed-forward held over [t_k, t_k + dt]: the desired torque at the interval's midpoint,
+    # which the held value matches to O(dt^2); tau_d(t_k) would lag the motion by dt / 2
+    th = np.minimum(t + 0.5 * dt, trajectory.times[-1])
+    xh, vh, ah = _desired(trajectory, th)
+    tau_d = np.asarray(dynamics.inverse_dynamics(xh, vh, ah, model, w, check=False))
     Jp, Jv = position_matrix(f, model), velocity_matrix(model)
     K1 = n_steps + 1
 

@@ -201,6 +201,22 @@ def test_lqr_tracks_within_1e3_of_the_amplitude_at_1hz():
     assert r.torques.shape == (2001, 4)
 
 
+def test_sampled_feedforward_is_second_order_in_the_step():
+    """With a perfect model the only tracking error is the sampling of tau_d under the hold.
+
+    A held feed-forward matching the continuous torque to O(dt^2) (the interval's midpoint)
+    makes the error shrink 4x when dt halves; sampling it at t_k (half a sample late) is
+    first order (2x) and ~100x larger at 2 kHz.
+    """
+    coarse = simulate_adept(4.0, "lqr", control_rate=1000.0)
+    fine = simulate_adept(4.0, "lqr", control_rate=2000.0)
+    assert coarse.max_position_error_mm / fine.max_position_error_mm > 3.5
+    assert coarse.max_orientation_error_mrad / fine.max_orientation_error_mrad > 3.5
+    x = fine.desired_poses
+    pos_amp = 1000.0 * np.linalg.norm(x[:, :3] - x[0, :3], axis=1).max()  # mm
+    assert fine.max_position_error_mm <= 1e-6 * pos_amp
+
+
 def test_lqr_beats_pid_at_4hz(runs_4hz):
     pid, lqr = runs_4hz["pid"], runs_4hz["lqr"]
     assert pid.tau_max == lqr.tau_max
