@@ -31,7 +31,11 @@ from ..errors import DimensionError, ParameterError
 from ..params import DEFAULT_PARAMETERS, PMCParameters
 
 __all__ = [
-    "PID_BANDWIDTH_HZ", "PID_BANDWIDTH_MAX_HZ", "PID_DERIVATIVE_FILTER", "PIDGains", "tune_pid",
+    "PID_BANDWIDTH_HZ",
+    "PID_BANDWIDTH_MAX_HZ",
+    "PID_DERIVATIVE_FILTER",
+    "PIDGains",
+    "tune_pid",
 ]
 
 Array = NDArray[np.float64]
