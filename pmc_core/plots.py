@@ -675,10 +675,11 @@ def tracking_figure(
                 label=f"{lab}: max {np.nanmax(y):.3g} {name}",
             )
     for ax in (a1, a2):
-        if log:  # four decades under the largest error: the start-up transient is not news
+        if log:  # from two decades under the smallest scheme's peak (start-up transient cut)
             ax.set_yscale("log")
-            hi = max(np.nanmax(ln.get_ydata()) for ln in ax.get_lines())
-            ax.set_ylim(hi * 1e-4, hi * 2.0)
+            peaks = [np.nanmax(ln.get_ydata()) for ln in ax.get_lines()]
+            peaks = [p for p in peaks if np.isfinite(p) and p > 0] or [1.0]
+            ax.set_ylim(min(peaks) * 1e-2, max(peaks) * 2.0)
         ax.legend(fontsize=f["legend"], loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     t_end = max(float(r.time[-1]) for r in runs.values())
     a1.set_xlim(0, t_end)

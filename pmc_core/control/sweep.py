@@ -2,10 +2,10 @@
 on the Adept cycle at several cycle frequencies.
 
 :func:`control_sweep` runs the simulations; :func:`format_table` prints the max torque per run
-(Fig. 8) with the tracking errors; :func:`plot_sweep` draws Fig. 8 (max torque against
-frequency) and Fig. 9 (tracking error against time at the highest frequency) when matplotlib
-is installed (imported lazily, Agg backend). ``python -m pmc_core.control.sweep`` (or
-``scripts/sweep_control.py``) does all three.
+(Fig. 8) with the tracking errors; :func:`plot_sweep` writes Fig. 8 (max torque against
+frequency) and Fig. 9 (tracking error against time at the highest frequency) with the
+figures of :mod:`pmc_core.plots` when matplotlib is installed.
+``python -m pmc_core.control.sweep`` (or ``scripts/sweep_control.py``) does all three.
 """
 
 from __future__ import annotations
@@ -112,52 +112,22 @@ def format_table(sweep: SweepResult) -> str:
 def plot_sweep(sweep: SweepResult, directory: str | Path) -> list[Path]:
     """Write ``control_max_torque.png`` (Fig. 8) and ``control_tracking_error.png`` (Fig. 9).
 
-    Returns the written paths; an empty list when matplotlib is not installed.
+    Drawn by :func:`pmc_core.plots.sweep_figure` and :func:`pmc_core.plots.tracking_figure`
+    (the figures of ``pmc figures``; object API, no pyplot state). Returns the written
+    paths; an empty list when matplotlib is not installed.
     """
     try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        import matplotlib  # noqa: F401
     except ImportError:
         return []
+    from ..plots import sweep_figure, tracking_figure
+
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
-    styles = {"PID": "--", "LQR": "-", "LQR+VS": "-."}
-    paths = []
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for lab in sweep.labels:
-        peaks = [float(sweep.runs[(lab, f)].max_torque.max()) for f in sweep.frequencies]
-        ax.plot(sweep.frequencies, peaks, styles.get(lab, "-"), marker="o", label=lab)
-    ax.set_xlabel("cycle frequency f (Hz)")
-    ax.set_ylabel("max |motor torque| (N m)")
-    ax.set_title("Maximum actuator torque along the Adept cycle (cf. paper Fig. 8)")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    p = out / "control_max_torque.png"
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
-    paths.append(p)
     f_hi = max(sweep.frequencies)
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 6), sharex=True)
-    for lab in sweep.labels:
-        r = sweep.runs[(lab, f_hi)]
-        a1.plot(r.time, r.position_error_mm, styles.get(lab, "-"), label=lab)
-        a2.plot(r.time, r.orientation_error_mrad, styles.get(lab, "-"), label=lab)
-    a1.set_ylabel("position error (mm)")
-    a2.set_ylabel("orientation error (mrad)")
-    a2.set_xlabel("time (s)")
-    a1.set_title(f"Trajectory-tracking error at {f_hi:g} Hz (cf. paper Fig. 9)")
-    for a in (a1, a2):
-        a.set_yscale("log")
-        a.grid(True, alpha=0.3)
-    a1.legend()
-    fig.tight_layout()
-    p = out / "control_tracking_error.png"
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
-    paths.append(p)
+    paths = [out / "control_max_torque.png", out / "control_tracking_error.png"]
+    sweep_figure(sweep, path=paths[0])
+    tracking_figure({lab: sweep.runs[(lab, f_hi)] for lab in sweep.labels}, path=paths[1])
     return paths
 
 
