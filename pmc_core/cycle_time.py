@@ -43,6 +43,8 @@ from .optimal import (
     _base,
     _coefficients,
     _dm,
+    _motor_jerk,
+    _motor_torque,
     _result,
     _spline_basis,
 )
@@ -237,12 +239,8 @@ def _optimal(
     w = ca.MX.sym("w", knots)
     s1, s2, s3 = (ca.mtimes(_dm(D @ Bh), w) for D in TimeMap(t).D)
     Tn = ca.mtimes(ca.DM(dt @ Bm).T, w) / T0  # the new cycle time / T0
-    i1 = 1.0 / s1
-    I1 = ca.repmat(i1, 1, 4)
     lim = ca.DM(np.broadcast_to(tau_lim, (n, 4)))
-    y = (
-        ca.DM(a) * ca.repmat(-s2 * i1**3, 1, 4) + ca.DM(b) * I1**2 + ca.DM(c) + ca.DM(f) * I1
-    ) / lim
+    y = _motor_torque(abcf, s1, s2, lim)
     # |psi_dot / s1| <= omega_max is linear: s1 >= max_m |psi_dot_m| / omega_max_m
     smin = (np.abs(J.psi_dot) / w_lim).max(axis=1)
     g = [ca.vec(y**2), ca.DM(smin) / s1]
@@ -250,13 +248,7 @@ def _optimal(
     jerk0 = float(np.abs(J.psi_dddot).max())
     lbg_extra = 0
     if max_jerk_ratio is not None and jerk0 > 0:
-        q2 = ca.repmat(s2 * i1, 1, 4)
-        q3 = ca.repmat(s3 * i1, 1, 4)
-        jk = (
-            ca.DM(J.psi_dddot / jerk0)
-            - 3.0 * ca.DM(J.psi_ddot / jerk0) * q2
-            - ca.DM(J.psi_dot / jerk0) * (q3 - 3.0 * q2**2)
-        ) * I1**3
+        jk = _motor_jerk(J, jerk0, s1, s2, s3)
         # unscheduled at the same T: jerk0 / Tn^3, so |jk| Tn^3 <= ratio; Tn enters as its
         # own variable (one equality) so each row stays local in w (a sparse Jacobian)
         tv = ca.MX.sym("T")

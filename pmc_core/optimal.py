@@ -239,6 +239,31 @@ def _result(
     )
 
 
+def _motor_torque(abcf: tuple[Array, Array, Array, Array], s1: Any, s2: Any, scale: Any) -> Any:
+    """Casadi ``tau / scale`` (n, 4) on the re-timed grid: with ``d/dt' = (1/s1) d/dt``,
+    ``tau = a (-s2 / s1^3) + b / s1^2 + c + f / s1`` (``a..f`` the path coefficients on the
+    original grid, ``f`` the viscous term)."""
+    a, b, c, f = abcf
+    i1 = 1.0 / s1
+    I1 = ca.repmat(i1, 1, 4)
+    return (
+        ca.DM(a) * ca.repmat(-s2 * i1**3, 1, 4) + ca.DM(b) * I1**2 + ca.DM(c) + ca.DM(f) * I1
+    ) / scale
+
+
+def _motor_jerk(J: Any, jerk0: float, s1: Any, s2: Any, s3: Any) -> Any:
+    """Casadi motor jerk / ``jerk0`` (n, 4) on the re-timed grid (the chain rule of
+    :func:`pmc_core.scheduling.retime_profiles`)."""
+    i1 = 1.0 / s1
+    q2 = ca.repmat(s2 * i1, 1, 4)
+    q3 = ca.repmat(s3 * i1, 1, 4)
+    return (
+        ca.DM(J.psi_dddot / jerk0)
+        - 3.0 * ca.DM(J.psi_ddot / jerk0) * q2
+        - ca.DM(J.psi_dot / jerk0) * (q3 - 3.0 * q2**2)
+    ) * ca.repmat(i1, 1, 4) ** 3
+
+
 def _check_options(
     form: str,
     knots: int,
@@ -383,26 +408,13 @@ def optimal_schedule(
 
     # ---- epigraph of the peak (module doc)
     Z = ca.MX.sym("Z")
-    i1 = 1.0 / s1
-    I1 = ca.repmat(i1, 1, 4)
-    y = (
-        ca.DM(a / ref) * ca.repmat(-s2 * i1**3, 1, 4)
-        + ca.DM(b / ref) * I1**2
-        + ca.DM(c / ref)
-        + ca.DM(f / ref) * I1
-    )
+    y = _motor_torque((a, b, c, f), s1, s2, ref)
     g = [ca.vec(y**2) - Z]
     lbg: list[Any] = [np.full(4 * n, -np.inf)]
     ubg: list[Any] = [np.zeros(4 * n)]
     cap = max_jerk_ratio
     if cap is not None and jerk0 > 0:
-        q2 = ca.repmat(s2 * i1, 1, 4)
-        q3 = ca.repmat(s3 * i1, 1, 4)
-        jk = (
-            ca.DM(J.psi_dddot / jerk0)
-            - 3.0 * ca.DM(J.psi_ddot / jerk0) * q2
-            - ca.DM(J.psi_dot / jerk0) * (q3 - 3.0 * q2**2)
-        ) * I1**3
+        jk = _motor_jerk(J, jerk0, s1, s2, s3)
         g.append(ca.vec(jk**2))
         lbg.append(np.full(4 * n, -np.inf))
         ubg.append(np.full(4 * n, cap * cap))
