@@ -290,6 +290,14 @@ def _plots() -> Any:
     return plots
 
 
+def _draw(args: argparse.Namespace, figure: str, *data: Any, note: str = "") -> None:
+    """Write ``plots.<figure>(*data)`` to ``args.plot`` at ``--width``/``--height``/``--format``."""
+    plots = _plots()
+    fmt = _fmt_from(args.plot, args.format)
+    getattr(plots, figure)(*data, fmt=fmt, width=args.width, height=args.height, path=args.plot)
+    _say(args, f"wrote {args.plot}{note}")
+
+
 # --------------------------------------------------------------------------- commands
 
 
@@ -342,16 +350,13 @@ def cmd_schedule(args: argparse.Namespace) -> int:
         if args.output != "-":
             _say(args, f"wrote {args.output}")
     if args.plot:
-        plots = _plots()
         kind = args.plot_kind or ("torque" if res.torque_original is not None else "acceleration")
-        fmt = _fmt_from(args.plot, args.format)
-        draw = {
-            "torque": plots.torque_figure,
-            "acceleration": plots.acceleration_figure,
-            "ct": plots.ct_figure,
-        }[kind]
-        draw(res, fmt=fmt, width=args.width, height=args.height, path=args.plot)
-        _say(args, f"wrote {args.plot} ({kind}, {args.width}x{args.height})")
+        figure = {
+            "torque": "torque_figure",
+            "acceleration": "acceleration_figure",
+            "ct": "ct_figure",
+        }
+        _draw(args, figure[kind], res, note=f" ({kind}, {args.width}x{args.height})")
     if not args.output or args.output != "-":
         key = res.basis
         pk = res.peaks[key]
@@ -387,16 +392,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     if args.output:
         _write_json(_comparison_json(cmp), args.output)
     if args.plot:
-        plots = _plots()
-        plots.toppra_figure(
-            cmp,
-            tr,
-            fmt=_fmt_from(args.plot, args.format),
-            width=args.width,
-            height=args.height,
-            path=args.plot,
-        )
-        _say(args, f"wrote {args.plot}")
+        _draw(args, "toppra_figure", cmp, tr)
     if not args.quiet and args.output != "-":
         print(
             f"cycle time {cmp.cycle_time:.6g} s, torque limit "
@@ -473,16 +469,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if args.output:
         _write_json(_simulation_json(r), args.output)
     if args.plot:
-        plots = _plots()
         label = "LQR+VS" if r.velocity_scheduling else r.controller.upper()
-        plots.tracking_figure(
-            {label: r},
-            fmt=_fmt_from(args.plot, args.format),
-            width=args.width,
-            height=args.height,
-            path=args.plot,
-        )
-        _say(args, f"wrote {args.plot}")
+        _draw(args, "tracking_figure", {label: r})
     if not args.quiet and args.output != "-":
         print(
             f"{args.controller} at {args.frequency:g} Hz: {r.status}; max torque "
@@ -514,15 +502,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if args.output:
         _write_json({"rows": sw.rows()}, args.output)
     if args.plot:
-        plots = _plots()
-        plots.sweep_figure(
-            sw,
-            fmt=_fmt_from(args.plot, args.format),
-            width=args.width,
-            height=args.height,
-            path=args.plot,
-        )
-        _say(args, f"wrote {args.plot}")
+        _draw(args, "sweep_figure", sw)
     if not args.quiet and args.output != "-":
         print(sweep.format_table(sw))
     return EXIT_OK if all(r.status == "ok" for r in sw.runs.values()) else EXIT_FAILED
