@@ -108,8 +108,13 @@ def _font(width: int, height: int) -> dict[str, float]:
     """Font sizes (pt) that stay readable from 600 x 400 to 4000 x 3000 pixels (and the
     figure width, px, for wrapping titles)."""
     base = float(np.clip(min(width / 1200.0, height / 800.0) * 13.0, 8.0, 26.0))
-    return {"title": base * 1.2, "label": base, "tick": base * 0.9, "legend": base * 0.85,
-            "width": float(width)}
+    return {
+        "title": base * 1.2,
+        "label": base,
+        "tick": base * 0.9,
+        "legend": base * 0.85,
+        "width": float(width),
+    }
 
 
 def _wrap(text: str, width_px: float, pt: float) -> str:

@@ -276,3 +276,35 @@ def test_bad_options_raise_with_the_field():
         simulate_closed_loop(tr, "pid", control_rate=-1.0)
     with pytest.raises(ParameterError, match="encoder_counts"):
         simulate_closed_loop(tr, "pid", encoder_counts=0)
+
+
+def test_state_space_is_eq10_in_normalised_coordinates():
+    """A, B against eq. 10 built here from the 11-body inertia and b_motor (similarity)."""
+    from pmc_core.control.lqr import state_space
+    from pmc_core.dynamics import mass_matrix
+    from pmc_core.params import DEFAULT_PARAMETERS as P
+
+    f = 2.0
+    I = np.asarray(mass_matrix(POSE[None, :])).reshape(4, 4)
+    M = scipy.linalg.block_diag(I[:2, :2], I[2:, 2:])
+    A, B = state_space(np.stack([I[:2, :2], I[2:, 2:]]), f)
+    Jp, Jv = position_matrix(f), velocity_matrix()
+    Minv = np.linalg.inv(M)
+    np.testing.assert_allclose(A[:4, :4], 0.0, atol=1e-12)
+    np.testing.assert_allclose(A[:4, 4:], Jp @ np.linalg.inv(Jv), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(
+        A[4:, 4:], -P.b_motor * Jv @ Minv @ np.linalg.inv(Jv), rtol=1e-10, atol=1e-12
+    )
+    np.testing.assert_allclose(B[:4], 0.0, atol=1e-12)
+    np.testing.assert_allclose(B[4:], Jv @ Minv, rtol=1e-12)
+
+
+def test_pid_gains_place_a_triple_pole_at_the_bandwidth():
+    """Roots of m s^3 + kd s^2 + kp s + ki, the rigid-inertia loop of each motor."""
+    from pmc_core.control.pid import tune_pid
+
+    g = tune_pid(POSE, bandwidth_hz=25.0)
+    w = 2 * np.pi * 25.0
+    for m, kd, kp, ki in zip(g.inertia, g.kd, g.kp, g.ki, strict=True):
+        roots = np.roots([m, kd, kp, ki])
+        np.testing.assert_allclose(roots, -w, rtol=1e-4)
