@@ -239,7 +239,7 @@ def _result(
     )
 
 
-def _motor_torque(abcf: tuple[Array, Array, Array, Array], s1: Any, s2: Any, scale: Any) -> Any:
+def _motor_torque(abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any) -> Any:
     """Casadi ``tau / scale`` (n, 4) on the re-timed grid: with ``d/dt' = (1/s1) d/dt``,
     ``tau = a (-s2 / s1^3) + b / s1^2 + c + f / s1`` (``a..f`` the path coefficients on the
     original grid, ``f`` the viscous term)."""
