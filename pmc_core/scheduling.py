@@ -189,6 +189,18 @@ def scale_steps(
     np.cumsum(new_dt, out=out[1:])
     out[1:] += t0
     out[-1] = t0 + cycle_time  # the cumulative sum equals it to rounding; pin the end exactly
+    steps = np.diff(out)
+    if not (c > 0.0 and (steps > 0.0).all()):
+        # A bump so tall (or narrow) that the normalisation squeezes the other steps below the
+        # float resolution of t: the grid collapses. The critical points did it, not the times.
+        k = int(np.argmin(steps > 0.0)) if c > 0.0 else 0
+        raise SchedulingError(
+            f"critical_points: the scheduled time steps collapse at step {k} "
+            f"(C_t ranges over {float(raw.min()):.3g} .. {float(raw.max()):.3g} before "
+            "normalisation); lower A_i or widen B_i",
+            field="critical_points",
+            index=k,
+        )
     return out, factor
 
 
@@ -275,6 +287,15 @@ def retime_profiles(
     unless ``poses``.
     """
     s1, s2, s3 = base.derivative(new_times)
+    if not (s1 > 0.0).all():
+        k = int(np.argmin(s1 > 0.0))
+        raise SchedulingError(
+            f"critical_points: the time map is not resolved by the grid at sample {k} "
+            "(dt'/dt <= 0 there: C_t changes faster than the sample spacing); widen B_i or "
+            "use more samples",
+            field="critical_points",
+            index=k,
+        )
     i1 = (1.0 / s1)[:, None]
     q2 = (s2 / s1)[:, None]
     q3 = (s3 / s1)[:, None]
@@ -360,19 +381,41 @@ def _limits(
 
 
 def _check_finite(
-    motion: Sequence[Array], torques: Sequence[Array | None], wrench: ArrayLike | None,
-    *, times_field: str,
+    peaks: dict[str, dict[str, Any]],
+    rms: dict[str, dict[str, Array]],
+    limits: dict[str, Any],
+    wrench: ArrayLike | None,
+    *,
+    times_field: str,
 ) -> None:
-    """Raise when float64 overflowed: a time scale far from seconds (a 1e100 s cycle), or a
-    wrench or robot parameter near the float range; the result would carry NaN peaks."""
-    if not all(np.isfinite(a).all() for a in motion):
+    """Raise when float64 overflowed, naming the input that did it; the result would carry NaN.
+
+    The peaks, RMS and peak speeds are maxima and means over every sample, so a NaN or inf
+    anywhere shows in them (no extra pass over the (N, 4) arrays). The original motion
+    overflowing is the time scale's fault (a 1e-300 s cycle: ``times_field``), its torques the
+    wrench's or the robot's; the scheduled ones alone overflowing are the critical points'.
+    """
+
+    def finite(name: str, which: str) -> bool:
+        values = [peaks[name][which], rms[name][which]]
+        if name == "acceleration":
+            values.append(limits[which]["peak_speed"])
+        return all(bool(np.isfinite(v).all()) for v in values)
+
+    if not finite("acceleration", "original"):
         raise SchedulingError(
             f"{times_field}: the motor profiles overflow float64 at this time scale",
             field=times_field,
         )
-    if not all(t is None or np.isfinite(t).all() for t in torques):
+    if "torque" in peaks and not finite("torque", "original"):
         field = "wrench" if wrench is not None else "robot"
         raise SchedulingError(f"{field}: the motor torques overflow float64", field=field)
+    if not all(finite(name, "scheduled") for name in peaks):
+        raise SchedulingError(
+            "critical_points: the scheduled motor profiles overflow float64 "
+            "(C_t varies too much); lower A_i or widen B_i",
+            field="critical_points",
+        )
 
 
 def schedule(
@@ -484,11 +527,10 @@ def schedule(
         peaks["torque"] = _peaks(tau0, tau1)
         rms["torque"] = {"original": _rms(base.times, tau0), "scheduled": _rms(new_times, tau1)}
         torques = {"original": tau0, "scheduled": tau1}
-    _check_finite(
-        (original.psi_dot, original.psi_ddot, scheduled.psi_dot, scheduled.psi_ddot),
-        (tau0, tau1), wrench, times_field="times" if cycle_time is None else "cycle_time",
-    )
     limits = _limits(P, torques, {"original": original.psi_dot, "scheduled": scheduled.psi_dot})
+    _check_finite(
+        peaks, rms, limits, wrench, times_field="times" if cycle_time is None else "cycle_time"
+    )
     return ScheduleResult(
         times=new_times,
         ct=factor,

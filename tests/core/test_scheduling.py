@@ -29,8 +29,8 @@ def test_ct_integral_closed_form_against_quadrature(T, pts):
             lambda t, ti=ti, B=B: np.exp(-3 * (t - ti * T) ** 2 / (B * T) ** 2),
             0,
             T,
-            epsabs=1e-15,
-            epsrel=1e-14,
+            epsabs=0.0,
+            epsrel=1e-13,  # 1e-14 is below what quad can reach: roundoff warnings
             limit=200,
         )[0]
         for ti, A, B in pts
@@ -143,3 +143,39 @@ def test_bad_basis_and_cycle_time():
         schedule(tr, basis="jerk")  # type: ignore[arg-type]
     with pytest.raises(SchedulingError, match="cycle_time: must be > 0"):
         schedule(tr, basis="acceleration", cycle_time=-1)
+
+
+@pytest.mark.parametrize(
+    "points,match",
+    [
+        # the normalisation squeezes every other step below the float resolution of t
+        ([(0.5, 1e300, 1e-3)], "critical_points: the scheduled time steps collapse at step"),
+        # a 1e12 bump narrower than a sample: the time map t'(t) is not resolved by the grid
+        ([(0.5, 1e12, 1e-4)], "critical_points: the time map is not resolved by the grid"),
+    ],
+)
+@pytest.mark.parametrize("basis", ["acceleration", "torque"])
+def test_degenerate_critical_points_are_blamed_not_the_times(points, match, basis):
+    with pytest.raises(SchedulingError, match=match) as err:
+        schedule(adept_cycle(), points, basis=basis)
+    assert err.value.field == "critical_points"
+    assert err.value.index is not None
+
+
+def test_rms_is_over_each_grid_and_per_cycle_time():
+    """RMS per motor against scipy's Simpson rule, on a re-timed (T = 0.5 s) cycle."""
+    from scipy.integrate import simpson
+
+    tr = adept_cycle()
+    T = 0.5
+    r = schedule(tr, TABLE1_POINTS, basis="torque", cycle_time=T)
+    t0 = tr.times * T
+    for key, before, after in (
+        ("acceleration", r.original.psi_ddot, r.scheduled.psi_ddot),
+        ("torque", r.torque_original, r.torque_scheduled),
+    ):
+        ref0 = np.sqrt(simpson(before**2, x=t0, axis=0) / T)
+        ref1 = np.sqrt(simpson(after**2, x=r.times, axis=0) / T)
+        np.testing.assert_allclose(r.rms[key]["original"], ref0, rtol=1e-4)
+        np.testing.assert_allclose(r.rms[key]["scheduled"], ref1, rtol=1e-4)
+        assert np.abs(ref1 / ref0 - 1).max() > 1e-3  # the scheduled grid really is another one
