@@ -11,7 +11,7 @@ def summary() -> str:
 
     tr = adept_cycle()
     lines = [f"Adept cycle, 1 Hz, N = {len(tr)}"]
-    for basis in ("acceleration",):
+    for basis in ("torque", "acceleration"):  # torque is schedule()'s default basis
         r = schedule(tr, "auto", basis=basis)
         pk = r.peaks[basis]
         lines.append(

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields
 from typing import Any
+
+import numpy as np
 
 from .errors import ParameterError
 
@@ -88,7 +91,7 @@ class PMCParameters:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
+            if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
                 raise ParameterError(
                     f"{f.name}: expected a number, got {type(value).__name__}", field=f.name
                 )

@@ -3,6 +3,7 @@ and the reference Adept test cycle (PMC_MODEL.md section 5)."""
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -172,6 +173,10 @@ class PoseTrajectory:
         return out
 
 
+def _is_real(value: object) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+
+
 def adept_pose(
     s: Array,
     *,
@@ -223,12 +228,25 @@ def adept_cycle(
     rotation : float
         Turn of the peppermill on the go leg (rad); ``-pi`` is 180 degrees clockwise.
     """
-    if not (np.isfinite(frequency) and frequency > 0):
-        raise TrajectoryError(f"frequency: must be > 0, got {frequency}", field="frequency")
-    if int(samples) != samples or samples < MIN_SAMPLES:
+    if not (_is_real(frequency) and np.isfinite(frequency) and frequency > 0):
+        raise TrajectoryError(f"frequency: must be > 0, got {frequency!r}", field="frequency")
+    if not (_is_real(samples) and float(samples).is_integer() and samples >= MIN_SAMPLES):
         raise TrajectoryError(
-            f"samples: must be an integer >= {MIN_SAMPLES}, got {samples}", field="samples"
+            f"samples: must be an integer >= {MIN_SAMPLES}, got {samples!r}", field="samples"
         )
+    geometry = {"length": length, "lift": lift, "rotation": rotation}
+    geometry.update({f"start[{i}]": v for i, v in enumerate(start)})
+    geometry.update({f"direction[{i}]": v for i, v in enumerate(direction)})
+    for name, value in geometry.items():
+        if not (_is_real(value) and np.isfinite(value)):
+            raise TrajectoryError(f"{name}: must be a finite number, got {value!r}", field=name)
+    if len(start) != 3 or len(direction) != 2:
+        raise TrajectoryError(
+            f"start, direction: expected 3 and 2 values, got {len(start)} and {len(direction)}",
+            field="start" if len(start) != 3 else "direction",
+        )
+    if np.hypot(*direction) == 0.0:
+        raise TrajectoryError("direction: must not be the zero vector", field="direction")
     T = 1.0 / frequency
     t = np.linspace(0.0, T, int(samples))
     tau = 2.0 * np.minimum(t, T - t) / T  # the return leg mirrors the go leg

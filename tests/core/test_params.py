@@ -69,3 +69,12 @@ def test_unknown_name_is_rejected():
 def test_describe_has_units():
     d = PMCParameters.describe()
     assert d["tau_max"] == {"value": 10.0, "unit": "N*m", "description": "peak motor torque"}
+
+
+def test_numpy_scalars_are_numbers_but_numpy_bools_are_not():
+    import numpy as np
+
+    p = PMCParameters(G=np.int64(50), p=np.float32(0.05))
+    assert type(p.G) is float and p.G == 50.0 and p.p == pytest.approx(0.05, rel=1e-7)
+    with pytest.raises(ParameterError, match="G: expected a number, got bool"):
+        PMCParameters(G=np.bool_(True))

@@ -162,3 +162,37 @@ def test_trajectory_is_immutable():
     tr = adept_cycle(samples=11)
     with pytest.raises(ValueError):
         tr.poses[0, 0] = 1.0
+
+
+def test_adept_cycle_every_sample_follows_the_card_formulas():
+    """Card section 5 written out here independently: 4-5-6-7 law, (2s - 1)^8 lift, mirror."""
+    tr = adept_cycle(frequency=2.0, samples=401, lift=0.02, rotation=-2.0)
+    T = 0.5
+    t = np.linspace(0.0, T, 401)
+    tau = np.where(t <= T / 2, 2 * t / T, 2 * (T - t) / T)
+    s = 35 * tau**4 - 84 * tau**5 + 70 * tau**6 - 20 * tau**7
+    A = np.array([0.150, 0.150 + 0.300 / np.sqrt(2), -0.450])
+    B = A + 0.300 * np.array([1.0, -1.0, 0.0]) / np.sqrt(2)
+    np.testing.assert_allclose(tr.poses[:, 0], A[0] + s * (B[0] - A[0]), atol=1e-15)
+    np.testing.assert_allclose(tr.poses[:, 1], A[1] + s * (B[1] - A[1]), atol=1e-15)
+    np.testing.assert_allclose(tr.poses[:, 2], A[2] + 0.02 * (1 - (2 * s - 1) ** 8), atol=1e-15)
+    np.testing.assert_allclose(tr.poses[:, 3], -2.0 * s, atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [
+        ({"samples": np.nan}, "samples: must be an integer >= 5, got nan"),
+        ({"samples": "11"}, "samples: must be an integer >= 5, got '11'"),
+        ({"samples": 10.5}, "samples: must be an integer >= 5"),
+        ({"frequency": "1"}, "frequency: must be > 0, got '1'"),
+        ({"direction": (0.0, 0.0)}, "direction: must not be the zero vector"),
+        ({"lift": np.inf}, "lift: must be a finite number"),
+        ({"start": (0.15, np.nan, -0.45)}, r"start\[1\]: must be a finite number"),
+        ({"start": (0.15, 0.3)}, "start, direction: expected 3 and 2 values"),
+    ],
+)
+def test_adept_cycle_rejects_bad_generator_values_by_name(kwargs, match):
+    with pytest.raises(TrajectoryError, match=match):
+        adept_cycle(**kwargs)
+    assert len(adept_cycle(samples=np.int64(11))) == 11  # integer-valued numbers are fine
