@@ -143,8 +143,8 @@ def _torques(
     # limb-stacked (2, N): limb 1 (w = yc, h = h1, axial u = xc), limb 2 (w = xc, h = h2, u = yc)
     h, hd, hdd = X[2] + kk * X[3], Xd[2] + kk * Xd[3], Xdd[2] + kk * Xdd[3]
     w, wd, wdd = X[1::-1], Xd[1::-1], Xdd[1::-1]
-    L = limb_motion(w, h, wd, hd, wdd, hdd, None, None, P)
-    c, s = np.cos(L.g), np.sin(L.g)
+    L = limb_motion(w, h, wd, hd, wdd, hdd, None, None, P, angle=False)
+    c, s = L.c, L.s
     gd, gdd = L.g_d, L.g_dd
     Dw, Dh = L.Dw, L.Dh
     # elbow acceleration E_dd = r gdd (-s, c) - r gd^2 (c, s); forearm c.o.m. at (E + P)/2
@@ -441,7 +441,7 @@ def _psi_ddot_bias(x: Array, xd: Array, P: PMCParameters) -> Array:
     kk = np.array([[-k], [k]])
     zero = np.zeros_like(X[:2])
     L = limb_motion(X[1::-1], X[2] + kk * X[3], Xd[1::-1], Xd[2] + kk * Xd[3], zero, zero,
-                    None, None, P)
+                    None, None, P, angle=False)
     t = (P.G * _LIMB_SIGN * L.g_dd).T  # psi_L, psi_R = +-A u_ddot + G theta_ddot, u_ddot = 0
     return np.column_stack((t[:, 0], t[:, 0], t[:, 1], t[:, 1]))
 
@@ -546,11 +546,11 @@ def energy(
     X, Xd = x.T, xd.T
     h, hd = X[2] + kk * X[3], Xd[2] + kk * Xd[3]
     z = np.zeros_like(X[:2])
-    L = limb_motion(X[1::-1], h, Xd[1::-1], hd, z, z, None, None, P)
+    L = limb_motion(X[1::-1], h, Xd[1::-1], hd, z, z, None, None, P, angle=False)
     dd = np.column_stack((xd[:, 0], L.g_d[0], xd[:, 1], -L.g_d[1]))
     v = np.einsum("kni,ni->kn", R, dd)
     kinetic = 0.5 * np.einsum("k,kn->n", wts, v * v)
-    sg = np.sin(L.g)
+    sg = L.s
     zsum = (P.m_arm * P.c_arm * sg + P.m_forearm * 0.5 * (P.r * sg + h) + P.m_nut * h).sum(axis=0)
     potential = P.g * (zsum + P.m_platform * x[:, 2])
     return kinetic, potential

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import DimensionError, UnreachablePoseError
+from .errors import DimensionError, ParameterError, UnreachablePoseError
 from .params import DEFAULT_PARAMETERS, PMCParameters
 
 __all__ = [
@@ -76,13 +76,20 @@ def _limb_geometry(w: Array, h: Array, P: PMCParameters) -> tuple[Array, Array, 
     return alpha + beta, cos_beta, k
 
 
-def _elbow_trig(w: Array, h: Array, P: PMCParameters) -> tuple[Array, Array, Array]:
+def _elbow_trig(
+    w: Array, h: Array, P: PMCParameters, angle: bool = True
+) -> tuple[Array | None, Array, Array]:
     """``g``, ``cos g``, ``sin g`` without evaluating cos/sin (slow ufuncs).
 
     ``cos alpha = w/k``, ``sin alpha = h/k`` (w > 0) and ``sin beta = sqrt(1 - cos^2 beta)``
     (beta in [0, pi]) give ``cos(alpha + beta)`` and ``sin(alpha + beta)`` by the sum rules.
+    Without ``angle`` the angle itself (arctan, arccos) is skipped: ``g`` is ``None``.
     """
-    g, cb, k = _limb_geometry(w, h, P)
+    if angle:
+        g, cb, k = _limb_geometry(w, h, P)
+    else:
+        g, k = None, np.sqrt(w * w + h * h)
+        cb = (P.r**2 - P.l**2 + k * k) / (2.0 * P.r * k)
     cb = np.clip(cb, -1.0, 1.0)
     sb = np.sqrt(1.0 - cb * cb)
     ca, sa = w / k, h / k
@@ -115,6 +122,10 @@ def validate_poses(
         For the first offending sample, with its index, the limb and the reason.
     """
     P = _params(params)
+    if not 0.0 < cos_beta_max <= 1.0:  # also rejects NaN, which would disable the check
+        raise ParameterError(
+            f"cos_beta_max: must be in (0, 1], got {cos_beta_max}", field="cos_beta_max"
+        )
     x, _ = as_samples(poses, field)
     finite = np.isfinite(x).all(axis=1)
     if not finite.all():
@@ -228,6 +239,10 @@ def forward_kinematics(psi: ArrayLike, params: PMCParameters | None = None) -> A
     """
     P = _params(params)
     m, single = as_samples(psi, "psi")
+    finite = np.isfinite(m).all(axis=1)
+    if not finite.all():
+        i = int(np.argmin(finite))
+        raise UnreachablePoseError(i, None, "not_finite", "motor angles are NaN or inf", "psi")
     d = m @ np.linalg.inv(drive_matrix(P)).T
     xc, yc = d[:, 0], d[:, 2]
     g1, g2 = d[:, 1], TWO_PI - d[:, 3]
@@ -258,10 +273,13 @@ def forward_kinematics(psi: ArrayLike, params: PMCParameters | None = None) -> A
 class LimbMotion:
     """Elbow angle ``g`` of one limb and its time derivatives, plus the closure geometry.
 
-    Arrays of shape (N,); ``D = P - E`` is the forearm vector (in the limb's plane).
+    Arrays of shape (N,); ``c, s = cos g, sin g``; ``D = P - E`` is the forearm vector (in the
+    limb's plane). ``g`` is ``None`` when :func:`limb_motion` was asked for no angle.
     """
 
-    g: Array
+    g: Array | None
+    c: Array
+    s: Array
     g_d: Array
     g_dd: Array
     g_ddd: Array | None
@@ -283,8 +301,12 @@ def limb_motion(
     w_ddd: Array | None,
     h_ddd: Array | None,
     P: PMCParameters,
+    *,
+    angle: bool = True,
 ) -> LimbMotion:
     """Exact derivatives of the elbow angle from the closure ``|P - E|^2 = l^2``.
+
+    ``angle=False`` skips ``g`` itself (the dynamics need only its cosine, sine and rates).
 
     With ``e = (cos g, sin g)``, ``n = (-sin g, cos g)``, ``D = P - E``:
     ``g' = D.P' / (r D.n)``,
@@ -292,7 +314,7 @@ def limb_motion(
     ``g''' = (D.P''' + 3 r g' g'' D.e + r g'^3 D.n + 3 D'.D'') / (r D.n)``.
     """
     r = P.r
-    g, c, s = _elbow_trig(w, h, P)
+    g, c, s = _elbow_trig(w, h, P, angle)
     Dw, Dh = w - r * c, h - r * s
     Dn = -Dw * s + Dh * c
     De = Dw * c + Dh * s
@@ -312,7 +334,7 @@ def limb_motion(
             + r * g_d**3 * Dn
             + 3 * (Dw_d * Dw_dd + Dh_d * Dh_dd)
         ) / rDn
-    return LimbMotion(g, g_d, g_dd, g_ddd, Dw, Dh, Dw_d, Dh_d, Dw_dd, Dh_dd)
+    return LimbMotion(g, c, s, g_d, g_dd, g_ddd, Dw, Dh, Dw_d, Dh_d, Dw_dd, Dh_dd)
 
 
 def _limbs(x: Array, xd: Array, xdd: Array, xddd: Array | None, P: PMCParameters) -> LimbMotion:
@@ -374,6 +396,7 @@ def joint_derivatives(
         if xddd.shape[0] != n:
             raise DimensionError("jerks", f"({n}, 4)", xddd.shape)
     L = _limbs(x, xd, xdd, xddd, P)
+    assert L.g is not None
     JC = drive_matrix(P).T
     d = np.column_stack((x[:, 0], L.g[0], x[:, 1], TWO_PI - L.g[1]))
     dd = np.column_stack((xd[:, 0], L.g_d[0], xd[:, 1], -L.g_d[1]))

@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from pmc_core import (
     DimensionError,
     PMCParameters,
+    PoseTrajectory,
     UnreachablePoseError,
     adept_cycle,
     bias_forces,
@@ -419,3 +420,41 @@ def test_torque_scheduling_meets_the_issue_target():
     inner = slice(10, -10)  # the grid derivative's one-sided ends differ from the chain rule
     assert rel(direct[inner], res.torque_scheduled[inner]) < 1e-3
 
+
+
+def test_limits_report_keeps_and_exceedance_against_independent_peaks():
+    """Card section 4: the result says whether each trajectory keeps tau_max and omega_max and
+    by how much not; peaks recomputed here from motor_torques and J x_dot."""
+    tr = adept_cycle(3.0)
+    tau_peak = float(np.abs(motor_torques(tr)).max())
+    speed_peak = float(np.abs(np.einsum("nij,nj->ni", jacobian(tr.poses), tr.velocities)).max())
+    tight = DEFAULT.replace(tau_max=tau_peak / 2, omega_max=speed_peak / 4)
+    res = schedule(PoseTrajectory(tr.times, tr.poses, tight))
+    lim = res.limits
+    assert (lim["tau_max"], lim["omega_max"]) == (tight.tau_max, tight.omega_max)
+    o, s = lim["original"], lim["scheduled"]
+    assert o["torque_exceedance"] == pytest.approx(1.0, rel=1e-9)  # peak = 2 tau_max
+    assert o["speed_exceedance"] == pytest.approx(3.0, rel=1e-6)  # peak = 4 omega_max
+    assert not (o["ok"] or o["torque_ok"] or o["speed_ok"])
+    sched_peak = float(np.abs(motor_torques(res.trajectory)[10:-10]).max())
+    assert s["torque_exceedance"] == pytest.approx(sched_peak / tight.tau_max - 1, rel=2e-3)
+    assert s["torque_exceedance"] < o["torque_exceedance"]  # scheduling lowered the peak
+    loose = schedule(PoseTrajectory(tr.times, tr.poses, DEFAULT.replace(tau_max=2 * tau_peak)))
+    for entry in (loose.limits["original"], loose.limits["scheduled"]):
+        assert entry["ok"] and entry["torque_ok"] and entry["speed_ok"]
+        assert entry["torque_exceedance"] == entry["speed_exceedance"] == 0.0
+
+
+def test_simulation_stops_where_the_pose_leaves_the_quadrant():
+    """Inverse-dynamics torques for x_ddot = 0 give a straight line at 1 m/s towards yc = 0:
+    the quadrant event (yc > 0) must end the run at t = 0.1 s exactly (closed form)."""
+    x0, v0 = np.array([0.25, 0.1, -0.45, 0.0]), np.array([0.0, -1.0, 0.0, 0.0])
+
+    def hold(t, x, xd):
+        return inverse_dynamics(x, xd, np.zeros(4), check=False)
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        res = simulate((0.0, 0.5), x0, v0, hold)
+    assert res.status == 1 and "left the workspace" in res.message
+    assert res.t[-1] == pytest.approx(0.1, abs=1e-6)
+    assert res.poses[-1, 1] == pytest.approx(0.0, abs=1e-6)

@@ -200,3 +200,32 @@ def test_shape_errors():
         inverse_kinematics([1.0, 2.0, 3.0])
     with pytest.raises(DimensionError, match="psi: expected shape"):
         forward_kinematics(np.zeros((2, 3)))
+
+
+def test_reach_bounds_are_open_and_both_singular_ends_are_caught():
+    """Card section 2: reachable iff |r - l| < k < r + l; |cos beta| > 0.98 at either end."""
+    # k1 = r + l exactly (yc = 0.75, h1 = 0): on the bound, so unreachable, not "singular"
+    with pytest.raises(UnreachablePoseError, match=r"limb 1: unreachable") as err:
+        inverse_kinematics([0.4, 0.75, 0.0, 0.0])
+    assert err.value.reason == "unreachable"
+    # k1 = 0.151, just above |r - l| = 0.15: cos beta1 = -0.99, the folded singularity
+    with pytest.raises(UnreachablePoseError, match=r"limb 1: singular") as err:
+        inverse_kinematics([0.3, 0.1, -np.sqrt(0.151**2 - 0.1**2), 0.0])
+    assert err.value.reason == "singular"
+
+
+@pytest.mark.parametrize("value", [0.0, -0.5, 1.5, np.nan])
+def test_singularity_margin_is_validated(value):
+    from pmc_core import ParameterError
+
+    with pytest.raises(ParameterError, match=r"cos_beta_max: must be in \(0, 1\]") as err:
+        inverse_kinematics([0.2, 0.3, -0.45, 0.0], cos_beta_max=value)
+    assert err.value.field == "cos_beta_max"
+
+
+def test_fk_rejects_non_finite_motor_angles_with_index():
+    psi = inverse_kinematics(np.array([c[0] for c in CHECK]))
+    psi[1, 2] = np.nan
+    with pytest.raises(UnreachablePoseError, match=r"psi\[1\]: not_finite") as err:
+        forward_kinematics(psi)
+    assert (err.value.index, err.value.field) == (1, "psi")
