@@ -42,8 +42,15 @@ def median_time(fn: Callable[[], object], repeat: int = 21, number: int = 1) -> 
     return statistics.median(times)
 
 
-def row(what: str, t: float, floor: float | None, target: str = "", ok: bool | None = None,
-        unit: str = "ms", scale: float = 1e3) -> None:
+def row(
+    what: str,
+    t: float,
+    floor: float | None,
+    target: str = "",
+    ok: bool | None = None,
+    unit: str = "ms",
+    scale: float = 1e3,
+) -> None:
     ratio = f"{t / floor:8.1f}" if floor else f"{'':>8}"
     flag = "" if ok is None else ("ok" if ok else "MISSED")
     print(f"{what:<58} {t * scale:10.3f} {unit:<6} {ratio} {target:>12} {flag}")
@@ -60,14 +67,25 @@ def main() -> None:
     t = median_time(lambda: motor_torques(tr))
     row("motor_torques, reference cycle, N=1001", t, floor, "<= 1 ms", t <= 1e-3)
     floor_big = median_time(lambda: inverse_kinematics(big.poses, check=False), repeat=7)
-    row("floor: inverse_kinematics(check=False), N=1e5", floor_big / 1e5, floor_big / 1e5,
-        unit="us/smp", scale=1e6)
+    row(
+        "floor: inverse_kinematics(check=False), N=1e5",
+        floor_big / 1e5,
+        floor_big / 1e5,
+        unit="us/smp",
+        scale=1e6,
+    )
     t = median_time(lambda: motor_torques(big), repeat=7)
-    row("motor_torques, N=1e5, per sample", t / 1e5, floor_big / 1e5, "<= 1 us", t / 1e5 <= 1e-6,
-        unit="us/smp", scale=1e6)
+    row(
+        "motor_torques, N=1e5, per sample",
+        t / 1e5,
+        floor_big / 1e5,
+        "<= 1 us",
+        t / 1e5 <= 1e-6,
+        unit="us/smp",
+        scale=1e6,
+    )
     t = median_time(lambda: schedule(adept_cycle(1.0), basis="torque"))
-    row("schedule(basis='torque'), N=1001, trajectory built fresh", t, floor, "<= 3 ms",
-        t <= 3e-3)
+    row("schedule(basis='torque'), N=1001, trajectory built fresh", t, floor, "<= 3 ms", t <= 3e-3)
     t = median_time(lambda: schedule(tr, basis="torque"))
     row("schedule(basis='torque'), N=1001, trajectory reused", t, floor, "<= 3 ms", t <= 3e-3)
     t = median_time(lambda: adept_cycle(1.0).accelerations)

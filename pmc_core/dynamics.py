@@ -76,8 +76,17 @@ TWO_PI = 2.0 * np.pi
 
 #: The 11 bodies in the order of the card (section 3) and of :func:`twist_shaping`.
 BODY_NAMES: tuple[str, ...] = (
-    "screw_1L", "screw_1R", "screw_2L", "screw_2R", "arm_1", "arm_2",
-    "forearm_1", "forearm_2", "nut_1", "nut_2", "peppermill",
+    "screw_1L",
+    "screw_1R",
+    "screw_2L",
+    "screw_2R",
+    "arm_1",
+    "arm_2",
+    "forearm_1",
+    "forearm_2",
+    "nut_1",
+    "nut_2",
+    "peppermill",
 )
 #: Speed (rad/s) of the tanh smoothing of the optional Coulomb friction:
 #: ``tau_c = coulomb * tanh(psi_dot / COULOMB_SPEED)``.
@@ -129,8 +138,14 @@ def _wrench_force(wrench: ArrayLike | None, n: int) -> Array | None:
 
 
 def _torques(
-    x: Array, xd: Array, xdd: Array, P: PMCParameters, grav: float | Array,
-    fext: Array | None, friction: bool, coulomb: float,
+    x: Array,
+    xd: Array,
+    xdd: Array,
+    P: PMCParameters,
+    grav: float | Array,
+    fext: Array | None,
+    friction: bool,
+    coulomb: float,
 ) -> Array:
     """Motor torques (N, 4) by the projected-acceleration form of the NOC (module doc)."""
     k = P.q / TWO_PI
@@ -149,18 +164,22 @@ def _torques(
     Dw, Dh = L.Dw, L.Dh
     # elbow acceleration E_dd = r gdd (-s, c) - r gd^2 (c, s); forearm c.o.m. at (E + P)/2
     rg2 = r * gd * gd
-    fw = (0.5 * mf) * (wdd - r * gdd * s - rg2 * c)                     # m_f a_w
-    fh = (0.5 * mf) * (hdd + r * gdd * c - rg2 * s) + mf * grav         # m_f (a_h + g)
+    fw = (0.5 * mf) * (wdd - r * gdd * s - rg2 * c)  # m_f a_w
+    fh = (0.5 * mf) * (hdd + r * gdd * c - rg2 * s) + mf * grav  # m_f (a_h + g)
     tf = (If / (l2 * l2)) * (Dw * L.Dh_dd - Dh * L.Dw_dd)  # I_f rho_dd / l^2
     # generalized force on the elbow angle g: arm (about the drive axis) + forearm
-    Qg = ((P.I_arm + ma * ca * ca) * gdd + (ma * ca) * grav * c
-          + (0.5 * r) * (c * fh - s * fw) - (r * tf) * (Dw * c + Dh * s))
+    Qg = (
+        (P.I_arm + ma * ca * ca) * gdd
+        + (ma * ca) * grav * c
+        + (0.5 * r) * (c * fh - s * fw)
+        - (r * tf) * (Dw * c + Dh * s)
+    )
     # on the nut coordinates (w, h) of the limb: forearm, nut, peppermill
     Qw = 0.5 * fw - Dh * tf
     Qh = 0.5 * fh + Dw * tf + mn * (hdd + grav)
     Fz = mp * (Xdd[2] + grav)
     Fphi = P.I_pm * Xdd[3]
-    Fu = (ma + mf + 2.0 * mn + mp) * Xdd[:2]                           # axial/translation
+    Fu = (ma + mf + 2.0 * mn + mp) * Xdd[:2]  # axial/translation
     if fext is not None:
         Fe = fext.T
         Fu = Fu - Fe[:2]
@@ -315,8 +334,11 @@ def twist_shaping(
 
 
 def twist_shaping_rate(
-    poses: ArrayLike, velocities: ArrayLike, params: PMCParameters | None = None,
-    *, check: bool = True,
+    poses: ArrayLike,
+    velocities: ArrayLike,
+    params: PMCParameters | None = None,
+    *,
+    check: bool = True,
 ) -> Array:
     """Time derivatives ``T_i_dot`` of :func:`twist_shaping` along ``x_dot``, (N, 11, 6, 4).
 
@@ -362,8 +384,11 @@ def mass_matrix(
 
 
 def _state(
-    poses: ArrayLike, velocities: ArrayLike, accelerations: ArrayLike | None,
-    P: PMCParameters, check: bool,
+    poses: ArrayLike,
+    velocities: ArrayLike,
+    accelerations: ArrayLike | None,
+    P: PMCParameters,
+    check: bool,
 ) -> tuple[Array, Array, Array, bool]:
     x, single = _poses(poses, P, check)
     n = x.shape[0]
@@ -371,8 +396,11 @@ def _state(
     xdd = np.zeros((n, 4)) if accelerations is None else _rows(accelerations, "accelerations", n)
     if check and not (np.isfinite(xd).all() and np.isfinite(xdd).all()):
         raise ParameterError("velocities/accelerations: must be finite", field="velocities")
-    single = single and np.ndim(velocities) == 1 and (
-        accelerations is None or np.ndim(accelerations) == 1)
+    single = (
+        single
+        and np.ndim(velocities) == 1
+        and (accelerations is None or np.ndim(accelerations) == 1)
+    )
     return x, xd, xdd, single
 
 
@@ -425,13 +453,23 @@ def inverse_dynamics(
 
 
 def motor_torques(
-    trajectory: PoseTrajectory, params: PMCParameters | None = None,
-    wrench: ArrayLike | None = None, *, coulomb: float = 0.0,
+    trajectory: PoseTrajectory,
+    params: PMCParameters | None = None,
+    wrench: ArrayLike | None = None,
+    *,
+    coulomb: float = 0.0,
 ) -> Array:
     """Motor torques (N, 4) along a :class:`PoseTrajectory` (its pose derivatives)."""
     P = trajectory.params if params is None else params
-    return inverse_dynamics(trajectory.poses, trajectory.velocities, trajectory.accelerations,
-                            P, wrench, check=False, coulomb=coulomb)
+    return inverse_dynamics(
+        trajectory.poses,
+        trajectory.velocities,
+        trajectory.accelerations,
+        P,
+        wrench,
+        check=False,
+        coulomb=coulomb,
+    )
 
 
 def _psi_ddot_bias(x: Array, xd: Array, P: PMCParameters) -> Array:
@@ -440,23 +478,40 @@ def _psi_ddot_bias(x: Array, xd: Array, P: PMCParameters) -> Array:
     X, Xd = x.T, xd.T
     kk = np.array([[-k], [k]])
     zero = np.zeros_like(X[:2])
-    L = limb_motion(X[1::-1], X[2] + kk * X[3], Xd[1::-1], Xd[2] + kk * Xd[3], zero, zero,
-                    None, None, P, angle=False)
+    L = limb_motion(
+        X[1::-1],
+        X[2] + kk * X[3],
+        Xd[1::-1],
+        Xd[2] + kk * Xd[3],
+        zero,
+        zero,
+        None,
+        None,
+        P,
+        angle=False,
+    )
     t = (P.G * _LIMB_SIGN * L.g_dd).T  # psi_L, psi_R = +-A u_ddot + G theta_ddot, u_ddot = 0
     return np.column_stack((t[:, 0], t[:, 0], t[:, 1], t[:, 1]))
 
 
 def bias_forces(
-    poses: ArrayLike, velocities: ArrayLike, params: PMCParameters | None = None,
-    wrench: ArrayLike | None = None, *, check: bool = True, gravity: bool = True,
-    friction: bool = True, coulomb: float = 0.0,
+    poses: ArrayLike,
+    velocities: ArrayLike,
+    params: PMCParameters | None = None,
+    wrench: ArrayLike | None = None,
+    *,
+    check: bool = True,
+    gravity: bool = True,
+    friction: bool = True,
+    coulomb: float = 0.0,
 ) -> Array:
     """``C psi_dot - gamma - eta - delta`` (N, 4), so ``tau = I psi_ddot + bias`` (eq. 4a)."""
     P = _params(params)
     x, xd, _, single = _state(poses, velocities, None, P, check)
     fext = _wrench_force(wrench, x.shape[0])
-    tau0 = _torques(x, xd, np.zeros_like(x), P, P.g if gravity else 0.0, fext, friction,
-                    float(coulomb))
+    tau0 = _torques(
+        x, xd, np.zeros_like(x), P, P.g if gravity else 0.0, fext, friction, float(coulomb)
+    )
     out = tau0 - np.einsum("nij,nj->ni", _mass_d(x, P), _psi_ddot_bias(x, xd, P))
     return out[0] if single else out
 
@@ -466,9 +521,14 @@ def _solve(M: Array, b: Array) -> Array:
 
 
 def forward_dynamics(
-    poses: ArrayLike, velocities: ArrayLike, torques: ArrayLike,
-    params: PMCParameters | None = None, wrench: ArrayLike | None = None,
-    *, check: bool = False, coulomb: float = 0.0,
+    poses: ArrayLike,
+    velocities: ArrayLike,
+    torques: ArrayLike,
+    params: PMCParameters | None = None,
+    wrench: ArrayLike | None = None,
+    *,
+    check: bool = False,
+    coulomb: float = 0.0,
 ) -> Array:
     """Motor accelerations ``psi_ddot = I^-1 (tau - C psi_dot + gamma + eta + delta)``, (N, 4).
 
@@ -488,8 +548,15 @@ def forward_dynamics(
     return out[0] if single else out
 
 
-def _pose_acc(x: Array, xd: Array, tau: Array, P: PMCParameters, fext: Array | None,
-              coulomb: float = 0.0, friction: bool = True) -> Array:
+def _pose_acc(
+    x: Array,
+    xd: Array,
+    tau: Array,
+    P: PMCParameters,
+    fext: Array | None,
+    coulomb: float = 0.0,
+    friction: bool = True,
+) -> Array:
     """Solve ``A(x) x_ddot = tau - tau(x, x_dot, 0)`` with ``A = I J`` (the x_ddot -> tau map).
 
     ``tau`` is affine in ``x_ddot``, and at ``x_dot = 0`` without gravity its linear part alone:
@@ -501,7 +568,7 @@ def _pose_acc(x: Array, xd: Array, tau: Array, P: PMCParameters, fext: Array | N
     V[:n] = xd
     Acc = np.zeros((5 * n, 4))
     for j in range(4):
-        Acc[(j + 1) * n:(j + 2) * n, j] = 1.0
+        Acc[(j + 1) * n : (j + 2) * n, j] = 1.0
     grav = np.zeros(5 * n)
     grav[:n] = P.g
     fe = None
@@ -514,9 +581,15 @@ def _pose_acc(x: Array, xd: Array, tau: Array, P: PMCParameters, fext: Array | N
 
 
 def pose_accelerations(
-    poses: ArrayLike, velocities: ArrayLike, torques: ArrayLike,
-    params: PMCParameters | None = None, wrench: ArrayLike | None = None,
-    *, check: bool = False, coulomb: float = 0.0, friction: bool = True,
+    poses: ArrayLike,
+    velocities: ArrayLike,
+    torques: ArrayLike,
+    params: PMCParameters | None = None,
+    wrench: ArrayLike | None = None,
+    *,
+    check: bool = False,
+    coulomb: float = 0.0,
+    friction: bool = True,
 ) -> Array:
     """Pose accelerations ``x_ddot`` (N, 4) under motor torques.
 
@@ -530,8 +603,11 @@ def pose_accelerations(
 
 
 def energy(
-    poses: ArrayLike, velocities: ArrayLike, params: PMCParameters | None = None,
-    *, check: bool = True,
+    poses: ArrayLike,
+    velocities: ArrayLike,
+    params: PMCParameters | None = None,
+    *,
+    check: bool = True,
 ) -> tuple[Array, Array]:
     """Kinetic and potential energy of the 11 bodies (J), each of shape (N,).
 
@@ -557,9 +633,13 @@ def energy(
 
 
 def path_coefficients(
-    poses: ArrayLike, dposes_ds: ArrayLike, d2poses_ds2: ArrayLike,
-    params: PMCParameters | None = None, wrench: ArrayLike | None = None,
-    *, check: bool = True,
+    poses: ArrayLike,
+    dposes_ds: ArrayLike,
+    d2poses_ds2: ArrayLike,
+    params: PMCParameters | None = None,
+    wrench: ArrayLike | None = None,
+    *,
+    check: bool = True,
 ) -> tuple[Array, Array, Array]:
     """Coefficients of ``tau = a(s) s_ddot + b(s) s_dot^2 + c(s)`` along a path ``x(s)``.
 
@@ -581,9 +661,17 @@ def path_coefficients(
     grav = np.concatenate((np.zeros(2 * n), np.full(n, P.g)))
     fe = _wrench_force(wrench, n)
     fext = None if fe is None else np.concatenate((zero, zero, fe))
-    tau = _torques(X, np.concatenate((zero, xs, zero)), np.concatenate((xs, xss, zero)),
-                   P, grav, fext, False, 0.0)
-    return tau[:n], tau[n:2 * n], tau[2 * n:]
+    tau = _torques(
+        X,
+        np.concatenate((zero, xs, zero)),
+        np.concatenate((xs, xss, zero)),
+        P,
+        grav,
+        fext,
+        False,
+        0.0,
+    )
+    return tau[:n], tau[n : 2 * n], tau[2 * n :]
 
 
 # --------------------------------------------------------------------------- simulation
@@ -671,19 +759,37 @@ def simulate(
         return _workspace_margin(y[:4], P, cos_beta_max)
 
     leave.terminal = True  # type: ignore[attr-defined]
-    sol = solve_ivp(rhs, t_span, np.concatenate((x0a, xd0)), method=method, rtol=rtol,
-                    atol=atol, t_eval=t_eval, events=leave)
+    sol = solve_ivp(
+        rhs,
+        t_span,
+        np.concatenate((x0a, xd0)),
+        method=method,
+        rtol=rtol,
+        atol=atol,
+        t_eval=t_eval,
+        events=leave,
+    )
     msg = sol.message
     if sol.status == 1:
         msg = f"the pose left the workspace margin at t = {sol.t_events[0][0]:.6g} s"
-    return SimulationResult(t=sol.t, poses=sol.y[:4].T.copy(), velocities=sol.y[4:].T.copy(),
-                            status=int(sol.status), message=str(msg))
+    return SimulationResult(
+        t=sol.t,
+        poses=sol.y[:4].T.copy(),
+        velocities=sol.y[4:].T.copy(),
+        status=int(sol.status),
+        message=str(msg),
+    )
 
 
 def rk4_step(
-    x: ArrayLike, xdot: ArrayLike, tau: ArrayLike, dt: float,
-    params: PMCParameters | None = None, wrench: ArrayLike | None = None,
-    *, coulomb: float = 0.0,
+    x: ArrayLike,
+    xdot: ArrayLike,
+    tau: ArrayLike,
+    dt: float,
+    params: PMCParameters | None = None,
+    wrench: ArrayLike | None = None,
+    *,
+    coulomb: float = 0.0,
 ) -> tuple[Array, Array]:
     """One classical Runge-Kutta step of the forward dynamics, torque held over the step.
 

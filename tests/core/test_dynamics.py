@@ -40,9 +40,23 @@ from pmc_core.trajectory import adept_pose
 
 DEFAULT = PMCParameters()
 # another robot: other geometry and inertia, a payload (used with a wrench)
-OTHER = PMCParameters(p=0.05, q=0.03, G=24.0, r=0.32, l=0.47, J_screw=3.0e-4, m_arm=1.2,
-                      c_arm=0.12, I_arm=0.012, m_forearm=0.6, m_nut=0.25, m_pm=1.8,
-                      I_pm=3.0e-3, payload=0.7, b_motor=3.0e-4)
+OTHER = PMCParameters(
+    p=0.05,
+    q=0.03,
+    G=24.0,
+    r=0.32,
+    l=0.47,
+    J_screw=3.0e-4,
+    m_arm=1.2,
+    c_arm=0.12,
+    I_arm=0.012,
+    m_forearm=0.6,
+    m_nut=0.25,
+    m_pm=1.8,
+    I_pm=3.0e-3,
+    payload=0.7,
+    b_motor=3.0e-4,
+)
 WRENCH = np.array([0.3, -0.2, 0.15, 2.0, -1.5, -4.0])
 
 
@@ -51,8 +65,14 @@ def workspace_poses(n, seed=0, params=None):
     rng = np.random.default_rng(seed)
     out, count = [], 0
     while count < n:
-        x = np.column_stack([rng.uniform(0.05, 0.6, 4 * n), rng.uniform(0.05, 0.6, 4 * n),
-                             rng.uniform(-0.7, -0.15, 4 * n), rng.uniform(-7, 7, 4 * n)])
+        x = np.column_stack(
+            [
+                rng.uniform(0.05, 0.6, 4 * n),
+                rng.uniform(0.05, 0.6, 4 * n),
+                rng.uniform(-0.7, -0.15, 4 * n),
+                rng.uniform(-7, 7, 4 * n),
+            ]
+        )
         ok = np.ones(len(x), bool)
         for i in range(len(x)):
             try:
@@ -109,10 +129,22 @@ def lagrange_model(P):
         return ca.mtimes(ca.jacobian(q, x), xd)
 
     mp = P.m_pm + P.payload
-    points = [(P.m_arm, A1), (P.m_arm, A2), (P.m_forearm, (E1 + N1) / 2),
-              (P.m_forearm, (E2 + N2) / 2), (P.m_nut, N1), (P.m_nut, N2), (mp, C)]
-    angles = [(P.I_arm, g1), (P.I_arm, g2), (P.m_forearm * P.l**2 / 12, rho1),
-              (P.m_forearm * P.l**2 / 12, rho2), (P.I_pm, phi)]
+    points = [
+        (P.m_arm, A1),
+        (P.m_arm, A2),
+        (P.m_forearm, (E1 + N1) / 2),
+        (P.m_forearm, (E2 + N2) / 2),
+        (P.m_nut, N1),
+        (P.m_nut, N2),
+        (mp, C),
+    ]
+    angles = [
+        (P.I_arm, g1),
+        (P.I_arm, g2),
+        (P.m_forearm * P.l**2 / 12, rho1),
+        (P.m_forearm * P.l**2 / 12, rho2),
+        (P.I_pm, phi),
+    ]
     angles += [(P.J_screw, psi[j]) for j in range(4)]
     T, V = 0, 0
     for m, p in points:
@@ -122,8 +154,12 @@ def lagrange_model(P):
     for inertia, ang in angles:
         T += 0.5 * inertia * rate(ang) ** 2
     p_x = ca.gradient(T, xd)
-    F = (ca.mtimes(ca.hessian(T, xd)[0], xdd) + ca.mtimes(ca.jacobian(p_x, x), xd)
-         - ca.gradient(T, x) + ca.gradient(V, x))
+    F = (
+        ca.mtimes(ca.hessian(T, xd)[0], xdd)
+        + ca.mtimes(ca.jacobian(p_x, x), xd)
+        - ca.gradient(T, x)
+        + ca.gradient(V, x)
+    )
     J = ca.jacobian(psi, x)
     Q_fric = -ca.mtimes(J.T, P.b_motor * ca.mtimes(J, xd))
     Q_wr = ca.mtimes(ca.jacobian(C, x).T, wr[3:]) + ca.mtimes(ca.jacobian(phi, x).T, wr[2])
@@ -192,8 +228,7 @@ def test_noc_sums_over_twist_shaping_matrices_agree_with_fast_path(P, wrench):
     W = np.zeros((40, 11, 6, 6))
     W[:, :, :3, :3] = cpm(t[:, :, :3])
     I = np.einsum("nbki,bkl,nblj->nij", T, M, T)
-    C = (np.einsum("nbki,bkl,nblj->nij", T, M, Td)
-         + np.einsum("nbki,nbkl,blm,nbmj->nij", T, W, M, T))
+    C = np.einsum("nbki,bkl,nblj->nij", T, M, Td) + np.einsum("nbki,nbkl,blm,nbmj->nij", T, W, M, T)
     wG = np.zeros((40, 11, 6))
     wG[:, :, 5] = -P.g * M[:, 5, 5]
     wE = np.zeros((40, 11, 6))
@@ -287,14 +322,16 @@ def test_static_payload_changes_torques_by_jacobian_transpose():
     x = workspace_poses(50, seed=8)
     z = np.zeros_like(x)
     m = 0.8
-    d_tau = (inverse_dynamics(x, z, z, DEFAULT.replace(payload=m))
-             - inverse_dynamics(x, z, z, DEFAULT))
+    d_tau = inverse_dynamics(x, z, z, DEFAULT.replace(payload=m)) - inverse_dynamics(
+        x, z, z, DEFAULT
+    )
     J = jacobian(x)
     ref = np.linalg.solve(np.swapaxes(J, 1, 2), np.array([0, 0, m * DEFAULT.g, 0])[None, :, None])
     np.testing.assert_allclose(d_tau, ref[..., 0], rtol=1e-10, atol=1e-13)
     # and a downward force on C is the same thing as that payload
-    d_w = (inverse_dynamics(x, z, z, wrench=[0, 0, 0, 0, 0, -m * DEFAULT.g])
-           - inverse_dynamics(x, z, z))
+    d_w = inverse_dynamics(x, z, z, wrench=[0, 0, 0, 0, 0, -m * DEFAULT.g]) - inverse_dynamics(
+        x, z, z
+    )
     np.testing.assert_allclose(d_w, d_tau, rtol=1e-10, atol=1e-13)
 
 
@@ -305,8 +342,9 @@ def test_friction_terms():
     visc = inverse_dynamics(x, xd, xdd)
     np.testing.assert_allclose(visc - base, DEFAULT.b_motor * psi_d, rtol=1e-9, atol=1e-14)
     coul = inverse_dynamics(x, xd, xdd, coulomb=0.02)
-    np.testing.assert_allclose(coul - visc, 0.02 * np.tanh(psi_d / COULOMB_SPEED), rtol=1e-9,
-                               atol=1e-14)
+    np.testing.assert_allclose(
+        coul - visc, 0.02 * np.tanh(psi_d / COULOMB_SPEED), rtol=1e-9, atol=1e-14
+    )
 
 
 def test_path_coefficients_reproduce_inverse_dynamics_without_friction():
@@ -332,8 +370,10 @@ def test_shapes_single_rows_and_errors():
     np.testing.assert_allclose(inverse_dynamics(x[1], xd[1], xdd[1]), tau[1], rtol=1e-13)
     assert mass_matrix(x[0]).shape == (4, 4)
     # a constant (6,) wrench equals the same wrench per sample
-    np.testing.assert_allclose(inverse_dynamics(x, xd, xdd, wrench=WRENCH),
-                               inverse_dynamics(x, xd, xdd, wrench=np.tile(WRENCH, (3, 1))))
+    np.testing.assert_allclose(
+        inverse_dynamics(x, xd, xdd, wrench=WRENCH),
+        inverse_dynamics(x, xd, xdd, wrench=np.tile(WRENCH, (3, 1))),
+    )
     with pytest.raises(DimensionError, match="velocities: expected shape"):
         inverse_dynamics(x, xd[:2], xdd)
     with pytest.raises(DimensionError, match="wrench"):
@@ -346,7 +386,8 @@ def test_motor_torques_on_a_trajectory():
     tr = adept_cycle(2.0)
     tau = motor_torques(tr)
     np.testing.assert_allclose(
-        tau, inverse_dynamics(tr.poses, tr.velocities, tr.accelerations), rtol=1e-14)
+        tau, inverse_dynamics(tr.poses, tr.velocities, tr.accelerations), rtol=1e-14
+    )
     # sanity of scale: the 2 Hz cycle stays below the motors' peak torque
     assert 0.5 < np.abs(tau).max() < DEFAULT.tau_max
 
@@ -375,8 +416,9 @@ def test_free_motion_conserves_energy():
 
 
 def test_simulation_stops_at_the_workspace_boundary():
-    res = simulate((0.0, 2.0), np.array([0.25, 0.25, -0.45, 0.0]), np.zeros(4),
-                   lambda t, x, xd: np.zeros(4))
+    res = simulate(
+        (0.0, 2.0), np.array([0.25, 0.25, -0.45, 0.0]), np.zeros(4), lambda t, x, xd: np.zeros(4)
+    )
     assert res.status == 1 and "left the workspace" in res.message
     assert 0.1 < res.t[-1] < 2.0
 
@@ -386,8 +428,7 @@ def test_rk4_step_converges_to_scipy_solution():
     v0 = np.array([0.1, -0.05, 0.2, 1.0])
     tau = np.array([0.2, -0.1, 0.15, 0.05])
     Tend = 0.05
-    ref = simulate((0.0, Tend), x0, v0, lambda t, x, xd: tau, OTHER, WRENCH, rtol=1e-12,
-                   atol=1e-14)
+    ref = simulate((0.0, Tend), x0, v0, lambda t, x, xd: tau, OTHER, WRENCH, rtol=1e-12, atol=1e-14)
     errs = []
     for n in (5, 10):
         x, v = x0, v0
@@ -419,7 +460,6 @@ def test_torque_scheduling_meets_the_issue_target():
     direct = motor_torques(res.trajectory)
     inner = slice(10, -10)  # the grid derivative's one-sided ends differ from the chain rule
     assert rel(direct[inner], res.torque_scheduled[inner]) < 1e-3
-
 
 
 def test_limits_report_keeps_and_exceedance_against_independent_peaks():
