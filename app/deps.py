@@ -21,8 +21,9 @@ _api_key_header = APIKeyHeader(
 )
 
 
-def app_settings(request: Request) -> Settings:
-    """The settings the app was built with (``create_app(settings)``)."""
+async def app_settings(request: Request) -> Settings:
+    """The settings the app was built with (``create_app(settings)``). ``async``: FastAPI
+    runs a plain ``def`` dependency in the thread pool, a thread hop on every request."""
     settings: Settings = request.app.state.settings
     return settings
 

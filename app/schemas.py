@@ -13,6 +13,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from pmc_core import PoseTrajectory, adept_cycle, schedule
+from pmc_core.trajectory import MIN_SAMPLES
 
 __all__ = [
     "ADEPT_DEFAULTS",
@@ -25,6 +26,7 @@ __all__ = [
     "Limits",
     "Peaks",
     "RobotParameters",
+    "SCHEDULE_EXAMPLES",
     "ScheduleRequest",
     "ScheduleResponse",
     "ScheduleSummary",
@@ -88,13 +90,17 @@ class Trajectory(_Model):
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE_TRAJECTORY]})
 
+    # minItems is declared for clients and fuzzers; the check itself is the library's, whose
+    # message names the field and the count ("times: at least 5 samples are needed, got 4")
     times: list[float] = Field(
-        ..., description="strictly increasing sample times (s), N >= 5"
+        ..., description="strictly increasing sample times (s), N >= 5",
+        json_schema_extra={"minItems": MIN_SAMPLES},
     )
     poses: list[Vec4] = Field(
         ...,
         description="N poses [xc, yc, zc, phi] in the request's units (default m, rad); "
         "workspace xc > 0, yc > 0, zc < 0",
+        json_schema_extra={"minItems": MIN_SAMPLES},
     )
 
 
@@ -160,6 +166,34 @@ class ScheduleRequest(_Model):
     )
 
 
+#: Bodies of ``POST /v1/schedule`` for the docs' "Try it out" (each one a 200; a test posts them).
+SCHEDULE_EXAMPLES: dict[str, dict[str, Any]] = {
+    "adept": {
+        "summary": "Adept cycle, library defaults",
+        "description": "N = 11 samples of the reference cycle; automatic critical points on "
+        "the motor torques",
+        "value": {"trajectory": EXAMPLE_TRAJECTORY},
+    },
+    "options": {
+        "summary": "Explicit critical points, payload, tighter torque limit",
+        "description": "Table 1's points (t and B as fractions of T), 0.5 kg payload, "
+        "tau_max 8 N*m, the cycle stretched to 1.2 s",
+        "value": {
+            "trajectory": EXAMPLE_TRAJECTORY,
+            "cycle_time": 1.2,
+            "critical_points": [
+                {"t": 0.15, "A": 0.5, "B": 0.15}, {"t": 0.31, "A": 0.3, "B": 0.12},
+                {"t": 0.69, "A": 0.3, "B": 0.12}, {"t": 0.85, "A": 0.5, "B": 0.15},
+            ],
+            "basis": "torque",
+            "robot": {"tau_max": 8.0},
+            "payload": 0.5,
+            "units": {"length": "m", "angle": "rad"},
+        },
+    },
+}
+
+
 class PeakStats(BaseModel):
     original: Vec4 = Field(..., description="peak |value| per motor before scheduling")
     scheduled: Vec4 = Field(..., description="peak |value| per motor after scheduling")
@@ -174,22 +208,24 @@ class Peaks(BaseModel):
 
 
 class RmsStats(BaseModel):
-    original: Vec4
-    scheduled: Vec4
+    original: Vec4 = Field(..., description="RMS value per motor before scheduling")
+    scheduled: Vec4 = Field(..., description="RMS value per motor after scheduling")
 
 
 class Rms(BaseModel):
-    acceleration: RmsStats
-    torque: RmsStats | None = None
+    acceleration: RmsStats = Field(..., description="motor accelerations (angle unit/s^2)")
+    torque: RmsStats | None = Field(
+        None, description="motor torques (N*m); only with basis 'torque'"
+    )
 
 
 class LimitCheck(BaseModel):
     ok: bool = Field(..., description="every limit kept")
     peak_speed: float = Field(..., description="largest motor speed (angle unit/s)")
-    speed_ok: bool
+    speed_ok: bool = Field(..., description="peak_speed <= omega_max")
     speed_exceedance: float = Field(..., description="peak_speed / omega_max - 1, at least 0")
     peak_torque: float | None = Field(None, description="largest motor torque (N*m)")
-    torque_ok: bool | None = None
+    torque_ok: bool | None = Field(None, description="peak_torque <= tau_max")
     torque_exceedance: float | None = Field(None, description="peak / tau_max - 1, >= 0")
 
 
@@ -204,12 +240,14 @@ class ScheduleSummary(BaseModel):
     """What a PLC needs: ``include=summary``."""
 
     cycle_time: float = Field(..., description="T (s), kept by the scheduled grid")
-    basis: Basis
-    critical_points: list[CriticalPoint]
+    basis: Basis = Field(..., description="signal the critical points were chosen on")
+    critical_points: list[CriticalPoint] = Field(
+        ..., description="the points applied (t and B as fractions of T); empty for 'optimal'"
+    )
     peaks: Peaks
     limits: Limits
-    status: str
-    message: str
+    status: str = Field(..., description="the library's status of the schedule")
+    message: str = Field(..., description="human-readable status")
     units: Units
     optimizer: dict[str, Any] | None = Field(
         None, description="'optimal' only: the optimiser's report (pmc_core.optimal)"
@@ -248,19 +286,23 @@ class AdeptResponse(BaseModel):
 
 
 class RobotParameter(BaseModel):
-    value: float
-    unit: str
-    description: str
+    value: float = Field(..., description="default value, in `unit`")
+    unit: str = Field(..., description="SI unit", examples=["kg"])
+    description: str = Field(..., description="what the parameter is (model card)")
 
 
 class RobotParameters(BaseModel):
-    name: str = Field(..., examples=["default"])
-    parameters: dict[str, RobotParameter]
+    name: str = Field(..., examples=["default"], description="name of the parameter set")
+    parameters: dict[str, RobotParameter] = Field(
+        ..., description="by the model card's names; overridable under `robot` in a body"
+    )
 
 
 class Health(BaseModel):
-    status: str
-    checks: dict[str, str] = Field(default_factory=dict)
+    status: str = Field(..., description="ok | ready | not_ready", examples=["ok"])
+    checks: dict[str, str] = Field(
+        default_factory=dict, description="readiness: warm-up result per basis ('ok' or why not)"
+    )
 
 
 class ErrorBody(BaseModel):

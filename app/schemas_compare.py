@@ -6,14 +6,18 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, BeforeValidator, Field
 
-from pmc_core.toppra_compare import (
-    DEFAULT_COMPUTE_LIMIT,
-    DEFAULT_GRIDPOINTS,
-    MAX_GRIDPOINTS,
-    MIN_SEGMENT_INTERVALS,
-)
-
+from .libdefaults import constants
 from .schemas import ScheduleRequest, Units
+
+# read from pmc_core.toppra_compare's source: importing it loads toppra and matplotlib
+_TOPPRA = constants(
+    "pmc_core.toppra_compare",
+    "DEFAULT_COMPUTE_LIMIT", "DEFAULT_GRIDPOINTS", "MAX_GRIDPOINTS", "MIN_SEGMENT_INTERVALS",
+)
+DEFAULT_COMPUTE_LIMIT: float = _TOPPRA["DEFAULT_COMPUTE_LIMIT"]
+DEFAULT_GRIDPOINTS: int = _TOPPRA["DEFAULT_GRIDPOINTS"]
+MAX_GRIDPOINTS: int = _TOPPRA["MAX_GRIDPOINTS"]
+MIN_SEGMENT_INTERVALS: int = _TOPPRA["MIN_SEGMENT_INTERVALS"]
 
 __all__ = ["CompareMethod", "CompareToppraRequest", "CompareToppraResponse", "MAX_COMPUTE_LIMIT"]
 

@@ -2,23 +2,20 @@
 
 from __future__ import annotations
 
-import inspect
 from typing import Annotated, Any
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
-from pmc_core.cycle_time import minimum_cycle_time
-
+from .libdefaults import signature_defaults
 from .schemas import SCHEDULE_DEFAULTS, Trajectory, Units, Vec6
 
 __all__ = ["CycleTimeMethod", "MinimumCycleTimeRequest", "MinimumCycleTimeResponse"]
 
 #: Defaults of :func:`pmc_core.cycle_time.minimum_cycle_time` (the API takes them over).
-CYCLE_TIME_DEFAULTS: dict[str, Any] = {
-    name: p.default
-    for name, p in inspect.signature(minimum_cycle_time).parameters.items()
-    if p.default is not inspect.Parameter.empty
-}
+#: Read from the source: importing pmc_core.cycle_time loads casadi.
+CYCLE_TIME_DEFAULTS: dict[str, Any] = signature_defaults(
+    "pmc_core.cycle_time", "minimum_cycle_time"
+)
 #: Largest compute budget of the optimal solve a request may ask for (s).
 MAX_TIME_LIMIT = 30.0
 

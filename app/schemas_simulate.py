@@ -13,8 +13,8 @@ from typing import Annotated, Any, Literal
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
 
 from pmc_core import adept_cycle
-from pmc_core.control import simulate_closed_loop
 
+from .libdefaults import signature_defaults
 from .schemas import Trajectory, Units, Vec4
 
 __all__ = [
@@ -39,7 +39,10 @@ def _defaults(func: Any) -> dict[str, Any]:
 
 
 #: Defaults of :func:`pmc_core.control.simulate_closed_loop`.
-SIMULATE_DEFAULTS: dict[str, Any] = _defaults(simulate_closed_loop)
+#: Read from the source: importing pmc_core.control loads scipy.signal.
+SIMULATE_DEFAULTS: dict[str, Any] = signature_defaults(
+    "pmc_core.control.simulate", "simulate_closed_loop"
+)
 _ADEPT = _defaults(adept_cycle)
 #: Most controller samples (duration x control_rate) one request may simulate (~1 ms each).
 MAX_SIMULATION_STEPS = 20_000

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 import orjson
+from starlette.background import BackgroundTask
 
 from pmc_core import (
     ParameterError,
@@ -28,7 +29,10 @@ from pmc_core import (
 from .errors import ApiError
 from .schemas import ScheduleRequest, Units
 
-__all__ = ["LENGTH_TO_M", "ANGLE_TO_RAD", "encode", "run_adept", "run_schedule", "warm_up"]
+__all__ = [
+    "ANGLE_TO_RAD", "LENGTH_TO_M", "encode", "release_memory", "release_task", "run_adept",
+    "run_schedule", "warm_up",
+]
 
 #: Factor from a length unit to metres.
 LENGTH_TO_M = {"m": 1.0, "mm": 1e-3}
@@ -58,6 +62,14 @@ def release_memory(samples: int) -> None:
     per-thread arenas; the worker threads would otherwise hold ~100 MB after N = 1e5)."""
     if _malloc_trim is not None and samples >= TRIM_SAMPLES:
         _malloc_trim(0)
+
+
+def release_task(samples: int) -> BackgroundTask | None:
+    """:func:`release_memory` as a response's background task, only for large requests: a
+    background task is one more thread-pool hop, ~0.1 ms on every small request otherwise."""
+    if _malloc_trim is None or samples < TRIM_SAMPLES:
+        return None
+    return BackgroundTask(release_memory, samples)
 
 
 def _default(obj: Any) -> Any:

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from fastapi import APIRouter
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
-
-from pmc_core.toppra_compare import ComputeLimitError, MethodResult, compare_toppra
 
 from ..deps import SettingsDep
 from ..errors import ApiError
@@ -17,6 +15,9 @@ from ..routing import FastJSONRoute
 from ..schemas import ErrorBody
 from ..schemas_compare import CompareToppraRequest, CompareToppraResponse
 from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encode
+
+if TYPE_CHECKING:
+    from pmc_core.toppra_compare import MethodResult
 
 __all__ = ["router", "run_compare"]
 
@@ -40,6 +41,10 @@ def _method(m: MethodResult, angle: float) -> dict[str, Any]:
 
 def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
     """Validate, compare with the library's defaults for everything not given, encode."""
+    # imported here: toppra (and its matplotlib) load on the first comparison, not in every
+    # idle worker
+    from pmc_core.toppra_compare import ComputeLimitError, compare_toppra
+
     _check_size(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
     params = _robot(req)
     trajectory = build_trajectory(req, params)

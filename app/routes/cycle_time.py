@@ -2,20 +2,21 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from fastapi import APIRouter
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
-from pmc_core.cycle_time import CycleTimeEntry, minimum_cycle_time
-
 from ..deps import SettingsDep
 from ..routing import FastJSONRoute
 from ..schemas import ErrorBody
 from ..schemas_cycle_time import MinimumCycleTimeRequest, MinimumCycleTimeResponse
 from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encode
+
+if TYPE_CHECKING:
+    from pmc_core.cycle_time import CycleTimeEntry
 
 __all__ = ["router", "run_minimum_cycle_time"]
 
@@ -33,6 +34,8 @@ def _entry(e: CycleTimeEntry, angle: float) -> dict[str, Any]:
 
 def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) -> bytes:
     """Validate, compute with the library's defaults for everything not given, encode."""
+    from pmc_core.cycle_time import minimum_cycle_time  # casadi loads on first use
+
     _check_size(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
     params = _robot(req)  # type: ignore[arg-type]  # same fields as ScheduleRequest
     trajectory = build_trajectory(req, params)  # type: ignore[arg-type]

@@ -6,17 +6,22 @@ from collections.abc import Callable, Coroutine, Mapping
 from typing import Annotated, Any, Literal
 
 import orjson
-from fastapi import APIRouter, Query, Request
+from fastapi import APIRouter, Body, Query, Request
 from fastapi.responses import Response
-from starlette.background import BackgroundTask
 from starlette.concurrency import run_in_threadpool
 
 from pmc_core.csvio import ANGLE_TO_RAD, LENGTH_TO_M, CsvError, parse_csv, rows_trajectory
 
 from ..deps import SettingsDep
 from ..routing import FastJSONRoute
-from ..schemas import ErrorBody, ScheduleRequest, ScheduleResponse, ScheduleSummary
-from ..service import release_memory, run_schedule
+from ..schemas import (
+    SCHEDULE_EXAMPLES,
+    ErrorBody,
+    ScheduleRequest,
+    ScheduleResponse,
+    ScheduleSummary,
+)
+from ..service import release_task, run_schedule
 
 #: Query parameters of a ``text/csv`` body (a JSON body has these fields in itself).
 CSV_OPTIONS = ("basis", "cycle_time", "gain", "payload")
@@ -112,7 +117,7 @@ router = APIRouter(tags=["scheduling"], route_class=CsvOrJSONRoute)
     openapi_extra=CSV_OPENAPI,
 )
 async def schedule_trajectory(
-    body: ScheduleRequest,
+    body: Annotated[ScheduleRequest, Body(openapi_examples=SCHEDULE_EXAMPLES)],
     settings: SettingsDep,
     include: Annotated[
         Literal["full", "summary"],
@@ -129,6 +134,5 @@ async def schedule_trajectory(
     content = await run_in_threadpool(
         run_schedule, body, max_samples=settings.max_samples, summary=include == "summary"
     )
-    samples = len(body.trajectory.times)
     return Response(content, media_type="application/json",
-                    background=BackgroundTask(release_memory, samples))
+                    background=release_task(len(body.trajectory.times)))

@@ -10,7 +10,6 @@ from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
 from pmc_core import PMCParameters, PoseTrajectory, adept_cycle
-from pmc_core.control import adept_design_pose, simulate_closed_loop
 
 from ..deps import SettingsDep
 from ..errors import ApiError
@@ -47,6 +46,8 @@ def _motion(
                 f"limit of {max_samples}",
                 {"field": "adept.samples"},
             )
+        from pmc_core.control import adept_design_pose
+
         tr = adept_cycle(req.adept.frequency, req.adept.samples, params=plant)
         return tr, req.adept.frequency, adept_design_pose()
     assert req.trajectory is not None
@@ -66,6 +67,8 @@ def _motion(
 
 def run_simulate(req: SimulateRequest, *, max_samples: int, summary: bool) -> bytes:
     """Build the motion, run :func:`pmc_core.control.simulate_closed_loop`, encode."""
+    from pmc_core.control import simulate_closed_loop  # scipy.signal loads on first use
+
     plant = PMCParameters.from_dict(req.robot) if req.robot else PMCParameters()
     traj, f_adept, pose = _motion(req, plant, max_samples)
     steps = traj.duration * req.control_rate

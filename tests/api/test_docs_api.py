@@ -62,3 +62,25 @@ def test_the_docs_example_trajectory_schedules(client):
     example = spec["components"]["schemas"]["Trajectory"]["examples"][0]
     r = client.post("/v1/schedule", json={"trajectory": example})
     assert r.status_code == 200, r.text
+
+
+def test_every_schedule_body_example_of_the_docs_schedules(client):
+    """The request-body examples of POST /v1/schedule ("Try it out" starts from the first) are
+    valid requests; the trajectory's N >= 5 is declared as minItems, its check and message
+    stay the library's."""
+    spec = client.get("/openapi.json").json()
+    media = spec["paths"]["/v1/schedule"]["post"]["requestBody"]["content"]["application/json"]
+    examples = media["examples"]
+    assert list(examples)[0] == "adept" and len(examples) >= 2
+    for name, ex in examples.items():
+        r = client.post("/v1/schedule", json=ex["value"])
+        assert r.status_code == 200, (name, r.text)
+        assert r.json()["cycle_time"] == ex["value"].get("cycle_time", 1.0)
+    props = spec["components"]["schemas"]["Trajectory"]["properties"]
+    assert props["times"]["minItems"] == props["poses"]["minItems"] == 5
+    short = {"times": [0.0, 0.1, 0.2, 0.3], "poses": examples["adept"]["value"]["trajectory"]
+             ["poses"][:4]}
+    r = client.post("/v1/schedule", json={"trajectory": short})
+    assert r.status_code == 422
+    assert r.json()["message"] == "times: at least 5 samples are needed, got 4"
+    assert r.json()["detail"]["field"] == "trajectory.times"
