@@ -82,6 +82,8 @@ TABLE1_POINTS: tuple[CriticalPoint, ...] = (
 )
 
 Basis = Literal["torque", "acceleration"]
+#: Time steps (s) inside which float64 holds the grid derivatives (they divide by step^4).
+_STEP_RANGE = (1e-60, 1e60)
 _SQRT3 = sqrt(3.0)
 
 
@@ -181,7 +183,7 @@ def scale_steps(
             field="critical_points",
             index=k,
         )
-    c = cycle_time / float(np.dot(raw, dt))
+    c = 1.0 / float(np.dot(raw, dt / cycle_time))  # scale-free: no overflow at T ~ 1e308
     factor = c * raw
     new_dt = factor * dt
     out = np.empty_like(times)
@@ -387,13 +389,15 @@ def _check_finite(
     wrench: ArrayLike | None,
     *,
     times_field: str,
+    extreme: bool = False,
 ) -> None:
     """Raise when float64 overflowed, naming the input that did it; the result would carry NaN.
 
     The peaks, RMS and peak speeds are maxima and means over every sample, so a NaN or inf
     anywhere shows in them (no extra pass over the (N, 4) arrays). The original motion
     overflowing is the time scale's fault (a 1e-300 s cycle: ``times_field``), its torques the
-    wrench's or the robot's; the scheduled ones alone overflowing are the critical points'.
+    wrench's or the robot's; the scheduled ones alone overflowing are the critical points',
+    unless the steps are ``extreme`` (outside ``_STEP_RANGE``: the time scale again).
     """
 
     def finite(name: str, which: str) -> bool:
@@ -402,7 +406,9 @@ def _check_finite(
             values.append(limits[which]["peak_speed"])
         return all(bool(np.isfinite(v).all()) for v in values)
 
-    if not finite("acceleration", "original"):
+    if not finite("acceleration", "original") or (
+        extreme and not all(finite(name, "scheduled") for name in peaks)
+    ):
         raise SchedulingError(
             f"{times_field}: the motor profiles overflow float64 at this time scale",
             field=times_field,
@@ -506,8 +512,22 @@ def schedule(
         points = auto_critical_points(base.times, signal, gain=gain)
     else:
         points = _check_points(critical_points)
-    new_times, factor = scale_steps(base.times, T, points)
-    scheduled, xv, xa = retime_profiles(base, new_times, poses=use_torque)
+    times_field = "times" if cycle_time is None else "cycle_time"
+    # Grid derivatives divide by step^4: beyond these steps float64 breaks them, and a failure
+    # of the scheduled grid is the time scale's fault, not the critical points'.
+    step = T / (len(base.times) - 1)
+    extreme = not _STEP_RANGE[0] < step < _STEP_RANGE[1]
+    try:
+        new_times, factor = scale_steps(base.times, T, points)
+        scheduled, xv, xa = retime_profiles(base, new_times, poses=use_torque)
+    except SchedulingError as exc:
+        if extreme and exc.field == "critical_points":
+            raise SchedulingError(
+                f"{times_field}: time steps of {step:.3g} s are beyond float64's range for "
+                "the grid derivatives",
+                field=times_field,
+            ) from exc
+        raise
     new_traj = base.with_times(new_times)
     original = base.joints
     peaks = {"acceleration": _peaks(original.psi_ddot, scheduled.psi_ddot)}
@@ -528,9 +548,7 @@ def schedule(
         rms["torque"] = {"original": _rms(base.times, tau0), "scheduled": _rms(new_times, tau1)}
         torques = {"original": tau0, "scheduled": tau1}
     limits = _limits(P, torques, {"original": original.psi_dot, "scheduled": scheduled.psi_dot})
-    _check_finite(
-        peaks, rms, limits, wrench, times_field="times" if cycle_time is None else "cycle_time"
-    )
+    _check_finite(peaks, rms, limits, wrench, times_field=times_field, extreme=extreme)
     return ScheduleResult(
         times=new_times,
         ct=factor,

@@ -179,3 +179,11 @@ def test_rms_is_over_each_grid_and_per_cycle_time():
         np.testing.assert_allclose(r.rms[key]["original"], ref0, rtol=1e-4)
         np.testing.assert_allclose(r.rms[key]["scheduled"], ref1, rtol=1e-4)
         assert np.abs(ref1 / ref0 - 1).max() > 1e-3  # the scheduled grid really is another one
+
+
+@pytest.mark.parametrize("T", [7.8e307, 1e-300])
+def test_time_scales_beyond_float64_blame_the_cycle_time_not_the_points(T):
+    """At these steps the grid derivatives (1/step^4) overflow: the cycle time is at fault."""
+    with pytest.raises(SchedulingError, match="cycle_time: ") as err:
+        schedule(adept_cycle(samples=21), basis="acceleration", cycle_time=T)
+    assert err.value.field == "cycle_time"
