@@ -13,6 +13,7 @@ from starlette.concurrency import run_in_threadpool
 from pmc_core.csvio import ANGLE_TO_RAD, LENGTH_TO_M, CsvError, parse_csv, rows_trajectory
 
 from ..deps import SettingsDep
+from ..errors import ApiError
 from ..routing import FastJSONRoute
 from ..schemas import (
     SCHEDULE_EXAMPLES,
@@ -25,6 +26,9 @@ from ..service import release_task, run_schedule
 
 #: Query parameters of a ``text/csv`` body (a JSON body has these fields in itself).
 CSV_OPTIONS = ("basis", "cycle_time", "gain", "payload")
+#: Every query parameter of a ``text/csv`` body; a JSON body with one of them is a 422 (it
+#: was silently ignored: a PLC sending ``?payload=0.5`` got the answer without payload).
+CSV_QUERY = frozenset({"length_unit", "angle_unit", *CSV_OPTIONS})
 #: OpenAPI of the CSV body and its query parameters.
 CSV_OPENAPI: dict[str, Any] = {
     "requestBody": {"content": {"text/csv": {
@@ -34,14 +38,16 @@ CSV_OPENAPI: dict[str, Any] = {
     }}},
     "parameters": [
         {"name": "length_unit", "in": "query", "required": False,
-         "description": "text/csv bodies only: unit of x, y, z",
+         "description": "text/csv bodies only (422 with a JSON body): unit of x, y, z",
          "schema": {"type": "string", "enum": ["m", "mm"], "default": "m"}},
         {"name": "angle_unit", "in": "query", "required": False,
-         "description": "text/csv bodies only: unit of phi (and of the answer's angles)",
+         "description": "text/csv bodies only (422 with a JSON body): unit of phi (and of "
+         "the answer's angles)",
          "schema": {"type": "string", "enum": ["rad", "deg"], "default": "rad"}},
     ] + [
         {"name": name, "in": "query", "required": False,
-         "description": f"text/csv bodies only: as the JSON body's '{name}'",
+         "description": f"text/csv bodies only (422 with a JSON body): as the JSON body's "
+         f"'{name}'",
          "schema": {"type": "string" if name == "basis" else "number"}}
         for name in CSV_OPTIONS
     ],
@@ -74,6 +80,18 @@ def csv_body(data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
     return body
 
 
+def json_body_query(query: Mapping[str, str]) -> None:
+    """422 when a query parameter of ``text/csv`` bodies comes with a JSON body."""
+    for name in query:
+        if name in CSV_QUERY:
+            raise ApiError(
+                422, "invalid_request",
+                f"{name}: query parameter for text/csv bodies only; a JSON body carries "
+                f"{'units' if name.endswith('_unit') else name} as a field of the body",
+                {"field": name, "in": "query", "type": "csv_only"},
+            )  # fmt: skip
+
+
 class CsvOrJSONRoute(FastJSONRoute):
     """JSON bodies as :class:`FastJSONRoute` parses them; a ``text/csv`` body becomes the same
     JSON body (:func:`csv_body`) before validation, so both take one path from there."""
@@ -84,6 +102,7 @@ class CsvOrJSONRoute(FastJSONRoute):
         async def csv_or_json_handler(request: Request) -> Response:
             ctype = request.headers.get("content-type", "").split(";")[0].strip().lower()
             if ctype != "text/csv":
+                json_body_query(request.query_params)
                 return await handler(request)
             doc = await run_in_threadpool(csv_body, await request.body(), request.query_params)
             payload = orjson.dumps(doc, option=orjson.OPT_SERIALIZE_NUMPY)

@@ -145,3 +145,24 @@ def test_spec_documents_the_csv_body(client):
     assert {"length_unit", "angle_unit"} <= {p["name"] for p in op["parameters"]}
     plot = client.get("/openapi.json").json()["paths"]["/v1/schedule/plot"]["post"]
     assert {"image/png", "image/svg+xml"} <= set(plot["responses"]["200"]["content"])
+
+
+@pytest.mark.parametrize("url", ["/v1/schedule", "/v1/schedule/plot?format=svg"])
+@pytest.mark.parametrize(("query", "field"), [("payload=0.5", "payload"),
+                                              ("angle_unit=deg", "angle_unit"),
+                                              ("payload=null&payload=null", "payload")])
+def test_csv_query_parameters_with_a_json_body_are_rejected(client, url, query, field):
+    """The CSV body's query parameters were silently ignored with a JSON body: a client
+    sending ?payload=0.5 got an answer without payload (schemathesis: a schema-violating
+    ?payload=null accepted). Now a 422 naming the parameter."""
+    sep = "&" if "?" in url else "?"
+    r = client.post(f"{url}{sep}{query}", json=adept_body(SMALL))
+    assert r.status_code == 422, r.text
+    err = r.json()
+    assert err["code"] == "invalid_request"
+    assert err["detail"] == {"field": field, "in": "query", "type": "csv_only"}
+    assert err["message"].startswith(f"{field}: query parameter for text/csv bodies only")
+    # the same query with a CSV body is taken
+    r = client.post(f"{url}{sep}{query.split('&')[0]}".replace("payload=null", "payload=0.5"),
+                    content=_csv(), headers={"content-type": "text/csv"})
+    assert r.status_code == 200, r.text
