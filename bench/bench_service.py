@@ -9,8 +9,8 @@ cycle (N = 1001):
    the same for ``include=summary``, and the library call alone for comparison;
 2. two workers (``WORKERS=2``), several concurrent keep-alive clients: requests per second
    (target >= 300);
-3. the resident memory of the one-worker process after the load (target <= 200 MB) and its
-   peak after the large request;
+3. the resident memory of the one-worker process when idle, after the load (target
+   <= 200 MB) and its peak after the large request;
 4. N = 100 000 samples: latency of one request (target <= 1 s).
 
 The client is a minimal raw-socket HTTP/1.1 client, so that little of the machine's CPU goes
@@ -26,6 +26,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -36,32 +37,16 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from pmc_core import PoseTrajectory, adept_cycle, schedule  # noqa: E402
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
+from tests._server import start_server  # noqa: E402
 
 
 def start(workers: int) -> tuple[subprocess.Popen[bytes], int]:
-    port = free_port()
-    env = {**os.environ, "PMC_PORT": str(port), "PMC_HOST": "127.0.0.1", "WORKERS": str(workers),
-           "PMC_ACCESS_LOG": "false", "PMC_LOG_LEVEL": "warning", "PMC_API_KEY": ""}
-    proc = subprocess.Popen([sys.executable, "-m", "pmc_core"], cwd=REPO, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        try:
-            c = Conn(port)
-            status, _ = c.request(b"GET", b"/readyz")
-            c.close()
-            if status == 200:
-                return proc, port
-        except OSError:
-            time.sleep(0.1)
-    proc.kill()
-    raise RuntimeError("server did not start")
+    """``python -m pmc_core`` (what ``make run`` runs) with ``WORKERS``, ready; the tests'
+    start-and-wait code (:func:`tests._server.start_server`)."""
+    log = Path(tempfile.gettempdir()) / f"pmc-bench-{os.getpid()}-{workers}.log"
+    srv = start_server([sys.executable, "-m", "pmc_core"], log, workers=workers,
+                       env={"WORKERS": str(workers), "PMC_LOG_LEVEL": "warning"})
+    return srv.process, int(srv.url.rsplit(":", 1)[1])
 
 
 def stop(proc: subprocess.Popen[bytes]) -> None:
@@ -189,6 +174,8 @@ def main() -> int:
 
     proc, port = start(workers=1)
     try:
+        idle, _ = rss_mb(proc.pid)
+        print(f"  1 worker RSS idle (ready)      {idle:7.1f} MB")
         lat = latencies(port, b"/v1/schedule", body, args.requests)
         summ = latencies(port, b"/v1/schedule?include=summary", body, args.requests)
         p50, p99 = np.percentile(lat, [50, 99]) * 1e3

@@ -22,7 +22,6 @@ import json
 import os
 import random
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -40,14 +39,9 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from pmc_core import adept_cycle  # noqa: E402
+from tests._server import start_uvicorn  # noqa: E402
 
 # ----------------------------------------------------------------------------- the server
-
-
-def free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
 
 
 def assert_loopback(url: str) -> None:
@@ -77,32 +71,11 @@ class Service:
 
 def start_service(workers: int = 2, env: dict[str, str] | None = None,
                   log: Path | None = None, timeout: float = 90.0) -> Service:
-    """``uvicorn --factory app.main:create_app --workers N`` on 127.0.0.1, ready."""
-    port = free_port()
-    full_env = {**os.environ, "PMC_HOST": "127.0.0.1", "PMC_PORT": str(port), "PMC_API_KEY": "",
-                "PMC_ACCESS_LOG": "false", **(env or {})}
-    cmd = [sys.executable, "-m", "uvicorn", "--factory", "app.main:create_app",
-           "--host", "127.0.0.1", "--port", str(port), "--workers", str(workers),
-           "--log-level", "warning", "--no-access-log", "--no-server-header"]
-    log = log or Path(f"/tmp/pmc-load-{port}.log")
-    proc = subprocess.Popen(cmd, cwd=REPO, env=full_env, stdout=log.open("wb"),
-                            stderr=subprocess.STDOUT)
-    svc = Service(proc, f"http://127.0.0.1:{port}", log)
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if proc.poll() is not None:
-            raise RuntimeError(f"server exited: {log.read_text()[-2000:]}")
-        try:
-            if httpx.get(f"{svc.url}/readyz", timeout=1).status_code == 200:
-                # every worker warms up on its own; a few requests make sure both answer
-                for _ in range(4 * workers):
-                    httpx.get(f"{svc.url}/readyz", timeout=5)
-                return svc
-        except httpx.HTTPError:
-            pass
-        time.sleep(0.2)
-    svc.stop()
-    raise RuntimeError("server not ready")
+    """``uvicorn --factory app.main:create_app --workers N`` on 127.0.0.1, ready (the
+    start-and-wait code of the tests, :func:`tests._server.start_uvicorn`)."""
+    log = log or Path(f"/tmp/pmc-load-{os.getpid()}-{time.monotonic_ns()}.log")
+    srv = start_uvicorn(log, workers=workers, env=env, timeout=timeout)
+    return Service(srv.process, srv.url, srv.log)
 
 
 def children(pid: int) -> list[int]:
