@@ -528,7 +528,7 @@ def schedule(
                 field=times_field,
             ) from exc
         raise
-    new_traj = base.with_times(new_times)
+    new_traj = base._retimed(new_times)  # scale_steps checked it strictly increasing
     original = base.joints
     peaks = {"acceleration": _peaks(original.psi_ddot, scheduled.psi_ddot)}
     rms = {

@@ -163,11 +163,16 @@ class PoseTrajectory:
 
     def with_times(self, times: ArrayLike) -> PoseTrajectory:
         """The same poses on another time grid (poses are not re-validated)."""
+        t = _check_times(times)
+        if t.shape != self.times.shape:
+            raise DimensionError("times", f"({len(self)},)", t.shape)
+        return self._retimed(t)
+
+    def _retimed(self, times: Array) -> PoseTrajectory:
+        """:meth:`with_times` for a grid the caller has already checked (the scheduler's)."""
         out = PoseTrajectory.__new__(PoseTrajectory)
         out.params = self.params
-        out.times = _check_times(times)
-        if out.times.shape != self.times.shape:
-            raise DimensionError("times", f"({len(self)},)", out.times.shape)
+        out.times = times
         out.times.setflags(write=False)
         out.poses = self.poses
         return out
