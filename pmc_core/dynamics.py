@@ -39,7 +39,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import solve_ivp
 
 from .errors import DimensionError, ParameterError
 from .kinematics import (
@@ -759,6 +758,8 @@ def simulate(
         return _workspace_margin(y[:4], P, cos_beta_max)
 
     leave.terminal = True  # type: ignore[attr-defined]
+    from scipy.integrate import solve_ivp  # only the simulator needs scipy's integrators
+
     sol = solve_ivp(
         rhs,
         t_span,

@@ -320,8 +320,13 @@ class _Segment:
 
     def instance(self, fixed: bool) -> Any:
         cls = talgo.TOPPRAsd if fixed else talgo.TOPPRA
-        return cls([self.torque, self.speed], self.path, gridpoints=self.grid,
-                   solver_wrapper="seidel", parametrizer="ParametrizeConstAccel")
+        return cls(
+            [self.torque, self.speed],
+            self.path,
+            gridpoints=self.grid,
+            solver_wrapper="seidel",
+            parametrizer="ParametrizeConstAccel",
+        )
 
 
 @dataclass
@@ -341,8 +346,7 @@ def _solve(seg: _Segment, desired: float | None = None) -> _Solution | str:
         inst = seg.instance(desired is not None)
         if desired is not None:
             inst.set_desired_duration(desired)
-            _, sd, _ = inst.compute_parameterization(0.0, 0.0,
-                                                     atol=FIXED_DURATION_RTOL * desired)
+            _, sd, _ = inst.compute_parameterization(0.0, 0.0, atol=FIXED_DURATION_RTOL * desired)
         else:
             _, sd, _ = inst.compute_parameterization(0.0, 0.0)
     except (ToppraError, ValueError, ArithmeticError, AssertionError) as exc:
@@ -373,8 +377,12 @@ def _static_check(segs: list[_Segment], limit: Array) -> str | None:
 
 
 def _solve_all(
-    segs: list[_Segment], b_motor: float, deadline: _Deadline, stage: str,
-    desired: Sequence[float] | None = None, start: Sequence[Array | None] | None = None,
+    segs: list[_Segment],
+    b_motor: float,
+    deadline: _Deadline,
+    stage: str,
+    desired: Sequence[float] | None = None,
+    start: Sequence[Array | None] | None = None,
     fixed_friction: bool = False,
 ) -> list[_Solution] | str:
     """Every segment, with the friction fixed point; the first failure as a message.
@@ -498,17 +506,23 @@ def _limits(value: Any, default: float, name: str) -> Array:
     if arr.ndim == 0:
         arr = np.full(4, float(arr))
     if arr.shape != (4,):
-        raise ParameterError(f"{name}: expected a number or 4 values, got shape {arr.shape}",
-                             field=name)
+        raise ParameterError(
+            f"{name}: expected a number or 4 values, got shape {arr.shape}", field=name
+        )
     if not (np.isfinite(arr).all() and (arr > 0).all()):
-        raise ParameterError(f"{name}: every value must be finite and > 0, got {arr.tolist()}",
-                             field=name)
+        raise ParameterError(
+            f"{name}: every value must be finite and > 0, got {arr.tolist()}", field=name
+        )
     return arr
 
 
 def _evaluate_toppra(
-    segs: list[_Segment], sols: list[_Solution], P: PMCParameters, wrench: Any,
-    torque_limit: Array, speed_limit: Array,
+    segs: list[_Segment],
+    sols: list[_Solution],
+    P: PMCParameters,
+    wrench: Any,
+    torque_limit: Array,
+    speed_limit: Array,
 ) -> dict[str, Any]:
     """Dense and grid measures of a TOPP-RA solution (all segments in sequence)."""
     n = DENSE_PER_INTERVAL
@@ -536,8 +550,12 @@ def _evaluate_toppra(
         jerks.append(np.abs(np.diff(pdd, axis=0) / np.diff(t_abs)[:, None]).max(axis=0))
         # at the gridpoints where a constraint holds (s_N has no interval of its own)
         tq = seg.torque
-        grid_tau.append(tq.a[:-1] * u[:, None] + tq.b[:-1] * (sd[:-1] ** 2)[:, None]
-                        + tq.c[:-1] + P.b_motor * seg.dpsi[:-1] * sd[:-1, None])
+        grid_tau.append(
+            tq.a[:-1] * u[:, None]
+            + tq.b[:-1] * (sd[:-1] ** 2)[:, None]
+            + tq.c[:-1]
+            + P.b_motor * seg.dpsi[:-1] * sd[:-1, None]
+        )
     dense = np.max([np.abs(x).max(axis=0) for x in dense_tau], axis=0)
     gridp = np.max([np.abs(x).max(axis=0) for x in grid_tau], axis=0)
     speed = np.max(speeds, axis=0)
@@ -554,8 +572,13 @@ def _evaluate_toppra(
 
 
 def _ct_entry(
-    trajectory: PoseTrajectory, points: str | Sequence[CriticalPoint], P: PMCParameters,
-    T: float, torque_limit: Array, speed_limit: Array, kw: dict[str, Any],
+    trajectory: PoseTrajectory,
+    points: str | Sequence[CriticalPoint],
+    P: PMCParameters,
+    T: float,
+    torque_limit: Array,
+    speed_limit: Array,
+    kw: dict[str, Any],
 ) -> MethodResult:
     t0 = time.perf_counter()
     extra = {} if kw["gain"] is None else {"gain": kw["gain"]}
@@ -565,14 +588,19 @@ def _ct_entry(
     tau = res.torque_scheduled
     if tau is None:  # the acceleration basis computes no torques
         tr = res.trajectory
-        tau = inverse_dynamics(tr.poses, tr.velocities, tr.accelerations, P, kw["wrench"],
-                               check=False)
+        tau = inverse_dynamics(
+            tr.poses, tr.velocities, tr.accelerations, P, kw["wrench"], check=False
+        )
     dense = np.abs(tau).max(axis=0)
     speed = np.abs(res.scheduled.psi_dot).max(axis=0)
     return MethodResult(
         status="ok",
-        message=(f"optimal C_t ({res.status}: {res.message}), " if points == "optimal" else
-                 f"C_t with {len(res.critical_points)} critical points, ") + "evaluated at "
+        message=(
+            f"optimal C_t ({res.status}: {res.message}), "
+            if points == "optimal"
+            else f"C_t with {len(res.critical_points)} critical points, "
+        )
+        + "evaluated at "
         "every sample of the scheduled trajectory",
         duration=float(res.times[-1] - res.times[0]),
         peak_torque_dense=dense,
@@ -586,19 +614,31 @@ def _ct_entry(
 
 
 def _toppra_entry(
-    segs: list[_Segment], sols: list[_Solution] | str, P: PMCParameters, wrench: Any,
-    torque_limit: Array, speed_limit: Array, t0: float, message: str, **kw: Any,
+    segs: list[_Segment],
+    sols: list[_Solution] | str,
+    P: PMCParameters,
+    wrench: Any,
+    torque_limit: Array,
+    speed_limit: Array,
+    t0: float,
+    message: str,
+    **kw: Any,
 ) -> MethodResult:
     if isinstance(sols, str):
-        return MethodResult(status="failed", message=sols,
-                            compute_ms=1e3 * (time.perf_counter() - t0), **kw)
+        return MethodResult(
+            status="failed", message=sols, compute_ms=1e3 * (time.perf_counter() - t0), **kw
+        )
     ev = _evaluate_toppra(segs, sols, P, wrench, torque_limit, speed_limit)
     ev.update(kw)
-    ev["extra"] = {**ev.get("extra", {}),
-                   "segment_durations": [s.duration for s in sols],
-                   "grid": [seg.grid for seg in segs], "sd": [s.sd for s in sols]}
-    return MethodResult(status="ok", message=message,
-                        compute_ms=1e3 * (time.perf_counter() - t0), **ev)
+    ev["extra"] = {
+        **ev.get("extra", {}),
+        "segment_durations": [s.duration for s in sols],
+        "grid": [seg.grid for seg in segs],
+        "sd": [s.sd for s in sols],
+    }
+    return MethodResult(
+        status="ok", message=message, compute_ms=1e3 * (time.perf_counter() - t0), **ev
+    )
 
 
 def compare_toppra(
@@ -664,24 +704,32 @@ def compare_toppra(
     T = trajectory.duration if cycle_time is None else float(cycle_time)
     if not (np.isfinite(T) and T > 0):
         raise ParameterError(f"cycle_time: must be > 0, got {cycle_time}", field="cycle_time")
-    if isinstance(gridpoints, bool) or int(gridpoints) != gridpoints or not (
-        2 * MIN_SEGMENT_INTERVALS <= gridpoints <= MAX_GRIDPOINTS
+    if (
+        isinstance(gridpoints, bool)
+        or int(gridpoints) != gridpoints
+        or not (2 * MIN_SEGMENT_INTERVALS <= gridpoints <= MAX_GRIDPOINTS)
     ):
         raise ParameterError(
             f"gridpoints: expected an integer in [{2 * MIN_SEGMENT_INTERVALS}, "
-            f"{MAX_GRIDPOINTS}], got {gridpoints}", field="gridpoints")
+            f"{MAX_GRIDPOINTS}], got {gridpoints}",
+            field="gridpoints",
+        )
     if not (np.isfinite(compute_limit) and compute_limit > 0):
-        raise ParameterError(f"compute_limit: must be > 0 s, got {compute_limit}",
-                             field="compute_limit")
+        raise ParameterError(
+            f"compute_limit: must be > 0 s, got {compute_limit}", field="compute_limit"
+        )
     if wrench is not None and np.asarray(wrench, dtype=float).shape != (6,):
         raise ParameterError(
             "wrench: the TOPP-RA comparison takes a constant wrench of shape (6,) (a re-timed "
             f"path has no fixed time to attach a time-varying one to), got shape "
-            f"{np.asarray(wrench).shape}", field="wrench")
+            f"{np.asarray(wrench).shape}",
+            field="wrench",
+        )
     if discretization not in ("collocation", "interpolation"):
         raise ParameterError(
             f"discretization: expected 'collocation' or 'interpolation', got {discretization!r}",
-            field="discretization")
+            field="discretization",
+        )
     interpolation = discretization == "interpolation"
     tau_lim = _limits(torque_limit, P.tau_max, "torque_limit")
     w_lim = _limits(velocity_limit, P.omega_max, "velocity_limit")
@@ -691,14 +739,14 @@ def compare_toppra(
     ct_kw = {"basis": basis, "gain": gain, "wrench": wrench, "max_jerk_ratio": max_jerk_ratio}
     methods["ct_auto"] = _ct_entry(trajectory, "auto", P, T, tau_lim, w_lim, ct_kw)
     if not isinstance(critical_points, str):
-        methods["ct_given"] = _ct_entry(trajectory, critical_points, P, T, tau_lim, w_lim,
-                                        ct_kw)
+        methods["ct_given"] = _ct_entry(trajectory, critical_points, P, T, tau_lim, w_lim, ct_kw)
     elif critical_points == "optimal":
         methods["ct_optimal"] = _ct_entry(trajectory, "optimal", P, T, tau_lim, w_lim, ct_kw)
     elif critical_points != "auto":
         raise ParameterError(
-            f"critical_points: expected 'auto' or a list of (t/T, A, B/T), got "
-            f"{critical_points!r}", field="critical_points")
+            f"critical_points: expected 'auto' or a list of (t/T, A, B/T), got {critical_points!r}",
+            field="critical_points",
+        )
     deadline.check("C_t schedules")
 
     # ---- segments, paths, coefficients (one vectorised batch per segment)
@@ -712,10 +760,19 @@ def compare_toppra(
         X, X1, X2 = path(grid), path(grid, 1), path(grid, 2)
         a, b, c = path_coefficients(X, X1, X2, P, wrench, check=False)
         dpsi = np.einsum("nij,nj->ni", jacobian(X, P, check=False), X1)
-        segs.append(_Segment(
-            path, length, grid, X, X1, X2, dpsi,
-            TorqueConstraint(a, b, c, tau_lim, interpolation=interpolation),
-            SpeedConstraint(dpsi, w_lim)))
+        segs.append(
+            _Segment(
+                path,
+                length,
+                grid,
+                X,
+                X1,
+                X2,
+                dpsi,
+                TorqueConstraint(a, b, c, tau_lim, interpolation=interpolation),
+                SpeedConstraint(dpsi, w_lim),
+            )
+        )
     n_grid = sum(len(s.grid) for s in segs)
     deadline.check("path coefficients")
 
@@ -729,33 +786,52 @@ def compare_toppra(
     else:
         opt = _solve_all(segs, P.b_motor, deadline, "toppra_time_optimal")
         methods["toppra_time_optimal"] = _toppra_entry(
-            segs, opt, P, wrench, tau_lim, w_lim, t0, "time-optimal under the torque and "
-            "speed limits", optimal_duration=None if isinstance(opt, str)
-            else float(sum(s.duration for s in opt)))
+            segs,
+            opt,
+            P,
+            wrench,
+            tau_lim,
+            w_lim,
+            t0,
+            "time-optimal under the torque and speed limits",
+            optimal_duration=None if isinstance(opt, str) else float(sum(s.duration for s in opt)),
+        )
 
     # ---- TOPP-RA at the cycle time (TOPPRAsd)
     t0 = time.perf_counter()
     if opt is not None and isinstance(opt, str):
         methods["toppra_fixed_duration"] = MethodResult(
-            status="failed", message=f"time-optimal solve failed: {opt}")
+            status="failed", message=f"time-optimal solve failed: {opt}"
+        )
     elif opt is not None:
         d_opt = float(sum(s.duration for s in opt))
         if d_opt > T:
             methods["toppra_fixed_duration"] = MethodResult(
-                status="duration_unreachable", optimal_duration=d_opt,
+                status="duration_unreachable",
+                optimal_duration=d_opt,
                 message=f"cycle_time {T:.6g} s is shorter than the time-optimal duration "
                 f"{d_opt:.6g} s under these limits",
-                compute_ms=1e3 * (time.perf_counter() - t0))
+                compute_ms=1e3 * (time.perf_counter() - t0),
+            )
         else:
             # share T in proportion to the time-optimal segment durations
             desired = [T * s.duration / d_opt for s in opt]
             start = [s.sd * (s.duration / d) for s, d in zip(opt, desired, strict=True)]
-            fixed = _solve_all(segs, P.b_motor, deadline, "toppra_fixed_duration",
-                               desired=desired, start=start)
+            fixed = _solve_all(
+                segs, P.b_motor, deadline, "toppra_fixed_duration", desired=desired, start=start
+            )
             methods["toppra_fixed_duration"] = _toppra_entry(
-                segs, fixed, P, wrench, tau_lim, w_lim, t0,
+                segs,
+                fixed,
+                P,
+                wrench,
+                tau_lim,
+                w_lim,
+                t0,
                 "TOPPRAsd at the cycle time, shared among segments in proportion to their "
-                "time-optimal durations", optimal_duration=d_opt)
+                "time-optimal durations",
+                optimal_duration=d_opt,
+            )
 
     # ---- the bound
     t0 = time.perf_counter()
@@ -765,19 +841,33 @@ def compare_toppra(
 
     bound = methods["min_peak_bound"]
     ct_peak = methods["ct_auto"].peak_torque_dense
-    ratio = (float(ct_peak.max()) / bound.value
-             if bound.status == "ok" and bound.value and ct_peak is not None else None)
+    ratio = (
+        float(ct_peak.max()) / bound.value
+        if bound.status == "ok" and bound.value and ct_peak is not None
+        else None
+    )
     return ToppraComparison(
-        methods=methods, cycle_time=T, torque_limit=tau_lim, velocity_limit=w_lim,
-        gridpoints=n_grid, segments=ranges, ct_auto_over_bound=ratio,
-        friction=_FRICTION_NOTE, discretization=discretization,
+        methods=methods,
+        cycle_time=T,
+        torque_limit=tau_lim,
+        velocity_limit=w_lim,
+        gridpoints=n_grid,
+        segments=ranges,
+        ct_auto_over_bound=ratio,
+        friction=_FRICTION_NOTE,
+        discretization=discretization,
         compute_ms=1e3 * (time.perf_counter() - t_start),
     )
 
 
 def _bound(
-    segs: list[_Segment], P: PMCParameters, wrench: Any, T: float, w_lim: Array,
-    deadline: _Deadline, t0: float,
+    segs: list[_Segment],
+    P: PMCParameters,
+    wrench: Any,
+    T: float,
+    w_lim: Array,
+    deadline: _Deadline,
+    t0: float,
 ) -> MethodResult:
     """Smallest common torque limit whose time-optimal duration (segments summed) is ``T``.
 
@@ -793,8 +883,9 @@ def _bound(
     def duration(limit: float) -> float:
         for s in segs:
             s.torque.set_limit(np.full(4, limit))
-        sols = _solve_all(segs, P.b_motor, deadline, "min_peak_bound", start=start,
-                          fixed_friction=True)
+        sols = _solve_all(
+            segs, P.b_motor, deadline, "min_peak_bound", start=start, fixed_friction=True
+        )
         if isinstance(sols, str):
             return np.inf
         last[:] = [sols]
@@ -806,10 +897,12 @@ def _bound(
     d_min = duration(1e6 * max(static, 1.0))  # the speed limits alone
     if d_min > T:
         return MethodResult(
-            status="duration_unreachable", optimal_duration=d_min,
+            status="duration_unreachable",
+            optimal_duration=d_min,
             message=f"cycle_time {T:.6g} s is shorter than {d_min:.6g} s, the fastest "
             "re-timing under the speed limits with unlimited torque",
-            compute_ms=1e3 * (time.perf_counter() - t0))
+            compute_ms=1e3 * (time.perf_counter() - t0),
+        )
     floor = static * (1.0 + 1e-9) + 1e-12
     lo, hi = floor, 2.0 * static + 1.0
     while f(hi) > 0:
@@ -817,7 +910,14 @@ def _bound(
     value = prev = np.nan
     sols: list[_Solution] = []
     for _ in range(FRICTION_MAX_ITERATIONS):
-        value = brentq(f, lo, hi, xtol=1e-12, rtol=BOUND_DURATION_RTOL)
+        try:
+            value = brentq(f, lo, hi, xtol=1e-12, rtol=BOUND_DURATION_RTOL)
+        except ValueError as exc:  # lost bracket (solver noise at a feasibility edge)
+            return MethodResult(
+                status="failed",
+                compute_ms=1e3 * (time.perf_counter() - t0),
+                message=f"bound search lost its bracket [{lo:.6g}, {hi:.6g}] N m: {exc}",
+            )
         duration(value)
         sols = last[0]
         if abs(value - prev) <= FRICTION_RTOL * value:
@@ -833,6 +933,15 @@ def _bound(
             hi = value + 4.0 * (hi - value)
     lim = np.full(4, value)
     return _toppra_entry(
-        segs, sols, P, wrench, lim, w_lim, t0,
+        segs,
+        sols,
+        P,
+        wrench,
+        lim,
+        w_lim,
+        t0,
         "smallest common torque limit whose TOPP-RA time-optimal duration is the cycle time "
-        "(speed limits kept)", value=float(value), optimal_duration=float(T))
+        "(speed limits kept)",
+        value=float(value),
+        optimal_duration=float(T),
+    )

@@ -102,7 +102,8 @@ def test_grid_torque_keeps_the_limit_and_dense_exceedance_is_measured(result):
     # between gridpoints the constant-sdd output exceeds it (collocation): a few percent
     assert 0.0 < m.limit_exceedance < 0.5
     assert m.dense_over_grid == pytest.approx(
-        m.peak_torque_dense.max() / m.peak_torque_grid.max() - 1)
+        m.peak_torque_dense.max() / m.peak_torque_grid.max() - 1
+    )
 
 
 def test_dense_torque_matches_an_independent_evaluation(result, cycle):
@@ -116,8 +117,9 @@ def test_dense_torque_matches_an_independent_evaluation(result, cycle):
     s = grid[:-1] + sd[:-1] * h + 0.5 * u * h**2
     sdm = sd[:-1] + u * h
     X, X1, X2 = path(s), path(s, 1), path(s, 2)
-    tau = inverse_dynamics(X, X1 * sdm[:, None], X2 * sdm[:, None] ** 2 + X1 * u[:, None],
-                           check=False)
+    tau = inverse_dynamics(
+        X, X1 * sdm[:, None], X2 * sdm[:, None] ** 2 + X1 * u[:, None], check=False
+    )
     assert np.all(np.abs(tau).max(axis=0) <= m.peak_torque_dense * (1 + 1e-9))
     assert np.abs(tau).max() > m.peak_torque_grid.max()  # midpoints already exceed the grid
 
@@ -198,3 +200,18 @@ def test_invalid_options_name_the_argument(cycle, kw, field):
     with pytest.raises(ParameterError) as info:
         compare_toppra(cycle, **kw)
     assert info.value.field == field
+
+
+def test_bound_search_failure_is_a_result_not_an_exception(monkeypatch):
+    """A lost bracket in the bound's root search comes back as status 'failed' (no 500)."""
+    import pmc_core.toppra_compare as tc
+
+    def broken(*args, **kwargs):
+        raise ValueError("f(a) and f(b) must have different signs")
+
+    monkeypatch.setattr(tc, "brentq", broken)
+    c = tc.compare_toppra(adept_cycle(samples=201), gridpoints=200)
+    bound = c.methods["min_peak_bound"]
+    assert bound.status == "failed"
+    assert "lost its bracket" in bound.message
+    assert c.methods["toppra_time_optimal"].status == "ok"
