@@ -31,7 +31,8 @@ test: $(DEVSTAMP)
 	$(PY) -m pytest -n 2 -q
 
 check: $(DEVSTAMP)
-	$(PY) -m ruff check pmc_core app tests bench
+	$(PY) -m ruff check pmc_core app tests bench scripts
+	$(PY) -m ruff format --check pmc_core app tests bench scripts
 	$(PY) -m mypy pmc_core app
 	$(PY) -m pytest -n 2 -q -m "not slow"
 

@@ -22,14 +22,18 @@ class Settings(BaseSettings):
     host: str = Field(default="127.0.0.1", description="interface uvicorn binds to")
     port: int = Field(default=8000, ge=0, le=65535, description="TCP port")
     workers: int = Field(
-        default=1, ge=1, le=64, validation_alias=AliasChoices("PMC_WORKERS", "WORKERS"),
+        default=1,
+        ge=1,
+        le=64,
+        validation_alias=AliasChoices("PMC_WORKERS", "WORKERS"),
         description="uvicorn worker processes",
     )
     max_samples: int = Field(
         default=100_000, ge=5, description="most samples a trajectory may have"
     )
     max_body_bytes: int = Field(
-        default=16 * 1024 * 1024, ge=1024,
+        default=16 * 1024 * 1024,
+        ge=1024,
         description="largest request body (bytes); larger gets 413",
     )
     cors_origins: str = Field(

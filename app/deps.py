@@ -16,7 +16,9 @@ from .errors import ApiError, error_response
 __all__ = ["ApiKeyMiddleware", "SettingsDep", "key_error", "require_api_key"]
 
 _api_key_header = APIKeyHeader(
-    name="X-API-Key", auto_error=False, scheme_name="ApiKey",
+    name="X-API-Key",
+    auto_error=False,
+    scheme_name="ApiKey",
     description="needed on /v1 routes when the service runs with PMC_API_KEY set",
 )
 
@@ -39,9 +41,11 @@ def key_error(expected: SecretStr | None, key: str | None) -> ApiError | None:
     if key and hmac.compare_digest(given, expected.get_secret_value().encode("utf-8")):
         return None
     return ApiError(
-        401, "unauthorized",
+        401,
+        "unauthorized",
         "missing X-API-Key header" if key is None else "invalid X-API-Key",
-        {"header": "X-API-Key"}, headers={"WWW-Authenticate": "ApiKey"},
+        {"header": "X-API-Key"},
+        headers={"WWW-Authenticate": "ApiKey"},
     )
 
 
@@ -66,15 +70,21 @@ class ApiKeyMiddleware:
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         path = str(scope.get("path", ""))
-        if (scope["type"] == "http" and self.api_key is not None
-                and (path == self.prefix or path.startswith(self.prefix + "/"))
-                and scope.get("method") != "OPTIONS"):  # CORS preflights carry no key
-            key = next((v.decode("latin-1") for k, v in scope.get("headers", ())
-                        if k == b"x-api-key"), None)
+        if (
+            scope["type"] == "http"
+            and self.api_key is not None
+            and (path == self.prefix or path.startswith(self.prefix + "/"))
+            and scope.get("method") != "OPTIONS"
+        ):  # CORS preflights carry no key
+            key = next(
+                (v.decode("latin-1") for k, v in scope.get("headers", ()) if k == b"x-api-key"),
+                None,
+            )
             error = key_error(self.api_key, key)
             if error is not None:
-                response = error_response(error.status, error.code, error.message,
-                                          error.detail, error.headers)
+                response = error_response(
+                    error.status, error.code, error.message, error.detail, error.headers
+                )
                 await response(scope, receive, send)
                 return
         await self.app(scope, receive, send)

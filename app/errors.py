@@ -46,7 +46,11 @@ class ApiError(Exception):
     """An error the service itself raises, with its HTTP status."""
 
     def __init__(
-        self, status: int, code: str, message: str, detail: dict[str, Any] | None = None,
+        self,
+        status: int,
+        code: str,
+        message: str,
+        detail: dict[str, Any] | None = None,
         headers: dict[str, str] | None = None,
     ):
         super().__init__(message)
@@ -80,12 +84,17 @@ def _dumps(body: dict[str, Any]) -> bytes:
 
 
 def error_response(
-    status: int, code: str, message: str, detail: dict[str, Any] | None = None,
+    status: int,
+    code: str,
+    message: str,
+    detail: dict[str, Any] | None = None,
     headers: dict[str, str] | None = None,
 ) -> Response:
     return Response(
-        _dumps(error_body(code, message, detail)), status_code=status,
-        media_type="application/json", headers=headers,
+        _dumps(error_body(code, message, detail)),
+        status_code=status,
+        media_type="application/json",
+        headers=headers,
     )
 
 
@@ -123,11 +132,17 @@ def validation_detail(errors: list[dict[str, Any]]) -> tuple[str, dict[str, Any]
         first_int = next((i for i, p in enumerate(loc) if isinstance(p, int)), len(loc))
         field = ".".join(str(p) for p in loc[:first_int]) or where
         path = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in loc).lstrip(".")
-        cleaned.append({
-            "where": where, "field": field, "path": path or where, "depth": len(loc),
-            "index": loc[first_int] if first_int < len(loc) else None,
-            "type": str(err.get("type", "invalid")), "msg": str(err.get("msg", "invalid")),
-        })
+        cleaned.append(
+            {
+                "where": where,
+                "field": field,
+                "path": path or where,
+                "depth": len(loc),
+                "index": loc[first_int] if first_int < len(loc) else None,
+                "type": str(err.get("type", "invalid")),
+                "msg": str(err.get("msg", "invalid")),
+            }
+        )
     if not cleaned:
         return "invalid request", {}
     lead = max(cleaned, key=lambda e: int(e["depth"] or 0))
@@ -180,8 +195,13 @@ async def _on_http_error(request: Request, exc: Exception) -> Response:
         message = f"method {request.method} not allowed on {request.url.path}"
     else:
         message = str(exc.detail) if isinstance(exc.detail, str) else code.replace("_", " ")
-    return error_response(exc.status_code, code, message, {"path": request.url.path},
-                          dict(exc.headers) if exc.headers else None)
+    return error_response(
+        exc.status_code,
+        code,
+        message,
+        {"path": request.url.path},
+        dict(exc.headers) if exc.headers else None,
+    )
 
 
 async def _on_unexpected(request: Request, exc: Exception) -> Response:

@@ -32,8 +32,12 @@ class BodyLimitMiddleware:
                 except ValueError:
                     length = -1
                 if length > self.max_bytes:
-                    response = error_response(413, "payload_too_large", self._message(),
-                                              {"max_bytes": self.max_bytes, "bytes": length})
+                    response = error_response(
+                        413,
+                        "payload_too_large",
+                        self._message(),
+                        {"max_bytes": self.max_bytes, "bytes": length},
+                    )
                     await response(scope, receive, send)
                     return
                 break

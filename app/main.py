@@ -83,7 +83,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.core_version = core_version
 
     v1 = APIRouter(
-        prefix="/v1", dependencies=[Depends(require_api_key)],
+        prefix="/v1",
+        dependencies=[Depends(require_api_key)],
         responses={401: {"model": ErrorBody, "description": "missing or invalid X-API-Key"}},
     )
     v1.include_router(schedule.router)
@@ -103,8 +104,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(ApiKeyMiddleware, api_key=settings.api_key)  # 401 before the body
     if settings.cors_origin_list:
         app.add_middleware(
-            CORSMiddleware, allow_origins=settings.cors_origin_list,
-            allow_methods=["GET", "POST"], allow_headers=["Content-Type", "X-API-Key"],
+            CORSMiddleware,
+            allow_origins=settings.cors_origin_list,
+            allow_methods=["GET", "POST"],
+            allow_headers=["Content-Type", "X-API-Key"],
         )
     app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
     return app

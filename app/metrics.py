@@ -20,7 +20,19 @@ __all__ = ["BUCKETS", "Metrics", "MetricsMiddleware"]
 
 #: Upper bounds of the latency histogram (s).
 BUCKETS: tuple[float, ...] = (
-    0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 10.0,
+    0.001,
+    0.0025,
+    0.005,
+    0.01,
+    0.025,
+    0.05,
+    0.1,
+    0.25,
+    0.5,
+    1.0,
+    2.5,
+    5.0,
+    10.0,
 )
 
 
@@ -73,8 +85,9 @@ class Metrics:
                     acc += n
                     bucket = f'{labels},le="{_fmt(le)}"'
                     lines.append(f"pmc_http_request_duration_seconds_bucket{{{bucket}}} {acc}")
-                lines.append(f"pmc_http_request_duration_seconds_sum{{{labels}}} "
-                             f"{_fmt(self._sum[(m, r)])}")
+                lines.append(
+                    f"pmc_http_request_duration_seconds_sum{{{labels}}} {_fmt(self._sum[(m, r)])}"
+                )
                 lines.append(f"pmc_http_request_duration_seconds_count{{{labels}}} {acc}")
             lines += [
                 "# HELP pmc_http_requests_in_progress HTTP requests being served.",
@@ -122,5 +135,6 @@ class MetricsMiddleware:
             await self.app(scope, receive, send_wrapper)
         finally:
             self.metrics.in_progress -= 1
-            self.metrics.observe(scope.get("method", "GET"), route_label(scope),
-                                 status, time.perf_counter() - start)
+            self.metrics.observe(
+                scope.get("method", "GET"), route_label(scope), status, time.perf_counter() - start
+            )

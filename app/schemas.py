@@ -75,11 +75,16 @@ class Units(_Model):
 EXAMPLE_TRAJECTORY: dict[str, Any] = {
     "times": [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0],
     "poses": [
-        [0.15, 0.362132, -0.45, 0.0], [0.157073, 0.355059, -0.439393, -0.104753],
-        [0.211474, 0.300658, -0.425024, -0.910408], [0.300658, 0.211474, -0.425024, -2.231184],
-        [0.355059, 0.157073, -0.439393, -3.036839], [0.362132, 0.15, -0.45, -3.141593],
-        [0.355059, 0.157073, -0.439393, -3.036839], [0.300658, 0.211474, -0.425024, -2.231184],
-        [0.211474, 0.300658, -0.425024, -0.910408], [0.157073, 0.355059, -0.439393, -0.104753],
+        [0.15, 0.362132, -0.45, 0.0],
+        [0.157073, 0.355059, -0.439393, -0.104753],
+        [0.211474, 0.300658, -0.425024, -0.910408],
+        [0.300658, 0.211474, -0.425024, -2.231184],
+        [0.355059, 0.157073, -0.439393, -3.036839],
+        [0.362132, 0.15, -0.45, -3.141593],
+        [0.355059, 0.157073, -0.439393, -3.036839],
+        [0.300658, 0.211474, -0.425024, -2.231184],
+        [0.211474, 0.300658, -0.425024, -0.910408],
+        [0.157073, 0.355059, -0.439393, -0.104753],
         [0.15, 0.362132, -0.45, 0.0],
     ],
 }
@@ -93,7 +98,8 @@ class Trajectory(_Model):
     # minItems is declared for clients and fuzzers; the check itself is the library's, whose
     # message names the field and the count ("times: at least 5 samples are needed, got 4")
     times: list[float] = Field(
-        ..., description="strictly increasing sample times (s), N >= 5",
+        ...,
+        description="strictly increasing sample times (s), N >= 5",
         json_schema_extra={"minItems": MIN_SAMPLES},
     )
     poses: list[Vec4] = Field(
@@ -134,9 +140,7 @@ class ScheduleRequest(_Model):
         description="'optimal' only: cap on the peak motor jerk relative to the unscheduled "
         "trajectory's",
     )
-    basis: Basis = Field(
-        SCHEDULE_DEFAULTS["basis"], description="signal the automatic rule lowers"
-    )
+    basis: Basis = Field(SCHEDULE_DEFAULTS["basis"], description="signal the automatic rule lowers")
     robot: dict[str, float] = Field(
         default_factory=dict,
         description="overrides of the default robot parameters, by the model card's names, "
@@ -182,8 +186,10 @@ SCHEDULE_EXAMPLES: dict[str, dict[str, Any]] = {
             "trajectory": EXAMPLE_TRAJECTORY,
             "cycle_time": 1.2,
             "critical_points": [
-                {"t": 0.15, "A": 0.5, "B": 0.15}, {"t": 0.31, "A": 0.3, "B": 0.12},
-                {"t": 0.69, "A": 0.3, "B": 0.12}, {"t": 0.85, "A": 0.5, "B": 0.15},
+                {"t": 0.15, "A": 0.5, "B": 0.15},
+                {"t": 0.31, "A": 0.3, "B": 0.12},
+                {"t": 0.69, "A": 0.3, "B": 0.12},
+                {"t": 0.85, "A": 0.5, "B": 0.15},
             ],
             "basis": "torque",
             "robot": {"tau_max": 8.0},

@@ -12,7 +12,10 @@ from .schemas import ScheduleRequest, Units
 # read from pmc_core.toppra_compare's source: importing it loads toppra and matplotlib
 _TOPPRA = constants(
     "pmc_core.toppra_compare",
-    "DEFAULT_COMPUTE_LIMIT", "DEFAULT_GRIDPOINTS", "MAX_GRIDPOINTS", "MIN_SEGMENT_INTERVALS",
+    "DEFAULT_COMPUTE_LIMIT",
+    "DEFAULT_GRIDPOINTS",
+    "MAX_GRIDPOINTS",
+    "MIN_SEGMENT_INTERVALS",
 )
 DEFAULT_COMPUTE_LIMIT: float = _TOPPRA["DEFAULT_COMPUTE_LIMIT"]
 DEFAULT_GRIDPOINTS: int = _TOPPRA["DEFAULT_GRIDPOINTS"]
@@ -23,7 +26,6 @@ __all__ = ["CompareMethod", "CompareToppraRequest", "CompareToppraResponse", "MA
 
 #: Largest compute budget a request may ask for (s).
 MAX_COMPUTE_LIMIT = 60.0
-
 
 
 def _broadcast(value: object) -> object:
@@ -47,21 +49,33 @@ class CompareToppraRequest(ScheduleRequest):
     """Body of ``POST /v1/compare/toppra``: the ``/v1/schedule`` body plus TOPP-RA options."""
 
     torque_limit: MotorLimits = Field(
-        None, description="motor torque limit (N*m), one for all or one per motor; default "
-        "robot.tau_max (card section 4: 10 N*m)")
+        None,
+        description="motor torque limit (N*m), one for all or one per motor; default "
+        "robot.tau_max (card section 4: 10 N*m)",
+    )
     velocity_limit: MotorLimits = Field(
-        None, description="motor speed limit in rad/s (SI, like robot.omega_max, whatever "
-        "units.angle), one for all or one per motor; default robot.omega_max (628 rad/s)")
+        None,
+        description="motor speed limit in rad/s (SI, like robot.omega_max, whatever "
+        "units.angle), one for all or one per motor; default robot.omega_max (628 rad/s)",
+    )
     gridpoints: int = Field(
-        DEFAULT_GRIDPOINTS, ge=2 * MIN_SEGMENT_INTERVALS, le=MAX_GRIDPOINTS,
+        DEFAULT_GRIDPOINTS,
+        ge=2 * MIN_SEGMENT_INTERVALS,
+        le=MAX_GRIDPOINTS,
         description="TOPP-RA gridpoints over the whole cycle, shared among the rest-to-rest "
-        "segments in proportion to their motor-space path length")
+        "segments in proportion to their motor-space path length",
+    )
     discretization: Literal["collocation", "interpolation"] = Field(
-        "collocation", description="toppra's scheme: constraints at the start of each grid "
-        "interval (a relaxation: the bound is a lower bound) or at both ends")
+        "collocation",
+        description="toppra's scheme: constraints at the start of each grid "
+        "interval (a relaxation: the bound is a lower bound) or at both ends",
+    )
     compute_limit: float = Field(
-        DEFAULT_COMPUTE_LIMIT, gt=0.0, le=MAX_COMPUTE_LIMIT,
-        description="compute budget (s); exceeding it answers 504")
+        DEFAULT_COMPUTE_LIMIT,
+        gt=0.0,
+        le=MAX_COMPUTE_LIMIT,
+        description="compute budget (s); exceeding it answers 504",
+    )
 
 
 class CompareMethod(BaseModel):
@@ -71,28 +85,39 @@ class CompareMethod(BaseModel):
     message: str
     duration: float | None = Field(None, description="duration of the re-timed motion (s)")
     peak_torque_dense: list[float] | None = Field(
-        None, description="peak |motor torque| per motor (N*m), densely on the final "
-        "trajectory (TOPP-RA: 8 instants per grid interval; C_t: every sample)")
+        None,
+        description="peak |motor torque| per motor (N*m), densely on the final "
+        "trajectory (TOPP-RA: 8 instants per grid interval; C_t: every sample)",
+    )
     peak_torque_grid: list[float] | None = Field(
-        None, description="the same at the TOPP-RA gridpoints only (N*m)")
+        None, description="the same at the TOPP-RA gridpoints only (N*m)"
+    )
     peak_speed: list[float] | None = Field(
-        None, description="peak |motor speed| per motor (units.angle per s)")
+        None, description="peak |motor speed| per motor (units.angle per s)"
+    )
     peak_jerk: list[float] | None = Field(
-        None, description="peak |motor jerk| per motor (units.angle per s^3); for TOPP-RA "
-        "(piecewise-constant sdd) a difference quotient at the dense sampling")
+        None,
+        description="peak |motor jerk| per motor (units.angle per s^3); for TOPP-RA "
+        "(piecewise-constant sdd) a difference quotient at the dense sampling",
+    )
     compute_ms: float
     value: float | None = Field(None, description="min_peak_bound: the bound (N*m)")
     optimal_duration: float | None = Field(
-        None, description="time-optimal duration under the limits (s), where computed")
+        None, description="time-optimal duration under the limits (s), where computed"
+    )
     limit_exceedance: float | None = Field(
-        None, description="max over motors of dense peak / limit - 1 (> 0: limit exceeded)")
+        None, description="max over motors of dense peak / limit - 1 (> 0: limit exceeded)"
+    )
     dense_over_grid: float | None = Field(
-        None, description="max dense peak / max grid peak - 1: what the gridpoints miss")
+        None, description="max dense peak / max grid peak - 1: what the gridpoints miss"
+    )
     within_limits: bool | None = None
     critical_points: list[list[float]] | None = Field(
-        None, description="C_t entries: the points used, (t/T, A, B/T)")
+        None, description="C_t entries: the points used, (t/T, A, B/T)"
+    )
     segment_durations: list[float] | None = Field(
-        None, description="TOPP-RA entries: duration of each rest-to-rest segment (s)")
+        None, description="TOPP-RA entries: duration of each rest-to-rest segment (s)"
+    )
 
 
 class CompareToppraResponse(BaseModel):
@@ -103,15 +128,17 @@ class CompareToppraResponse(BaseModel):
     velocity_limit: list[float] = Field(..., description="rad/s")
     gridpoints: int = Field(..., description="gridpoints used, summed over the segments")
     segments: list[list[int]] = Field(
-        ..., description="sample ranges [first, last] of the rest-to-rest segments")
+        ..., description="sample ranges [first, last] of the rest-to-rest segments"
+    )
     ct_auto_over_bound: float | None = Field(
-        None, description="ct_auto dense peak torque / min_peak_bound")
+        None, description="ct_auto dense peak torque / min_peak_bound"
+    )
     friction: str = Field(..., description="how viscous friction is treated")
     discretization: str
     compute_ms: float
     methods: dict[str, CompareMethod] = Field(
-        ..., description="ct_auto, ct_given (when points are given), toppra_time_optimal, "
-        "toppra_fixed_duration, min_peak_bound")
+        ...,
+        description="ct_auto, ct_given (when points are given), toppra_time_optimal, "
+        "toppra_fixed_duration, min_peak_bound",
+    )
     units: Units
-
-

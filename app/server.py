@@ -28,8 +28,11 @@ def uvicorn_options(settings: Settings) -> dict[str, object]:
 def serve() -> int:
     """Run the service until interrupted; prints where the docs are. Returns an exit code."""
     settings = get_settings()
-    print(f"PMC trajectory service: docs at {settings.docs_url} "
-          f"({settings.workers} worker(s); Ctrl-C stops)", flush=True)
+    print(
+        f"PMC trajectory service: docs at {settings.docs_url} "
+        f"({settings.workers} worker(s); Ctrl-C stops)",
+        flush=True,
+    )
     uvicorn.run("app.main:create_app", **uvicorn_options(settings))  # type: ignore[arg-type]
     return 0
 

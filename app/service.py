@@ -30,8 +30,14 @@ from .errors import ApiError
 from .schemas import ScheduleRequest, Units
 
 __all__ = [
-    "ANGLE_TO_RAD", "LENGTH_TO_M", "encode", "release_memory", "release_task", "run_adept",
-    "run_schedule", "warm_up",
+    "ANGLE_TO_RAD",
+    "LENGTH_TO_M",
+    "encode",
+    "release_memory",
+    "release_task",
+    "run_adept",
+    "run_schedule",
+    "warm_up",
 ]
 
 #: Factor from a length unit to metres.
@@ -108,7 +114,8 @@ def _check_size(n_times: int, n_poses: int, max_samples: int) -> None:
     if n > max_samples:
         field = "trajectory.times" if n_times >= n_poses else "trajectory.poses"
         raise ApiError(
-            413, "too_many_samples",
+            413,
+            "too_many_samples",
             f"{field}: {n} samples, more than this service's limit of {max_samples}",
             {"field": field, "samples": n, "max_samples": max_samples},
         )
@@ -140,9 +147,7 @@ def _limits_dict(limits: dict[str, Any], angle: float) -> dict[str, Any]:
     return out
 
 
-def result_body(
-    result: ScheduleResult, req: ScheduleRequest, *, summary: bool
-) -> dict[str, Any]:
+def result_body(result: ScheduleResult, req: ScheduleRequest, *, summary: bool) -> dict[str, Any]:
     """The response of ``POST /v1/schedule`` from the library's result."""
     a = 1.0 / ANGLE_TO_RAD[req.units.angle]  # rad -> answer unit
     peaks: dict[str, Any] = {"acceleration": _peak_dict(result.peaks["acceleration"], a)}
@@ -204,7 +209,8 @@ def run_adept(frequency: float, samples: int, units: Units, *, max_samples: int)
     """``GET /v1/trajectories/adept``: the library's reference cycle in the requested units."""
     if samples > max_samples:
         raise ApiError(
-            422, "too_many_samples",
+            422,
+            "too_many_samples",
             f"samples: {samples} is more than this service's limit of {max_samples}",
             {"field": "samples", "samples": samples, "max_samples": max_samples},
         )

@@ -44,8 +44,12 @@ def start(workers: int) -> tuple[subprocess.Popen[bytes], int]:
     """``python -m pmc_core`` (what ``make run`` runs) with ``WORKERS``, ready; the tests'
     start-and-wait code (:func:`tests._server.start_server`)."""
     log = Path(tempfile.gettempdir()) / f"pmc-bench-{os.getpid()}-{workers}.log"
-    srv = start_server([sys.executable, "-m", "pmc_core"], log, workers=workers,
-                       env={"WORKERS": str(workers), "PMC_LOG_LEVEL": "warning"})
+    srv = start_server(
+        [sys.executable, "-m", "pmc_core"],
+        log,
+        workers=workers,
+        env={"WORKERS": str(workers), "PMC_LOG_LEVEL": "warning"},
+    )
     return srv.process, int(srv.url.rsplit(":", 1)[1])
 
 
@@ -66,9 +70,12 @@ class Conn:
         self.buf = b""
 
     def request(self, method: bytes, path: bytes, body: bytes = b"") -> tuple[int, bytes]:
-        head = (method + b" " + path + b" HTTP/1.1\r\nHost: bench\r\n"
-                b"Content-Type: application/json\r\nContent-Length: "
-                + str(len(body)).encode() + b"\r\n\r\n")
+        head = (
+            method + b" " + path + b" HTTP/1.1\r\nHost: bench\r\n"
+            b"Content-Type: application/json\r\nContent-Length: "
+            + str(len(body)).encode()
+            + b"\r\n\r\n"
+        )
         self.sock.sendall(head + body)
         while b"\r\n\r\n" not in self.buf:
             chunk = self.sock.recv(1 << 20)
@@ -100,8 +107,9 @@ class Conn:
 
 def body_of(samples: int) -> bytes:
     tr = adept_cycle(samples=samples)
-    return orjson.dumps({"trajectory": {"times": tr.times, "poses": tr.poses}},
-                        option=orjson.OPT_SERIALIZE_NUMPY)
+    return orjson.dumps(
+        {"trajectory": {"times": tr.times, "poses": tr.poses}}, option=orjson.OPT_SERIALIZE_NUMPY
+    )
 
 
 def latencies(port: int, path: bytes, body: bytes, n: int) -> np.ndarray:
@@ -131,11 +139,13 @@ def _client(port: int, path: bytes, body: bytes, seconds: float, q: mp.Queue) ->
     q.put(n)
 
 
-def throughput(port: int, body: bytes, clients: int, seconds: float,
-               path: bytes = b"/v1/schedule") -> float:
+def throughput(
+    port: int, body: bytes, clients: int, seconds: float, path: bytes = b"/v1/schedule"
+) -> float:
     q: mp.Queue = mp.Queue()
-    procs = [mp.Process(target=_client, args=(port, path, body, seconds, q))
-             for _ in range(clients)]
+    procs = [
+        mp.Process(target=_client, args=(port, path, body, seconds, q)) for _ in range(clients)
+    ]
     t0 = time.perf_counter()
     for p in procs:
         p.start()
@@ -168,8 +178,10 @@ def main() -> int:
         t0 = time.perf_counter()
         schedule(PoseTrajectory(tr.times, tr.poses))  # fresh: no cached derivatives
         lib.append(time.perf_counter() - t0)
-    print(f"service benchmark, {os.cpu_count()} CPUs; N = 1001 Adept cycle, library defaults "
-          f"(basis torque); body {len(body) / 1e3:.0f} kB")
+    print(
+        f"service benchmark, {os.cpu_count()} CPUs; N = 1001 Adept cycle, library defaults "
+        f"(basis torque); body {len(body) / 1e3:.0f} kB"
+    )
     print(f"  library schedule() alone       p50 {1e3 * np.median(lib):7.2f} ms")
 
     proc, port = start(workers=1)
@@ -180,8 +192,10 @@ def main() -> int:
         summ = latencies(port, b"/v1/schedule?include=summary", body, args.requests)
         p50, p99 = np.percentile(lat, [50, 99]) * 1e3
         s50, s99 = np.percentile(summ, [50, 99]) * 1e3
-        print(f"  1 worker, full answer          p50 {p50:7.2f} ms   p99 {p99:7.2f} ms   "
-              f"(targets 5 / 15 ms)")
+        print(
+            f"  1 worker, full answer          p50 {p50:7.2f} ms   p99 {p99:7.2f} ms   "
+            f"(targets 5 / 15 ms)"
+        )
         print(f"  1 worker, include=summary      p50 {s50:7.2f} ms   p99 {s99:7.2f} ms")
         rss, _ = rss_mb(proc.pid)
         print(f"  1 worker RSS after the load    {rss:7.1f} MB   (target <= 200 MB)")
@@ -194,9 +208,11 @@ def main() -> int:
             assert status == 200, out[:200]
         c.close()
         rss2, peak = rss_mb(proc.pid)
-        print(f"  N = 100000, full answer        {1e3 * min(times):7.0f} ms best, "
-              f"{1e3 * max(times):.0f} ms worst of 3   (target <= 1000 ms); body "
-              f"{len(big) / 1e6:.1f} MB in, {len(out) / 1e6:.1f} MB out")
+        print(
+            f"  N = 100000, full answer        {1e3 * min(times):7.0f} ms best, "
+            f"{1e3 * max(times):.0f} ms worst of 3   (target <= 1000 ms); body "
+            f"{len(big) / 1e6:.1f} MB in, {len(out) / 1e6:.1f} MB out"
+        )
         print(f"  1 worker RSS after N = 1e5     {rss2:7.1f} MB   (peak {peak:.1f} MB)")
     finally:
         stop(proc)
@@ -204,10 +220,11 @@ def main() -> int:
     proc, port = start(workers=2)
     try:
         rate = throughput(port, body, args.clients, args.seconds)
-        print(f"  2 workers, {args.clients} clients, full      {rate:7.0f} req/s   "
-              f"(target >= 300; clients share the {os.cpu_count()} CPUs)")
-        rate = throughput(port, body, args.clients, args.seconds,
-                          b"/v1/schedule?include=summary")
+        print(
+            f"  2 workers, {args.clients} clients, full      {rate:7.0f} req/s   "
+            f"(target >= 300; clients share the {os.cpu_count()} CPUs)"
+        )
+        rate = throughput(port, body, args.clients, args.seconds, b"/v1/schedule?include=summary")
         print(f"  2 workers, {args.clients} clients, summary   {rate:7.0f} req/s")
     finally:
         stop(proc)

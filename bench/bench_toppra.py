@@ -44,8 +44,10 @@ def main() -> None:
     tr = adept_cycle(1.0)
     compare_toppra(tr, gridpoints=100)  # warm imports and caches
     t_all, r = best(lambda: compare_toppra(tr), repeat=3)
-    print(f"whole comparison, 1 Hz, gridpoints={DEFAULT_GRIDPOINTS}: {t_all * 1e3:.0f} ms "
-          f"(target <= 2000 ms)")
+    print(
+        f"whole comparison, 1 Hz, gridpoints={DEFAULT_GRIDPOINTS}: {t_all * 1e3:.0f} ms "
+        f"(target <= 2000 ms)"
+    )
     for k, m in r.methods.items():  # of the last run
         print(f"  {k:22s} {m.compute_ms:7.1f} ms")
 
@@ -71,8 +73,11 @@ def main() -> None:
 
     def peer() -> float:
         tq = SecondOrderConstraint.joint_torque_constraint(
-            inv_dyn, np.column_stack((-lim, lim)), np.zeros(4),
-            discretization_scheme=DiscretizationType.Collocation)
+            inv_dyn,
+            np.column_stack((-lim, lim)),
+            np.zeros(4),
+            discretization_scheme=DiscretizationType.Collocation,
+        )
         inst = talgo.TOPPRA([tq, speed()], path, gridpoints=grid, solver_wrapper="seidel")
         _, sd, _ = inst.compute_parameterization(0.0, 0.0)
         return float(np.sum(2 * np.diff(grid) / (sd[1:] + sd[:-1])))
@@ -81,12 +86,15 @@ def main() -> None:
     t_ours, d_ours = best(ours)
     t_peer, d_peer = best(peer)
     print("TOPP-RA time-optimal, one segment, 1000 gridpoints (coefficients + solve):")
-    print(f"  batch coefficients (this project) : {t_ours * 1e3:6.1f} ms  duration "
-          f"{d_ours:.6f} s (target <= 60 ms)")
-    print(f"  per-gridpoint callbacks (toppra)  : {t_peer * 1e3:6.1f} ms  duration "
-          f"{d_peer:.6f} s")
-    print(f"  ratio peer / ours                 : {t_peer / t_ours:6.2f}x "
-          f"(durations agree to {abs(d_ours - d_peer) / d_peer:.1e})")
+    print(
+        f"  batch coefficients (this project) : {t_ours * 1e3:6.1f} ms  duration "
+        f"{d_ours:.6f} s (target <= 60 ms)"
+    )
+    print(f"  per-gridpoint callbacks (toppra)  : {t_peer * 1e3:6.1f} ms  duration {d_peer:.6f} s")
+    print(
+        f"  ratio peer / ours                 : {t_peer / t_ours:6.2f}x "
+        f"(durations agree to {abs(d_ours - d_peer) / d_peer:.1e})"
+    )
 
 
 if __name__ == "__main__":

@@ -53,8 +53,9 @@ def cpu_seconds(pid: int) -> float:
 # ----------------------------------------------------------------------------- 1. kill
 
 
-async def _steady_load(url: str, body: bytes, stop: asyncio.Event, log: list[tuple[float, str]],
-                       concurrency: int = 4) -> None:
+async def _steady_load(
+    url: str, body: bytes, stop: asyncio.Event, log: list[tuple[float, str]], concurrency: int = 4
+) -> None:
     # no keep-alive: every request is a new connection, so both workers (and a new one)
     # get their share of the accepts
     limits = httpx.Limits(max_keepalive_connections=0)
@@ -105,12 +106,19 @@ async def kill_worker_under_load(seconds: float = 20.0, workers: int = 2) -> dic
                 after_ok.append(r.status_code)
         fails = [(t - t_kill, s) for t, s in log if s != "200"]
         return {
-            "workers_before": workers_before, "killed": victim, "new_workers": new,
+            "workers_before": workers_before,
+            "killed": victim,
+            "new_workers": new,
             "replaced_after_s": None if replaced_after is None else round(replaced_after, 2),
-            "requests": len(log), "failed": len(fails),
+            "requests": len(log),
+            "failed": len(fails),
             "failures": sorted({s for _, s in fails}),
-            "failures_window_s": [round(min(t for t, _ in fails), 2),
-                                  round(max(t for t, _ in fails), 2)] if fails else None,
+            "failures_window_s": [
+                round(min(t for t, _ in fails), 2),
+                round(max(t for t, _ in fails), 2),
+            ]
+            if fails
+            else None,
             "new_worker_cpu_s_under_load": round(cpu_new_1 - cpu_new_0, 2),
             "after_all_200": all(s == 200 for s in after_ok),
             "supervisor_alive": svc.process.poll() is None,  # type: ignore[union-attr]
@@ -124,9 +132,14 @@ async def kill_worker_under_load(seconds: float = 20.0, workers: int = 2) -> dic
 
 def over_compute_limit(url: str, limit: float = 0.2) -> dict[str, Any]:
     tr = adept_cycle(samples=1001)
-    body = orjson.dumps({"trajectory": {"times": tr.times, "poses": tr.poses},
-                         "gridpoints": 4000, "compute_limit": limit},
-                        option=orjson.OPT_SERIALIZE_NUMPY)
+    body = orjson.dumps(
+        {
+            "trajectory": {"times": tr.times, "poses": tr.poses},
+            "gridpoints": 4000,
+            "compute_limit": limit,
+        },
+        option=orjson.OPT_SERIALIZE_NUMPY,
+    )
     with httpx.Client(base_url=url, timeout=60) as c:
         t0 = time.perf_counter()
         r = c.post("/v1/compare/toppra", content=body, headers=JSON)
@@ -137,9 +150,16 @@ def over_compute_limit(url: str, limit: float = 0.2) -> dict[str, Any]:
         s0 = time.perf_counter()
         sched = c.post("/v1/schedule?include=summary", content=reference_body(), headers=JSON)
         sched_ms = (time.perf_counter() - s0) * 1e3
-    return {"status": r.status_code, "code": r.json().get("code"), "answer_s": round(seconds, 3),
-            "limit_s": limit, "healthz": health, "healthz_ms": round(health_ms, 1),
-            "schedule_after": sched.status_code, "schedule_after_ms": round(sched_ms, 1)}
+    return {
+        "status": r.status_code,
+        "code": r.json().get("code"),
+        "answer_s": round(seconds, 3),
+        "limit_s": limit,
+        "healthz": health,
+        "healthz_ms": round(health_ms, 1),
+        "schedule_after": sched.status_code,
+        "schedule_after_ms": round(sched_ms, 1),
+    }
 
 
 def compute_limit_fault(repeat: int = 5) -> dict[str, Any]:
@@ -150,8 +170,12 @@ def compute_limit_fault(repeat: int = 5) -> dict[str, Any]:
         c0 = cpu_seconds(pid)
         time.sleep(2.0)
         idle_cpu = cpu_seconds(pid) - c0
-        return {"runs": runs, "idle_cpu_s_in_2s_after": round(idle_cpu, 3),
-                "rss_mb": round(rss_mb(pid), 1), "alive": svc.process.poll() is None}  # type: ignore[union-attr]
+        return {
+            "runs": runs,
+            "idle_cpu_s_in_2s_after": round(idle_cpu, 3),
+            "rss_mb": round(rss_mb(pid), 1),
+            "alive": svc.process.poll() is None,
+        }  # type: ignore[union-attr]
     finally:
         svc.stop()
 
@@ -161,8 +185,10 @@ def compute_limit_fault(repeat: int = 5) -> dict[str, Any]:
 
 async def _drop(host: str, port: int, body: bytes, mode: str) -> None:
     reader, writer = await asyncio.open_connection(host, port)
-    head = (f"POST /v1/schedule HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json\r\n"
-            f"Content-Length: {len(body)}\r\n\r\n").encode()
+    head = (
+        f"POST /v1/schedule HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json\r\n"
+        f"Content-Length: {len(body)}\r\n\r\n"
+    ).encode()
     if mode == "upload":  # half the body, then gone
         writer.write(head + body[: len(body) // 2])
     else:  # the whole request, gone before the answer (mid-compute)
@@ -193,8 +219,11 @@ async def disconnect_clients(url: str, n: int, concurrency: int = 25) -> None:
 def _finished(url: str) -> int:
     """Requests to /v1/schedule the worker has finished (any status), from /metrics."""
     text = httpx.get(f"{url}/metrics", timeout=10).text
-    return sum(int(line.rsplit(" ", 1)[1]) for line in text.splitlines()
-               if line.startswith("pmc_http_requests_total") and '"/v1/schedule"' in line)
+    return sum(
+        int(line.rsplit(" ", 1)[1])
+        for line in text.splitlines()
+        if line.startswith("pmc_http_requests_total") and '"/v1/schedule"' in line
+    )
 
 
 def _burst(url: str, n: int) -> float:
@@ -236,11 +265,18 @@ def disconnect_fault(n: int = 1000, bursts: int = 2) -> dict[str, Any]:
         with httpx.Client(base_url=svc.url, timeout=30) as c:
             ok = c.post("/v1/schedule", content=body, headers=JSON).status_code
             health = c.get("/healthz").status_code
-        return {"clients_per_burst": n, "bursts_measured": bursts, "burst_seconds": seconds,
-                "rss_idle_mb": round(rss_idle, 1), "rss_after_warmup_mb": round(rss0, 1),
-                "rss_after_bursts_mb": after, "rss_drift_mb": round(after[-1] - rss0, 1),
-                "schedule_after": ok, "healthz_after": health,
-                "alive": svc.process.poll() is None}  # type: ignore[union-attr]
+        return {
+            "clients_per_burst": n,
+            "bursts_measured": bursts,
+            "burst_seconds": seconds,
+            "rss_idle_mb": round(rss_idle, 1),
+            "rss_after_warmup_mb": round(rss0, 1),
+            "rss_after_bursts_mb": after,
+            "rss_drift_mb": round(after[-1] - rss0, 1),
+            "schedule_after": ok,
+            "healthz_after": health,
+            "alive": svc.process.poll() is None,
+        }  # type: ignore[union-attr]
     finally:
         svc.stop()
 

@@ -69,8 +69,12 @@ class Service:
                 self.process.wait(5)
 
 
-def start_service(workers: int = 2, env: dict[str, str] | None = None,
-                  log: Path | None = None, timeout: float = 90.0) -> Service:
+def start_service(
+    workers: int = 2,
+    env: dict[str, str] | None = None,
+    log: Path | None = None,
+    timeout: float = 90.0,
+) -> Service:
     """``uvicorn --factory app.main:create_app --workers N`` on 127.0.0.1, ready (the
     start-and-wait code of the tests, :func:`tests._server.start_uvicorn`)."""
     log = log or Path(f"/tmp/pmc-load-{os.getpid()}-{time.monotonic_ns()}.log")
@@ -106,8 +110,9 @@ JSON = {"content-type": "application/json"}
 
 def reference_body() -> bytes:
     tr = adept_cycle()  # N = 1001, 1 Hz: the reference cycle
-    return orjson.dumps({"trajectory": {"times": tr.times, "poses": tr.poses}},
-                        option=orjson.OPT_SERIALIZE_NUMPY)
+    return orjson.dumps(
+        {"trajectory": {"times": tr.times, "poses": tr.poses}}, option=orjson.OPT_SERIALIZE_NUMPY
+    )
 
 
 def malformed_requests() -> list[tuple[str, str, bytes, dict[str, str]]]:
@@ -120,10 +125,18 @@ def malformed_requests() -> list[tuple[str, str, bytes, dict[str, str]]]:
     return [
         ("invalid_json", "/v1/schedule", b'{"trajectory": {"times": [0, 1', JSON),
         ("not_utf8", "/v1/schedule", b"\xff\xfe{\x00", JSON),
-        ("nan_pose", "/v1/schedule",
-         d(good).replace(b"[0.15,", b"[NaN,", 1).join([b'{"trajectory": ', b"}"]), JSON),
-        ("short_rows", "/v1/schedule", d({"trajectory": {"times": good["times"],
-                                                          "poses": [[0.1, 0.2]] * 21}}), JSON),
+        (
+            "nan_pose",
+            "/v1/schedule",
+            d(good).replace(b"[0.15,", b"[NaN,", 1).join([b'{"trajectory": ', b"}"]),
+            JSON,
+        ),
+        (
+            "short_rows",
+            "/v1/schedule",
+            d({"trajectory": {"times": good["times"], "poses": [[0.1, 0.2]] * 21}}),
+            JSON,
+        ),
         ("unreachable", "/v1/schedule", d({"trajectory": far}), JSON),
         ("times_backwards", "/v1/schedule", d({"trajectory": back}), JSON),
         ("bool_as_number", "/v1/schedule", d({"trajectory": good, "payload": False}), JSON),
@@ -131,8 +144,7 @@ def malformed_requests() -> list[tuple[str, str, bytes, dict[str, str]]]:
         ("unknown_robot", "/v1/schedule", d({"trajectory": good, "robot": {"zz": 1}}), JSON),
         ("missing", "/v1/schedule", b"{}", JSON),
         ("text_plain", "/v1/schedule", d({"trajectory": good}), {"content-type": "text/plain"}),
-        ("huge_query", "/v1/trajectories/adept?samples=1000000000000000000000000000000", b"",
-         {}),
+        ("huge_query", "/v1/trajectories/adept?samples=1000000000000000000000000000000", b"", {}),
     ]
 
 
@@ -147,15 +159,28 @@ class Stats:
         n = int(lat.size)
         pct = (lambda q: round(float(np.percentile(lat, q)), 2)) if n else (lambda q: None)
         return {
-            "requests": n, "req_per_s": round(n / seconds, 1) if seconds else None,
-            "p50_ms": pct(50), "p90_ms": pct(90), "p99_ms": pct(99),
+            "requests": n,
+            "req_per_s": round(n / seconds, 1) if seconds else None,
+            "p50_ms": pct(50),
+            "p90_ms": pct(90),
+            "p99_ms": pct(99),
             "max_ms": round(float(lat.max()), 2) if n else None,
-            "statuses": dict(sorted(self.statuses.items())), "errors": dict(self.errors),
+            "statuses": dict(sorted(self.statuses.items())),
+            "errors": dict(self.errors),
         }
 
 
-async def _client(url: str, deadline: float, body: bytes, bad: list[Any], share: float,
-                  rng: random.Random, valid: Stats, malformed: Stats, timeout: float) -> None:
+async def _client(
+    url: str,
+    deadline: float,
+    body: bytes,
+    bad: list[Any],
+    share: float,
+    rng: random.Random,
+    valid: Stats,
+    malformed: Stats,
+    timeout: float,
+) -> None:
     async with httpx.AsyncClient(base_url=url, timeout=timeout) as client:
         while time.perf_counter() < deadline:
             is_bad = share > 0 and rng.random() < share
@@ -179,27 +204,34 @@ async def _client(url: str, deadline: float, body: bytes, bad: list[Any], share:
                 stats.errors[f"{name}:{type(exc).__name__}"] += 1
 
 
-async def load(url: str, seconds: float, concurrency: int, share: float, seed: int,
-               timeout: float = 30.0) -> dict[str, Any]:
+async def load(
+    url: str, seconds: float, concurrency: int, share: float, seed: int, timeout: float = 30.0
+) -> dict[str, Any]:
     assert_loopback(url)
     body, bad = reference_body(), malformed_requests()
     valid, malformed = Stats(), Stats()
     deadline = time.perf_counter() + seconds
     t0 = time.perf_counter()
-    await asyncio.gather(*(
-        _client(url, deadline, body, bad, share, random.Random(seed + i), valid, malformed,
-                timeout)
-        for i in range(concurrency)
-    ))
+    await asyncio.gather(
+        *(
+            _client(
+                url, deadline, body, bad, share, random.Random(seed + i), valid, malformed, timeout
+            )
+            for i in range(concurrency)
+        )
+    )
     wall = time.perf_counter() - t0
-    out = {"seconds": round(wall, 1), "concurrency": concurrency, "malformed_share": share,
-           "valid": valid.summary(wall)}
+    out = {
+        "seconds": round(wall, 1),
+        "concurrency": concurrency,
+        "malformed_share": share,
+        "valid": valid.summary(wall),
+    }
     if share > 0:
         out["malformed"] = malformed.summary(wall)
         total = len(valid.latencies) + len(malformed.latencies)
         out["total_req_per_s"] = round(total / wall, 1)
-    fives = sum(n for st in (valid, malformed) for s, n in st.statuses.items()
-                if s.startswith("5"))
+    fives = sum(n for st in (valid, malformed) for s, n in st.statuses.items() if s.startswith("5"))
     out["5xx"] = fives
     return out
 
@@ -227,8 +259,9 @@ def main(argv: list[str] | None = None) -> int:
             results[phase] = res
             print(f"{phase}: {json.dumps(res)}", flush=True)
         if pids:
-            results["worker_rss_mb"] = {p: round(rss_mb(p), 1) for p in pids if
-                                        Path(f"/proc/{p}").exists()}
+            results["worker_rss_mb"] = {
+                p: round(rss_mb(p), 1) for p in pids if Path(f"/proc/{p}").exists()
+            }
     finally:
         svc.stop()
     if args.json:

@@ -26,12 +26,18 @@ router = APIRouter(tags=["comparison"], route_class=FastJSONRoute)
 
 def _method(m: MethodResult, angle: float) -> dict[str, Any]:
     out: dict[str, Any] = {
-        "status": m.status, "message": m.message, "duration": m.duration,
-        "peak_torque_dense": m.peak_torque_dense, "peak_torque_grid": m.peak_torque_grid,
+        "status": m.status,
+        "message": m.message,
+        "duration": m.duration,
+        "peak_torque_dense": m.peak_torque_dense,
+        "peak_torque_grid": m.peak_torque_grid,
         "peak_speed": None if m.peak_speed is None else m.peak_speed * angle,
         "peak_jerk": None if m.peak_jerk is None else m.peak_jerk * angle,
-        "compute_ms": m.compute_ms, "value": m.value, "optimal_duration": m.optimal_duration,
-        "limit_exceedance": m.limit_exceedance, "dense_over_grid": m.dense_over_grid,
+        "compute_ms": m.compute_ms,
+        "value": m.value,
+        "optimal_duration": m.optimal_duration,
+        "limit_exceedance": m.limit_exceedance,
+        "dense_over_grid": m.dense_over_grid,
         "within_limits": m.within_limits,
         "critical_points": m.extra.get("critical_points"),
         "segment_durations": m.extra.get("segment_durations"),
@@ -54,23 +60,38 @@ def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
     wrench = None if req.wrench is None else np.asarray(req.wrench, dtype=float)
     try:
         r = compare_toppra(
-            trajectory, critical_points=points, params=params, wrench=wrench,
-            cycle_time=req.cycle_time, torque_limit=req.torque_limit,
-            velocity_limit=req.velocity_limit, gridpoints=req.gridpoints,
-            compute_limit=req.compute_limit, discretization=req.discretization,
-            basis=req.basis, gain=req.gain, max_jerk_ratio=req.max_jerk_ratio,
+            trajectory,
+            critical_points=points,
+            params=params,
+            wrench=wrench,
+            cycle_time=req.cycle_time,
+            torque_limit=req.torque_limit,
+            velocity_limit=req.velocity_limit,
+            gridpoints=req.gridpoints,
+            compute_limit=req.compute_limit,
+            discretization=req.discretization,
+            basis=req.basis,
+            gain=req.gain,
+            max_jerk_ratio=req.max_jerk_ratio,
         )
     except ComputeLimitError as exc:
         raise ApiError(504, exc.code, exc.message, exc.to_detail()) from exc
     angle = 1.0 / ANGLE_TO_RAD[req.units.angle]
-    return encode({
-        "cycle_time": r.cycle_time, "torque_limit": r.torque_limit,
-        "velocity_limit": r.velocity_limit, "gridpoints": r.gridpoints,
-        "segments": [list(s) for s in r.segments], "ct_auto_over_bound": r.ct_auto_over_bound,
-        "friction": r.friction, "discretization": r.discretization, "compute_ms": r.compute_ms,
-        "methods": {k: _method(m, angle) for k, m in r.methods.items()},
-        "units": req.units.model_dump(),
-    })
+    return encode(
+        {
+            "cycle_time": r.cycle_time,
+            "torque_limit": r.torque_limit,
+            "velocity_limit": r.velocity_limit,
+            "gridpoints": r.gridpoints,
+            "segments": [list(s) for s in r.segments],
+            "ct_auto_over_bound": r.ct_auto_over_bound,
+            "friction": r.friction,
+            "discretization": r.discretization,
+            "compute_ms": r.compute_ms,
+            "methods": {k: _method(m, angle) for k, m in r.methods.items()},
+            "units": req.units.model_dump(),
+        }
+    )
 
 
 @router.post(

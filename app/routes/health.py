@@ -17,23 +17,31 @@ async def get_health() -> dict[str, object]:
 
 
 @router.get(
-    "/readyz", operation_id="get_readiness", summary="Readiness", response_model=Health,
+    "/readyz",
+    operation_id="get_readiness",
+    summary="Readiness",
+    response_model=Health,
     responses={503: {"model": Health, "description": "not ready (warming up or failed)"}},
 )
 async def get_readiness(request: Request) -> JSONResponse:
     """200 once the library has scheduled a small cycle on every basis at startup."""
     checks: dict[str, str] = getattr(request.app.state, "checks", {})
     ready = bool(checks) and all(v == "ok" for v in checks.values())
-    return JSONResponse({"status": "ready" if ready else "not_ready", "checks": checks},
-                        status_code=200 if ready else 503)
+    return JSONResponse(
+        {"status": "ready" if ready else "not_ready", "checks": checks},
+        status_code=200 if ready else 503,
+    )
 
 
 @router.get(
-    "/metrics", operation_id="get_metrics", summary="Prometheus metrics",
+    "/metrics",
+    operation_id="get_metrics",
+    summary="Prometheus metrics",
     response_class=PlainTextResponse,
     responses={200: {"content": {"text/plain": {}}, "description": "Prometheus text format"}},
 )
 async def get_metrics(request: Request) -> PlainTextResponse:
     """Request counts and latency histograms per route (this worker process)."""
-    return PlainTextResponse(request.app.state.metrics.render(),
-                             media_type="text/plain; version=0.0.4; charset=utf-8")
+    return PlainTextResponse(
+        request.app.state.metrics.render(), media_type="text/plain; version=0.0.4; charset=utf-8"
+    )

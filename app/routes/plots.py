@@ -106,7 +106,12 @@ def _image(data: bytes, fmt: str) -> Response:
 
 
 def render_schedule(
-    req: ScheduleRequest, *, kind: str | None, fmt: str, width: int, height: int,
+    req: ScheduleRequest,
+    *,
+    kind: str | None,
+    fmt: str,
+    width: int,
+    height: int,
     max_samples: int,
 ) -> bytes:
     """Schedule as ``POST /v1/schedule`` does, then draw ``kind``."""
@@ -165,7 +170,12 @@ async def plot_schedule(
     """The body of ``POST /v1/schedule``; the answer is the figure instead of the numbers."""
     fmt = choose_format(format, accept)
     data = await run_in_threadpool(
-        render_schedule, body, kind=kind, fmt=fmt, width=width, height=height,
+        render_schedule,
+        body,
+        kind=kind,
+        fmt=fmt,
+        width=width,
+        height=height,
         max_samples=settings.max_samples,
     )
     return _image(data, fmt)
@@ -187,11 +197,18 @@ def render_compare(
     wrench = None if req.wrench is None else np.asarray(req.wrench, dtype=float)
     try:
         r = compare_toppra(
-            trajectory, critical_points=points, params=params, wrench=wrench,
-            cycle_time=req.cycle_time, torque_limit=req.torque_limit,
-            velocity_limit=req.velocity_limit, gridpoints=req.gridpoints,
-            compute_limit=req.compute_limit, discretization=req.discretization,
-            basis=req.basis, gain=req.gain,
+            trajectory,
+            critical_points=points,
+            params=params,
+            wrench=wrench,
+            cycle_time=req.cycle_time,
+            torque_limit=req.torque_limit,
+            velocity_limit=req.velocity_limit,
+            gridpoints=req.gridpoints,
+            compute_limit=req.compute_limit,
+            discretization=req.discretization,
+            basis=req.basis,
+            gain=req.gain,
         )
     except ComputeLimitError as exc:
         raise ApiError(504, exc.code, exc.message, exc.to_detail()) from exc
@@ -224,7 +241,11 @@ async def plot_compare_toppra(
     against normalised time per method, the bound and the torque limit as lines."""
     fmt = choose_format(format, accept)
     data = await run_in_threadpool(
-        render_compare, body, fmt=fmt, width=width, height=height,
+        render_compare,
+        body,
+        fmt=fmt,
+        width=width,
+        height=height,
         max_samples=settings.max_samples,
     )
     return _image(data, fmt)

@@ -31,24 +31,44 @@ CSV_OPTIONS = ("basis", "cycle_time", "gain", "payload")
 CSV_QUERY = frozenset({"length_unit", "angle_unit", *CSV_OPTIONS})
 #: OpenAPI of the CSV body and its query parameters.
 CSV_OPENAPI: dict[str, Any] = {
-    "requestBody": {"content": {"text/csv": {
-        "schema": {"type": "string", "description": "header t,x,y,z,phi, then one sample a "
-                   "line (t in s; units by length_unit, angle_unit); # lines are comments"},
-        "example": "t,x,y,z,phi\n0.0,0.15,0.362132,-0.45,0.0\n...",
-    }}},
+    "requestBody": {
+        "content": {
+            "text/csv": {
+                "schema": {
+                    "type": "string",
+                    "description": "header t,x,y,z,phi, then one sample a "
+                    "line (t in s; units by length_unit, angle_unit); # lines are comments",
+                },
+                "example": "t,x,y,z,phi\n0.0,0.15,0.362132,-0.45,0.0\n...",
+            }
+        }
+    },
     "parameters": [
-        {"name": "length_unit", "in": "query", "required": False,
-         "description": "text/csv bodies only (422 with a JSON body): unit of x, y, z",
-         "schema": {"type": "string", "enum": ["m", "mm"], "default": "m"}},
-        {"name": "angle_unit", "in": "query", "required": False,
-         "description": "text/csv bodies only (422 with a JSON body): unit of phi (and of "
-         "the answer's angles)",
-         "schema": {"type": "string", "enum": ["rad", "deg"], "default": "rad"}},
-    ] + [
-        {"name": name, "in": "query", "required": False,
-         "description": f"text/csv bodies only (422 with a JSON body): as the JSON body's "
-         f"'{name}'",
-         "schema": {"type": "string" if name == "basis" else "number"}}
+        {
+            "name": "length_unit",
+            "in": "query",
+            "required": False,
+            "description": "text/csv bodies only (422 with a JSON body): unit of x, y, z",
+            "schema": {"type": "string", "enum": ["m", "mm"], "default": "m"},
+        },
+        {
+            "name": "angle_unit",
+            "in": "query",
+            "required": False,
+            "description": "text/csv bodies only (422 with a JSON body): unit of phi (and of "
+            "the answer's angles)",
+            "schema": {"type": "string", "enum": ["rad", "deg"], "default": "rad"},
+        },
+    ]
+    + [
+        {
+            "name": name,
+            "in": "query",
+            "required": False,
+            "description": f"text/csv bodies only (422 with a JSON body): as the JSON body's "
+            f"'{name}'",
+            "schema": {"type": "string" if name == "basis" else "number"},
+        }
         for name in CSV_OPTIONS
     ],
 }
@@ -63,8 +83,12 @@ def csv_body(data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
         raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source="body") from None
     units = {"length": query.get("length_unit", "m"), "angle": query.get("angle_unit", "rad")}
     if units["length"] not in LENGTH_TO_M or units["angle"] not in ANGLE_TO_RAD:
-        raise CsvError(f"length_unit must be m|mm and angle_unit rad|deg, got {units}",
-                       line=None, source="query", field="units")
+        raise CsvError(
+            f"length_unit must be m|mm and angle_unit rad|deg, got {units}",
+            line=None,
+            source="query",
+            field="units",
+        )
     times, poses, lines = parse_csv(text, source="body")  # as written, in the request units
     lf, af = LENGTH_TO_M[units["length"]], ANGLE_TO_RAD[units["angle"]]
     rows_trajectory(times, poses * [lf, lf, lf, af], lines, source="body")  # line numbers
@@ -108,10 +132,13 @@ class CsvOrJSONRoute(FastJSONRoute):
             payload = orjson.dumps(doc, option=orjson.OPT_SERIALIZE_NUMPY)
             scope = dict(request.scope)
             scope["headers"] = [
-                (k, v) for k, v in request.scope["headers"]
+                (k, v)
+                for k, v in request.scope["headers"]
                 if k not in (b"content-type", b"content-length")
-            ] + [(b"content-type", b"application/json"),
-                 (b"content-length", str(len(payload)).encode())]
+            ] + [
+                (b"content-type", b"application/json"),
+                (b"content-length", str(len(payload)).encode()),
+            ]
 
             async def receive() -> dict[str, Any]:
                 return {"type": "http.request", "body": payload, "more_body": False}
@@ -153,5 +180,6 @@ async def schedule_trajectory(
     content = await run_in_threadpool(
         run_schedule, body, max_samples=settings.max_samples, summary=include == "summary"
     )
-    return Response(content, media_type="application/json",
-                    background=release_task(len(body.trajectory.times)))
+    return Response(
+        content, media_type="application/json", background=release_task(len(body.trajectory.times))
+    )

@@ -36,7 +36,10 @@ async def get_adept_cycle(
     """25 mm up, 300 mm across with a 180 degree clockwise turn, 25 mm down and back. The
     answer is usable as is as a ``POST /v1/schedule`` body (its ``units`` included)."""
     content = await run_in_threadpool(
-        run_adept, frequency, samples, Units(length=length, angle=angle),
+        run_adept,
+        frequency,
+        samples,
+        Units(length=length, angle=angle),
         max_samples=settings.max_samples,
     )
     return Response(content, media_type="application/json")

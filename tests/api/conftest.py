@@ -24,8 +24,9 @@ def make_client() -> Iterator[Callable[..., TestClient]]:
     opened: list[TestClient] = []
 
     def make(raise_server_exceptions: bool = True, **overrides: Any) -> TestClient:
-        client = TestClient(create_app(Settings(**overrides)),
-                            raise_server_exceptions=raise_server_exceptions)
+        client = TestClient(
+            create_app(Settings(**overrides)), raise_server_exceptions=raise_server_exceptions
+        )
         client.__enter__()
         opened.append(client)
         return client

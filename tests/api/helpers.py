@@ -12,15 +12,21 @@ from pmc_core import adept_cycle
 def adept_body(samples: int = 1001, **extra: Any) -> dict[str, Any]:
     """A /v1/schedule body with the library's Adept cycle (plain lists, as JSON has them)."""
     tr = adept_cycle(samples=samples)
-    body: dict[str, Any] = {"trajectory": {"times": tr.times.tolist(),
-                                           "poses": tr.poses.tolist()}}
+    body: dict[str, Any] = {"trajectory": {"times": tr.times.tolist(), "poses": tr.poses.tolist()}}
     body.update(extra)
     return body
 
 
 def post_json(client: Any, url: str, content: Any, **kw: Any) -> Any:
     """POST a body serialised by orjson (which also writes numpy arrays)."""
-    data = content if isinstance(content, bytes) else orjson.dumps(
-        content, option=orjson.OPT_SERIALIZE_NUMPY)
-    return client.post(url, content=data, headers={"content-type": "application/json",
-                                                   **kw.pop("headers", {})}, **kw)
+    data = (
+        content
+        if isinstance(content, bytes)
+        else orjson.dumps(content, option=orjson.OPT_SERIALIZE_NUMPY)
+    )
+    return client.post(
+        url,
+        content=data,
+        headers={"content-type": "application/json", **kw.pop("headers", {})},
+        **kw,
+    )

@@ -10,8 +10,11 @@ from app import deps
 
 from .helpers import adept_body, post_json
 
-V1 = [("GET", "/v1/robots/default"), ("GET", "/v1/trajectories/adept?samples=11"),
-      ("POST", "/v1/schedule")]
+V1 = [
+    ("GET", "/v1/robots/default"),
+    ("GET", "/v1/trajectories/adept?samples=11"),
+    ("POST", "/v1/schedule"),
+]
 
 
 def _call(c, method, url, **kw):
@@ -32,8 +35,9 @@ def test_v1_needs_the_key(make_client, method, url):
     assert _call(c, method, url, headers={"X-API-Key": "s3cret-key"}).status_code == 200
 
 
-@pytest.mark.parametrize("url", ["/healthz", "/readyz", "/metrics", "/docs", "/redoc",
-                                 "/openapi.json"])
+@pytest.mark.parametrize(
+    "url", ["/healthz", "/readyz", "/metrics", "/docs", "/redoc", "/openapi.json"]
+)
 def test_health_and_docs_stay_open(make_client, url):
     assert make_client(api_key="s3cret-key").get(url).status_code == 200
 
@@ -71,8 +75,11 @@ def test_key_is_in_the_spec_and_not_in_settings_repr(make_client):
     c = make_client(api_key="s3cret-key")
     spec = c.get("/openapi.json").json()
     assert spec["components"]["securitySchemes"]["ApiKey"] == {
-        "type": "apiKey", "in": "header", "name": "X-API-Key",
-        "description": spec["components"]["securitySchemes"]["ApiKey"]["description"]}
+        "type": "apiKey",
+        "in": "header",
+        "name": "X-API-Key",
+        "description": spec["components"]["securitySchemes"]["ApiKey"]["description"],
+    }
     assert "s3cret" not in repr(c.app.state.settings)
 
 
@@ -90,16 +97,24 @@ def test_key_is_checked_before_the_body_is_read(make_client):
     assert r.status_code == 401 and r.json()["code"] == "unauthorized"
     assert len(consumed) <= 1
     # with the key, the same body is measured: 413
-    r = c.post("/v1/schedule", content=body(), headers={"content-type": "application/json",
-                                                         "X-API-Key": "s3cret-key"})
+    r = c.post(
+        "/v1/schedule",
+        content=body(),
+        headers={"content-type": "application/json", "X-API-Key": "s3cret-key"},
+    )
     assert r.status_code == 413
 
 
 def test_cors_preflight_needs_no_key(make_client):
     c = make_client(api_key="s3cret-key", cors_origins="http://hmi.local")
-    r = c.options("/v1/schedule", headers={"Origin": "http://hmi.local",
-                                           "Access-Control-Request-Method": "POST",
-                                           "Access-Control-Request-Headers": "X-API-Key"})
+    r = c.options(
+        "/v1/schedule",
+        headers={
+            "Origin": "http://hmi.local",
+            "Access-Control-Request-Method": "POST",
+            "Access-Control-Request-Headers": "X-API-Key",
+        },
+    )
     assert r.status_code == 200
     r = c.get("/v1/robots/default", headers={"Origin": "http://hmi.local"})
     assert r.status_code == 401

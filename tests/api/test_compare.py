@@ -10,12 +10,18 @@ URL = "/v1/compare/toppra"
 
 
 def test_compare_answers_every_method(client):
-    r = post_json(client, URL, adept_body(gridpoints=200, critical_points=[
-        {"t": 0.15, "A": 0.5, "B": 0.15}]))
+    r = post_json(
+        client, URL, adept_body(gridpoints=200, critical_points=[{"t": 0.15, "A": 0.5, "B": 0.15}])
+    )
     assert r.status_code == 200, r.text
     body = r.json()
-    assert set(body["methods"]) == {"ct_auto", "ct_given", "toppra_time_optimal",
-                                    "toppra_fixed_duration", "min_peak_bound"}
+    assert set(body["methods"]) == {
+        "ct_auto",
+        "ct_given",
+        "toppra_time_optimal",
+        "toppra_fixed_duration",
+        "min_peak_bound",
+    }
     assert all(m["status"] == "ok" for m in body["methods"].values())
     assert body["methods"]["toppra_fixed_duration"]["duration"] == pytest.approx(1.0, abs=1e-4)
     bound = body["methods"]["min_peak_bound"]["value"]
@@ -27,12 +33,15 @@ def test_compare_answers_every_method(client):
 
 def test_degrees_scale_speeds_not_torques(client):
     rad = post_json(client, URL, adept_body(gridpoints=100)).json()
-    deg = post_json(client, URL, adept_body(
-        gridpoints=100, units={"angle": "deg"},
-        trajectory=_deg_trajectory())).json()
+    deg = post_json(
+        client,
+        URL,
+        adept_body(gridpoints=100, units={"angle": "deg"}, trajectory=_deg_trajectory()),
+    ).json()
     a, b = rad["methods"]["ct_auto"], deg["methods"]["ct_auto"]
-    assert b["peak_speed"][0] == pytest.approx(a["peak_speed"][0] * 180 / 3.141592653589793,
-                                               rel=1e-6)
+    assert b["peak_speed"][0] == pytest.approx(
+        a["peak_speed"][0] * 180 / 3.141592653589793, rel=1e-6
+    )
     assert b["peak_torque_dense"][0] == pytest.approx(a["peak_torque_dense"][0], rel=1e-9)
 
 
@@ -69,8 +78,12 @@ def test_compute_limit_answers_504_and_the_worker_stays_healthy(client):
 
 @pytest.mark.parametrize(
     ("extra", "field"),
-    [({"gridpoints": 3}, "gridpoints"), ({"torque_limit": [1, 2]}, "torque_limit"),
-     ({"compute_limit": 0}, "compute_limit"), ({"discretization": "spline"}, "discretization")],
+    [
+        ({"gridpoints": 3}, "gridpoints"),
+        ({"torque_limit": [1, 2]}, "torque_limit"),
+        ({"compute_limit": 0}, "compute_limit"),
+        ({"discretization": "spline"}, "discretization"),
+    ],
 )
 def test_invalid_options_are_422_naming_the_field(client, extra, field):
     r = post_json(client, URL, adept_body(**extra))
@@ -86,7 +99,6 @@ def test_time_varying_wrench_is_422(client):
 
 
 def test_explicit_null_limits_take_the_defaults(client):
-    r = post_json(client, URL, adept_body(gridpoints=100, torque_limit=None,
-                                          velocity_limit=None))
+    r = post_json(client, URL, adept_body(gridpoints=100, torque_limit=None, velocity_limit=None))
     assert r.status_code == 200
     assert r.json()["torque_limit"] == [10.0] * 4

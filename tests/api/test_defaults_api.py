@@ -20,14 +20,18 @@ from .helpers import post_json
 
 
 def _library_defaults(func):
-    return {n: p.default for n, p in inspect.signature(func).parameters.items()
-            if p.default is not inspect.Parameter.empty}
+    return {
+        n: p.default
+        for n, p in inspect.signature(func).parameters.items()
+        if p.default is not inspect.Parameter.empty
+    }
 
 
 def test_schedule_request_defaults_equal_library_signature():
     lib = _library_defaults(schedule)
     req = ScheduleRequest(
-        trajectory={"times": [0, 1, 2, 3, 4], "poses": [[0.2, 0.3, -0.45, 0]] * 5})
+        trajectory={"times": [0, 1, 2, 3, 4], "poses": [[0.2, 0.3, -0.45, 0]] * 5}
+    )
     assert req.critical_points == lib["critical_points"] == "auto"
     assert req.basis == lib["basis"] == "torque"
     assert req.cycle_time is lib["cycle_time"] is None
@@ -41,7 +45,8 @@ def test_schedule_request_defaults_equal_library_signature():
 
 def test_openapi_shows_the_library_defaults(client):
     props = client.get("/openapi.json").json()["components"]["schemas"]["ScheduleRequest"][
-        "properties"]
+        "properties"
+    ]
     assert props["basis"]["default"] == "torque"
     assert props["critical_points"]["default"] == "auto"
     assert props["gain"].get("default") == _library_defaults(schedule)["gain"]
@@ -51,7 +56,8 @@ def test_openapi_shows_the_library_defaults(client):
 def test_adept_query_defaults_equal_library(client):
     assert ADEPT_DEFAULTS["frequency"] == _library_defaults(adept_cycle)["frequency"]
     params = client.get("/openapi.json").json()["paths"]["/v1/trajectories/adept"]["get"][
-        "parameters"]
+        "parameters"
+    ]
     by_name = {p["name"]: p["schema"].get("default") for p in params}
     lib = _library_defaults(adept_cycle)
     assert by_name["frequency"] == lib["frequency"] and by_name["samples"] == lib["samples"]

@@ -57,7 +57,7 @@ def test_oauth_redirect_page(client):
 
 
 def test_the_docs_example_trajectory_schedules(client):
-    """"Try it out" in /docs starts from the schema's example: it must be a valid request."""
+    """ "Try it out" in /docs starts from the schema's example: it must be a valid request."""
     spec = client.get("/openapi.json").json()
     example = spec["components"]["schemas"]["Trajectory"]["examples"][0]
     r = client.post("/v1/schedule", json={"trajectory": example})
@@ -78,8 +78,10 @@ def test_every_schedule_body_example_of_the_docs_schedules(client):
         assert r.json()["cycle_time"] == ex["value"].get("cycle_time", 1.0)
     props = spec["components"]["schemas"]["Trajectory"]["properties"]
     assert props["times"]["minItems"] == props["poses"]["minItems"] == 5
-    short = {"times": [0.0, 0.1, 0.2, 0.3], "poses": examples["adept"]["value"]["trajectory"]
-             ["poses"][:4]}
+    short = {
+        "times": [0.0, 0.1, 0.2, 0.3],
+        "poses": examples["adept"]["value"]["trajectory"]["poses"][:4],
+    }
     r = client.post("/v1/schedule", json={"trajectory": short})
     assert r.status_code == 422
     assert r.json()["message"] == "times: at least 5 samples are needed, got 4"

@@ -50,31 +50,43 @@ def test_pose_with_three_values(client, small):
 def test_poses_and_times_differ_in_length(client, small):
     b = copy.deepcopy(small)
     b["trajectory"]["poses"].pop()
-    data = check_error(post_json(client, "/v1/schedule", b), 422, "invalid_shape",
-                       field="trajectory.poses")
+    data = check_error(
+        post_json(client, "/v1/schedule", b), 422, "invalid_shape", field="trajectory.poses"
+    )
     assert data["detail"]["found"] == [50, 4]
 
 
 def test_times_not_a_list(client, small):
     b = copy.deepcopy(small)
     b["trajectory"]["times"] = [[0.0, 1.0]] * 51
-    check_error(post_json(client, "/v1/schedule", b), 422, "invalid_request",
-                field="trajectory.times", index=0)
+    check_error(
+        post_json(client, "/v1/schedule", b),
+        422,
+        "invalid_request",
+        field="trajectory.times",
+        index=0,
+    )
 
 
 def test_too_few_samples(client):
     b = adept_body(samples=5)
     b["trajectory"]["times"] = b["trajectory"]["times"][:4]
     b["trajectory"]["poses"] = b["trajectory"]["poses"][:4]
-    check_error(post_json(client, "/v1/schedule", b), 422, "invalid_trajectory",
-                field="trajectory.times")
+    check_error(
+        post_json(client, "/v1/schedule", b), 422, "invalid_trajectory", field="trajectory.times"
+    )
 
 
 def test_non_increasing_times(client, small):
     b = copy.deepcopy(small)
     b["trajectory"]["times"][12] = b["trajectory"]["times"][11]
-    check_error(post_json(client, "/v1/schedule", b), 422, "invalid_trajectory",
-                field="trajectory.times", index=12)
+    check_error(
+        post_json(client, "/v1/schedule", b),
+        422,
+        "invalid_trajectory",
+        field="trajectory.times",
+        index=12,
+    )
 
 
 @pytest.mark.parametrize("token", ["NaN", "Infinity", "-Infinity"])
@@ -97,16 +109,27 @@ def test_non_finite_pose(client, small):
 
 def test_unreachable_pose_names_index_and_limb(client, small):
     b = with_pose(small, 30, [0.75, 0.36, -0.45, 0.0])
-    data = check_error(post_json(client, "/v1/schedule", b), 422, "unreachable_pose",
-                       field="trajectory.poses", index=30, reason="unreachable")
+    data = check_error(
+        post_json(client, "/v1/schedule", b),
+        422,
+        "unreachable_pose",
+        field="trajectory.poses",
+        index=30,
+        reason="unreachable",
+    )
     assert data["detail"]["limb"] in (1, 2)
     assert "poses[30]" in data["message"]
 
 
 def test_pose_outside_quadrant(client, small):
     b = with_pose(small, 3, [-0.1, 0.3, -0.45, 0])
-    data = check_error(post_json(client, "/v1/schedule", b), 422, "unreachable_pose",
-                       field="trajectory.poses", index=3)
+    data = check_error(
+        post_json(client, "/v1/schedule", b),
+        422,
+        "unreachable_pose",
+        field="trajectory.poses",
+        index=3,
+    )
     assert data["detail"]["reason"] == "outside_quadrant"
 
 
@@ -128,63 +151,127 @@ def test_singular_pose_names_limb(client, small):
         pytest.skip("no singular test pose found")
     poses[17] = pose
     b = {"trajectory": {"times": tr.times.tolist(), "poses": poses.tolist()}}
-    data = check_error(post_json(client, "/v1/schedule", b), 422, "unreachable_pose",
-                       field="trajectory.poses", index=17, reason="singular")
+    data = check_error(
+        post_json(client, "/v1/schedule", b),
+        422,
+        "unreachable_pose",
+        field="trajectory.poses",
+        index=17,
+        reason="singular",
+    )
     assert data["detail"]["limb"] in (1, 2)
 
 
 def test_singularity_margin_is_a_request_option(client, small):
-    check_error(post_json(client, "/v1/schedule", {**small, "cos_beta_max": 1.5}), 422,
-                "invalid_request", field="cos_beta_max")
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "cos_beta_max": 1.5}),
+        422,
+        "invalid_request",
+        field="cos_beta_max",
+    )
 
 
 def test_unknown_robot_parameter(client, small):
-    data = check_error(post_json(client, "/v1/schedule", {**small, "robot": {"zz": 1.0}}), 422,
-                       "invalid_parameter", field="robot.zz")
+    data = check_error(
+        post_json(client, "/v1/schedule", {**small, "robot": {"zz": 1.0}}),
+        422,
+        "invalid_parameter",
+        field="robot.zz",
+    )
     assert "unknown robot parameter" in data["message"]
 
 
 def test_invalid_robot_value(client, small):
-    check_error(post_json(client, "/v1/schedule", {**small, "robot": {"G": -3.0}}), 422,
-                "invalid_parameter", field="robot.G")
-    check_error(post_json(client, "/v1/schedule", {**small, "robot": {"G": "x"}}), 422,
-                "invalid_request", field="robot.G")
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "robot": {"G": -3.0}}),
+        422,
+        "invalid_parameter",
+        field="robot.G",
+    )
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "robot": {"G": "x"}}),
+        422,
+        "invalid_request",
+        field="robot.G",
+    )
 
 
 def test_negative_payload(client, small):
-    check_error(post_json(client, "/v1/schedule", {**small, "payload": -1}), 422,
-                "invalid_request", field="payload")
-    check_error(post_json(client, "/v1/schedule", {**small, "robot": {"payload": -1}}), 422,
-                "invalid_parameter", field="robot.payload")
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "payload": -1}),
+        422,
+        "invalid_request",
+        field="payload",
+    )
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "robot": {"payload": -1}}),
+        422,
+        "invalid_parameter",
+        field="robot.payload",
+    )
 
 
 def test_bad_critical_points(client, small):
     bad = [{"t": 0.2, "A": 0.3, "B": 0.1}, {"t": 1.5, "A": 0.3, "B": 0.1}]
-    check_error(post_json(client, "/v1/schedule", {**small, "critical_points": bad}), 422,
-                "invalid_request", field="critical_points", index=1, path="critical_points[1].t")
-    check_error(post_json(client, "/v1/schedule", {**small, "critical_points": "manual"}), 422,
-                "invalid_request", field="critical_points")
-    check_error(post_json(client, "/v1/schedule",
-                          {**small, "critical_points": [{"t": 0.5, "A": 1.0}]}), 422,
-                "missing_field", field="critical_points", index=0)
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "critical_points": bad}),
+        422,
+        "invalid_request",
+        field="critical_points",
+        index=1,
+        path="critical_points[1].t",
+    )
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "critical_points": "manual"}),
+        422,
+        "invalid_request",
+        field="critical_points",
+    )
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "critical_points": [{"t": 0.5, "A": 1.0}]}),
+        422,
+        "missing_field",
+        field="critical_points",
+        index=0,
+    )
 
 
 def test_library_scheduling_error(client, small):
     """Each A > -1 but together C_t <= 0: the library's SchedulingError, with the step."""
     pts = [{"t": 0.5, "A": -0.9, "B": 0.5}, {"t": 0.5, "A": -0.9, "B": 0.5}]
-    check_error(post_json(client, "/v1/schedule", {**small, "critical_points": pts}), 422,
-                "invalid_schedule", field="critical_points")
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "critical_points": pts}),
+        422,
+        "invalid_schedule",
+        field="critical_points",
+    )
 
 
 def test_bad_basis_cycle_time_units_wrench(client, small):
-    check_error(post_json(client, "/v1/schedule", {**small, "basis": "jerk"}), 422,
-                "invalid_request", field="basis")
-    check_error(post_json(client, "/v1/schedule", {**small, "cycle_time": 0}), 422,
-                "invalid_request", field="cycle_time")
-    check_error(post_json(client, "/v1/schedule", {**small, "units": {"length": "in"}}), 422,
-                "invalid_request", field="units.length")
-    check_error(post_json(client, "/v1/schedule", {**small, "wrench": [1, 2, 3]}), 422,
-                "invalid_request", field="wrench")
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "basis": "jerk"}),
+        422,
+        "invalid_request",
+        field="basis",
+    )
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "cycle_time": 0}),
+        422,
+        "invalid_request",
+        field="cycle_time",
+    )
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "units": {"length": "in"}}),
+        422,
+        "invalid_request",
+        field="units.length",
+    )
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "wrench": [1, 2, 3]}),
+        422,
+        "invalid_request",
+        field="wrench",
+    )
 
 
 def test_wrench_rows_must_match_samples(client, small):
@@ -194,15 +281,24 @@ def test_wrench_rows_must_match_samples(client, small):
 
 
 def test_unknown_field_and_missing_trajectory(client, small):
-    check_error(post_json(client, "/v1/schedule", {**small, "speed": 1}), 422, "unknown_field",
-                field="speed")
-    check_error(post_json(client, "/v1/schedule", {"basis": "torque"}), 422, "missing_field",
-                field="trajectory")
+    check_error(
+        post_json(client, "/v1/schedule", {**small, "speed": 1}),
+        422,
+        "unknown_field",
+        field="speed",
+    )
+    check_error(
+        post_json(client, "/v1/schedule", {"basis": "torque"}),
+        422,
+        "missing_field",
+        field="trajectory",
+    )
 
 
 def test_invalid_json_and_wrong_body(client):
-    data = check_error(post_json(client, "/v1/schedule", b'{"trajectory": '), 422,
-                       "invalid_json", field="body")
+    data = check_error(
+        post_json(client, "/v1/schedule", b'{"trajectory": '), 422, "invalid_json", field="body"
+    )
     assert "invalid JSON" in data["message"]
     check_error(post_json(client, "/v1/schedule", b"[1, 2]"), 422, "invalid_request")
     check_error(client.post("/v1/schedule"), 422, "missing_field")
@@ -223,7 +319,7 @@ def test_body_over_byte_limit_streamed(make_client, small):
 
     def chunks():
         for i in range(0, len(raw), 1000):
-            yield raw[i:i + 1000]
+            yield raw[i : i + 1000]
 
     r = c.post("/v1/schedule", content=chunks(), headers={"content-type": "application/json"})
     check_error(r, 413, "payload_too_large")
@@ -231,8 +327,13 @@ def test_body_over_byte_limit_streamed(make_client, small):
 
 def test_too_many_samples(make_client):
     c = make_client(max_samples=100)
-    data = check_error(post_json(c, "/v1/schedule", adept_body(samples=101)), 413,
-                       "too_many_samples", field="trajectory.times", max_samples=100)
+    data = check_error(
+        post_json(c, "/v1/schedule", adept_body(samples=101)),
+        413,
+        "too_many_samples",
+        field="trajectory.times",
+        max_samples=100,
+    )
     assert data["detail"]["samples"] == 101
     assert post_json(c, "/v1/schedule", adept_body(samples=100)).status_code == 200
 
@@ -245,17 +346,29 @@ def test_default_limits_allow_100k_samples_and_16_mb():
 
 
 def test_adept_errors(make_client, client):
-    check_error(client.get("/v1/trajectories/adept?frequency=0"), 422, "invalid_trajectory",
-                field="frequency")
-    check_error(client.get("/v1/trajectories/adept?samples=3"), 422, "invalid_trajectory",
-                field="samples")
-    check_error(client.get("/v1/trajectories/adept?samples=abc"), 422, "invalid_request",
-                field="samples", **{"in": "query"})
-    check_error(client.get("/v1/trajectories/adept?length=km"), 422, "invalid_request",
-                field="length")
+    check_error(
+        client.get("/v1/trajectories/adept?frequency=0"),
+        422,
+        "invalid_trajectory",
+        field="frequency",
+    )
+    check_error(
+        client.get("/v1/trajectories/adept?samples=3"), 422, "invalid_trajectory", field="samples"
+    )
+    check_error(
+        client.get("/v1/trajectories/adept?samples=abc"),
+        422,
+        "invalid_request",
+        field="samples",
+        **{"in": "query"},
+    )
+    check_error(
+        client.get("/v1/trajectories/adept?length=km"), 422, "invalid_request", field="length"
+    )
     c = make_client(max_samples=1000)
-    check_error(c.get("/v1/trajectories/adept?samples=1001"), 422, "too_many_samples",
-                field="samples")
+    check_error(
+        c.get("/v1/trajectories/adept?samples=1001"), 422, "too_many_samples", field="samples"
+    )
 
 
 def test_unknown_route_is_json_404(client):
@@ -283,8 +396,7 @@ def test_unexpected_error_is_a_bare_500(make_client, small, monkeypatch, caplog)
     assert any("secret detail" in str(rec.exc_info) for rec in caplog.records if rec.exc_info)
 
 
-def test_library_value_error_outside_pmc_errors_is_500_not_leaked(make_client, small,
-                                                                   monkeypatch):
+def test_library_value_error_outside_pmc_errors_is_500_not_leaked(make_client, small, monkeypatch):
     def broken(*args: Any, **kwargs: Any) -> Any:
         raise ValueError("operands could not be broadcast together with shapes (3,) (4,)")
 

@@ -25,8 +25,7 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     from fastapi.testclient import TestClient
 
-OWN = ("schedule_trajectory", "get_adept_cycle", "get_default_robot", "get_health",
-       "get_readiness")
+OWN = ("schedule_trajectory", "get_adept_cycle", "get_default_robot", "get_health", "get_readiness")
 
 _app = create_app(Settings(max_samples=2000))
 with TestClient(_app):  # run the warm-up once
@@ -36,8 +35,8 @@ schema = schema.include(operation_id=list(OWN))
 
 
 @schema.parametrize()
-@settings(max_examples=30, deadline=None, derandomize=True,
-          suppress_health_check=list(HealthCheck))
+@settings(max_examples=30, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
 def test_no_server_error(case):
     case.call_and_validate(
-        checks=[not_a_server_error, status_code_conformance, response_schema_conformance])
+        checks=[not_a_server_error, status_code_conformance, response_schema_conformance]
+    )

@@ -29,8 +29,7 @@ def test_readyz_after_warm_up_only():
     with TestClient(app) as warm:
         r = warm.get("/readyz")
         assert r.status_code == 200, r.text
-        assert r.json() == {"status": "ready",
-                            "checks": {"acceleration": "ok", "torque": "ok"}}
+        assert r.json() == {"status": "ready", "checks": {"acceleration": "ok", "torque": "ok"}}
 
 
 def test_robots_default_has_every_parameter_with_unit(client):
@@ -41,7 +40,7 @@ def test_robots_default_has_every_parameter_with_unit(client):
     assert {k: v["value"] for k, v in data["parameters"].items()} == PMCParameters().to_dict()
 
 
-_SAMPLE = re.compile(r'^([a-z_]+)(\{[^}]*\})? ([-+0-9.eInf]+)$')
+_SAMPLE = re.compile(r"^([a-z_]+)(\{[^}]*\})? ([-+0-9.eInf]+)$")
 
 
 def _parse(text):
@@ -68,12 +67,13 @@ def test_metrics_counts_and_histograms_per_route(client):
     assert m['pmc_http_requests_total{method="POST",route="/v1/schedule",status="422"}'] == 1
     assert m['pmc_http_requests_total{method="GET",route="unmatched",status="404"}'] == 1
     lab = 'method="POST",route="/v1/schedule"'
-    assert m[f'pmc_http_request_duration_seconds_count{{{lab}}}'] == 4
+    assert m[f"pmc_http_request_duration_seconds_count{{{lab}}}"] == 4
     assert m[f'pmc_http_request_duration_seconds_bucket{{{lab},le="+Inf"}}'] == 4
-    buckets = [v for k, v in m.items()
-               if k.startswith(f"pmc_http_request_duration_seconds_bucket{{{lab}")]
+    buckets = [
+        v for k, v in m.items() if k.startswith(f"pmc_http_request_duration_seconds_bucket{{{lab}")
+    ]
     assert buckets == sorted(buckets)  # cumulative
-    assert m[f'pmc_http_request_duration_seconds_sum{{{lab}}}'] > 0
+    assert m[f"pmc_http_request_duration_seconds_sum{{{lab}}}"] > 0
     assert "# TYPE pmc_http_request_duration_seconds histogram" in r.text
     assert m["pmc_http_requests_in_progress"] == 1  # this very request
 

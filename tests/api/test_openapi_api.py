@@ -38,8 +38,11 @@ def test_operation_ids_are_stable(client):
 
 def test_spec_does_not_depend_on_settings(make_client):
     a = make_client().get("/openapi.json").json()
-    b = make_client(api_key="k", max_samples=10, cors_origins="http://x").get(
-        "/openapi.json").json()
+    b = (
+        make_client(api_key="k", max_samples=10, cors_origins="http://x")
+        .get("/openapi.json")
+        .json()
+    )
     assert a == b
 
 

@@ -39,20 +39,31 @@ def test_schedule_plot_png_default(client):
 
 @pytest.mark.parametrize("kind", ["torque", "acceleration", "ct"])
 def test_schedule_plot_kinds_svg_by_query(client, kind):
-    r = client.post(f"/v1/schedule/plot?format=svg&kind={kind}&width=900&height=600",
-                    json=adept_body(SMALL))
+    r = client.post(
+        f"/v1/schedule/plot?format=svg&kind={kind}&width=900&height=600", json=adept_body(SMALL)
+    )
     _svg(r, (900, 600))
 
 
 def test_format_by_accept_header(client):
     body = adept_body(SMALL, basis="acceleration")
-    _svg(client.post("/v1/schedule/plot", json=body, headers={"Accept": "image/svg+xml"}),
-         (1200, 800))
-    _png(client.post("/v1/schedule/plot?width=640&height=480", json=body,
-                     headers={"Accept": "image/svg+xml;q=0.4, image/png"}), (640, 480))
+    _svg(
+        client.post("/v1/schedule/plot", json=body, headers={"Accept": "image/svg+xml"}),
+        (1200, 800),
+    )
+    _png(
+        client.post(
+            "/v1/schedule/plot?width=640&height=480",
+            json=body,
+            headers={"Accept": "image/svg+xml;q=0.4, image/png"},
+        ),
+        (640, 480),
+    )
     # format= wins over Accept
-    _png(client.post("/v1/schedule/plot?format=png", json=body,
-                     headers={"Accept": "image/svg+xml"}), (1200, 800))
+    _png(
+        client.post("/v1/schedule/plot?format=png", json=body, headers={"Accept": "image/svg+xml"}),
+        (1200, 800),
+    )
     r = client.post("/v1/schedule/plot", json=body, headers={"Accept": "application/pdf"})
     assert r.status_code == 406
     assert r.json()["code"] == "not_acceptable"
@@ -98,8 +109,9 @@ def _csv(samples=SMALL, **units):
 
 def test_schedule_csv_body_answers_as_the_json_body(client):
     csv = _csv()
-    r = client.post("/v1/schedule?basis=acceleration", content=csv,
-                    headers={"content-type": "text/csv"})
+    r = client.post(
+        "/v1/schedule?basis=acceleration", content=csv, headers={"content-type": "text/csv"}
+    )
     assert r.status_code == 200, r.text
     # repr-precision CSV holds the same floats as the JSON body: the same answer, exactly
     ref = client.post("/v1/schedule", json=adept_body(SMALL, basis="acceleration"))
@@ -108,21 +120,28 @@ def test_schedule_csv_body_answers_as_the_json_body(client):
 
 def test_schedule_csv_units_and_options(client):
     csv = _csv(length_unit="mm", angle_unit="deg")
-    r = client.post("/v1/schedule?length_unit=mm&angle_unit=deg&cycle_time=0.5&include=summary",
-                    content=csv, headers={"content-type": "text/csv; charset=utf-8"})
+    r = client.post(
+        "/v1/schedule?length_unit=mm&angle_unit=deg&cycle_time=0.5&include=summary",
+        content=csv,
+        headers={"content-type": "text/csv; charset=utf-8"},
+    )
     assert r.status_code == 200, r.text
     got = r.json()
     assert got["units"] == {"length": "mm", "angle": "deg"} and got["cycle_time"] == 0.5
     ref = client.post("/v1/schedule?include=summary", json=adept_body(SMALL, cycle_time=0.5)).json()
     assert got["peaks"]["torque"]["scheduled"] == pytest.approx(
-        ref["peaks"]["torque"]["scheduled"], rel=1e-9)
+        ref["peaks"]["torque"]["scheduled"], rel=1e-9
+    )
 
 
-@pytest.mark.parametrize("edit,line,code", [
-    (lambda rows: rows.__setitem__(0, "t,x,y,z"), 1, "invalid_csv"),
-    (lambda rows: rows.__setitem__(6, "0.1,0.2"), 7, "invalid_csv"),
-    (lambda rows: rows.__setitem__(9, rows[9].replace(",", ",-", 1)), 10, "invalid_csv"),
-])
+@pytest.mark.parametrize(
+    "edit,line,code",
+    [
+        (lambda rows: rows.__setitem__(0, "t,x,y,z"), 1, "invalid_csv"),
+        (lambda rows: rows.__setitem__(6, "0.1,0.2"), 7, "invalid_csv"),
+        (lambda rows: rows.__setitem__(9, rows[9].replace(",", ",-", 1)), 10, "invalid_csv"),
+    ],
+)
 def test_schedule_csv_errors_name_the_line(client, edit, line, code):
     rows = _csv().splitlines()
     edit(rows)
@@ -134,8 +153,11 @@ def test_schedule_csv_errors_name_the_line(client, edit, line, code):
 
 
 def test_plot_routes_take_csv_bodies(client):
-    r = client.post("/v1/schedule/plot?format=svg&width=700&height=500", content=_csv(),
-                    headers={"content-type": "text/csv"})
+    r = client.post(
+        "/v1/schedule/plot?format=svg&width=700&height=500",
+        content=_csv(),
+        headers={"content-type": "text/csv"},
+    )
     _svg(r, (700, 500))
 
 
@@ -148,9 +170,14 @@ def test_spec_documents_the_csv_body(client):
 
 
 @pytest.mark.parametrize("url", ["/v1/schedule", "/v1/schedule/plot?format=svg"])
-@pytest.mark.parametrize(("query", "field"), [("payload=0.5", "payload"),
-                                              ("angle_unit=deg", "angle_unit"),
-                                              ("payload=null&payload=null", "payload")])
+@pytest.mark.parametrize(
+    ("query", "field"),
+    [
+        ("payload=0.5", "payload"),
+        ("angle_unit=deg", "angle_unit"),
+        ("payload=null&payload=null", "payload"),
+    ],
+)
 def test_csv_query_parameters_with_a_json_body_are_rejected(client, url, query, field):
     """The CSV body's query parameters were silently ignored with a JSON body: a client
     sending ?payload=0.5 got an answer without payload (schemathesis: a schema-violating
@@ -163,6 +190,9 @@ def test_csv_query_parameters_with_a_json_body_are_rejected(client, url, query, 
     assert err["detail"] == {"field": field, "in": "query", "type": "csv_only"}
     assert err["message"].startswith(f"{field}: query parameter for text/csv bodies only")
     # the same query with a CSV body is taken
-    r = client.post(f"{url}{sep}{query.split('&')[0]}".replace("payload=null", "payload=0.5"),
-                    content=_csv(), headers={"content-type": "text/csv"})
+    r = client.post(
+        f"{url}{sep}{query.split('&')[0]}".replace("payload=null", "payload=0.5"),
+        content=_csv(),
+        headers={"content-type": "text/csv"},
+    )
     assert r.status_code == 200, r.text

@@ -13,8 +13,16 @@ from pmc_core import TABLE1_POINTS, PMCParameters, PoseTrajectory, adept_cycle, 
 
 from .helpers import adept_body, post_json
 
-SUMMARY_KEYS = {"cycle_time", "basis", "critical_points", "peaks", "limits", "status", "message",
-                "units"}
+SUMMARY_KEYS = {
+    "cycle_time",
+    "basis",
+    "critical_points",
+    "peaks",
+    "limits",
+    "status",
+    "message",
+    "units",
+}
 
 
 def _points(result: Any) -> list[dict[str, float]]:
@@ -30,14 +38,17 @@ def assert_matches_library(data: dict[str, Any], result: Any, angle: float = 1.0
     np.testing.assert_array_equal(data["ct"], result.ct)
     np.testing.assert_array_equal(data["trajectory"]["times"], result.times)
     for key in ("psi", "psi_dot", "psi_ddot"):
-        np.testing.assert_allclose(data["joints"][key], getattr(result.scheduled, key) * angle,
-                                   rtol=1e-15, atol=0)
+        np.testing.assert_allclose(
+            data["joints"][key], getattr(result.scheduled, key) * angle, rtol=1e-15, atol=0
+        )
     for basis, stats in result.peaks.items():
         scale = angle if basis == "acceleration" else 1.0
-        np.testing.assert_allclose(data["peaks"][basis]["original"], stats["original"] * scale,
-                                   rtol=1e-15)
-        np.testing.assert_allclose(data["peaks"][basis]["scheduled"],
-                                   stats["scheduled"] * scale, rtol=1e-15)
+        np.testing.assert_allclose(
+            data["peaks"][basis]["original"], stats["original"] * scale, rtol=1e-15
+        )
+        np.testing.assert_allclose(
+            data["peaks"][basis]["scheduled"], stats["scheduled"] * scale, rtol=1e-15
+        )
         assert data["peaks"][basis]["reduction"] == stats["reduction"]
     if result.torque_scheduled is None:
         assert data["torque"] is None and data["peaks"].get("torque") is None
@@ -51,8 +62,7 @@ def assert_matches_library(data: dict[str, Any], result: Any, angle: float = 1.0
         got, want = data["limits"][name], lim[name]
         assert got["ok"] == want["ok"]
         assert got["peak_speed"] == pytest.approx(want["peak_speed"] * angle, rel=1e-15)
-        for k in ("speed_ok", "speed_exceedance", "peak_torque", "torque_ok",
-                  "torque_exceedance"):
+        for k in ("speed_ok", "speed_exceedance", "peak_torque", "torque_ok", "torque_exceedance"):
             assert got.get(k) == want.get(k)
 
 
@@ -75,7 +85,8 @@ def test_default_basis_is_torque_with_torques(client, body):
     assert np.shape(data["torque"]) == (1001, 4)
     assert isinstance(data["peaks"]["torque"]["reduction"], float)
     assert data["limits"]["scheduled"]["peak_torque"] == pytest.approx(
-        np.abs(data["torque"]).max(), rel=1e-15)
+        np.abs(data["torque"]).max(), rel=1e-15
+    )
 
 
 def test_summary_is_what_a_plc_needs(client, body):
@@ -98,8 +109,11 @@ def test_include_must_be_known(client, body):
 def test_units_mm_deg_in_and_out(client, body):
     tr = adept_cycle()
     poses_mm_deg = tr.poses * np.array([1e3, 1e3, 1e3, 180.0 / math.pi])
-    b = {"trajectory": {"times": tr.times.tolist(), "poses": poses_mm_deg.tolist()},
-         "units": {"length": "mm", "angle": "deg"}, "basis": "acceleration"}
+    b = {
+        "trajectory": {"times": tr.times.tolist(), "poses": poses_mm_deg.tolist()},
+        "units": {"length": "mm", "angle": "deg"},
+        "basis": "acceleration",
+    }
     r = post_json(client, "/v1/schedule", b)
     assert r.status_code == 200, r.text
     data = r.json()
@@ -108,36 +122,51 @@ def test_units_mm_deg_in_and_out(client, body):
     ref = schedule(back, basis="acceleration")
     deg = 180.0 / math.pi
     np.testing.assert_allclose(data["joints"]["psi_dot"], ref.scheduled.psi_dot * deg, rtol=1e-14)
-    np.testing.assert_allclose(data["peaks"]["acceleration"]["scheduled"],
-                               ref.peaks["acceleration"]["scheduled"] * deg, rtol=1e-14)
+    np.testing.assert_allclose(
+        data["peaks"]["acceleration"]["scheduled"],
+        ref.peaks["acceleration"]["scheduled"] * deg,
+        rtol=1e-14,
+    )
     assert data["limits"]["omega_max"] == pytest.approx(628.0 * deg)
     # poses come back in the request's units, unchanged
     assert data["trajectory"]["poses"] == b["trajectory"]["poses"]
     # and the same motion in SI gives the same schedule (up to the unit round trip)
     si = post_json(client, "/v1/schedule", {**body, "basis": "acceleration"}).json()
     np.testing.assert_allclose(data["times"], si["times"], rtol=1e-9)
-    np.testing.assert_allclose(np.asarray(data["joints"]["psi"]) / deg, si["joints"]["psi"],
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        np.asarray(data["joints"]["psi"]) / deg, si["joints"]["psi"], rtol=1e-12
+    )
 
 
 def test_explicit_points_cycle_time_robot_payload_wrench(client, body):
     points = [{"t": t, "A": A, "B": B} for t, A, B in TABLE1_POINTS]
     wrench = [0.0, 0.0, 0.1, 0.0, 0.0, -5.0]
-    b = {**body, "critical_points": points, "cycle_time": 0.8, "robot": {"tau_max": 8.0},
-         "payload": 0.5, "wrench": wrench}
+    b = {
+        **body,
+        "critical_points": points,
+        "cycle_time": 0.8,
+        "robot": {"tau_max": 8.0},
+        "payload": 0.5,
+        "wrench": wrench,
+    }
     r = post_json(client, "/v1/schedule", b)
     assert r.status_code == 200, r.text
     params = PMCParameters(tau_max=8.0, payload=0.5)
-    ref = schedule(PoseTrajectory(adept_cycle().times, adept_cycle().poses, params),
-                   critical_points=TABLE1_POINTS, cycle_time=0.8, wrench=np.array(wrench))
+    ref = schedule(
+        PoseTrajectory(adept_cycle().times, adept_cycle().poses, params),
+        critical_points=TABLE1_POINTS,
+        cycle_time=0.8,
+        wrench=np.array(wrench),
+    )
     data = r.json()
     assert_matches_library(data, ref)
     assert data["cycle_time"] == 0.8
     assert data["times"][-1] - data["times"][0] == pytest.approx(0.8, rel=1e-12)
     assert data["limits"]["tau_max"] == 8.0
     # the payload and the wrench change the torques
-    plain = post_json(client, "/v1/schedule", {**body, "critical_points": points,
-                                               "cycle_time": 0.8}).json()
+    plain = post_json(
+        client, "/v1/schedule", {**body, "critical_points": points, "cycle_time": 0.8}
+    ).json()
     assert not np.allclose(plain["torque"], data["torque"])
 
 

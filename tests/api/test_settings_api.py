@@ -19,7 +19,12 @@ def test_settings_from_environment(monkeypatch):
     monkeypatch.setenv("PMC_API_KEY", "k1")
     s = Settings()
     assert (s.host, s.port, s.workers, s.max_samples, s.max_body_bytes) == (
-        "0.0.0.0", 9001, 3, 5000, 2048)
+        "0.0.0.0",
+        9001,
+        3,
+        5000,
+        2048,
+    )
     assert s.cors_origin_list == ["http://hmi.local", "http://mes.local"]
     assert s.log_level == "warning" and s.api_key.get_secret_value() == "k1"
     assert s.docs_url == "http://127.0.0.1:9001/docs"
@@ -27,8 +32,9 @@ def test_settings_from_environment(monkeypatch):
     assert Settings().workers == 4
 
 
-@pytest.mark.parametrize(("name", "value"), [("PMC_PORT", "-1"), ("WORKERS", "0"),
-                                             ("PMC_LOG_LEVEL", "loud")])
+@pytest.mark.parametrize(
+    ("name", "value"), [("PMC_PORT", "-1"), ("WORKERS", "0"), ("PMC_LOG_LEVEL", "loud")]
+)
 def test_bad_settings_fail_at_start(monkeypatch, name, value):
     monkeypatch.setenv(name, value)
     with pytest.raises(ValueError):
@@ -42,13 +48,18 @@ def test_get_settings_is_cached():
 def test_serve_runs_uvicorn_from_settings(monkeypatch, capsys):
     calls = []
     monkeypatch.setattr(server.uvicorn, "run", lambda target, **kw: calls.append((target, kw)))
-    monkeypatch.setattr(server, "get_settings",
-                        lambda: Settings(port=8123, workers=2, access_log=False))
+    monkeypatch.setattr(
+        server, "get_settings", lambda: Settings(port=8123, workers=2, access_log=False)
+    )
     assert server.serve() == 0
     target, kw = calls[0]
     assert target == "app.main:create_app" and kw["factory"] is True
     assert (kw["host"], kw["port"], kw["workers"], kw["access_log"]) == (
-        "127.0.0.1", 8123, 2, False)
+        "127.0.0.1",
+        8123,
+        2,
+        False,
+    )
     assert "docs at http://127.0.0.1:8123/docs" in capsys.readouterr().out
 
 

@@ -50,8 +50,12 @@ def test_adept_csv_is_the_library_cycle(cycle_csv):
 @pytest.mark.parametrize("basis", ["torque", "acceleration"])
 def test_schedule_round_trip_equals_the_library(tmp_path, cycle_csv, basis):
     out = tmp_path / "result.json"
-    assert main(["-q", "schedule", str(cycle_csv), "--points", "auto", "--basis", basis,
-                 "-o", str(out)]) == 0
+    assert (
+        main(
+            ["-q", "schedule", str(cycle_csv), "--points", "auto", "--basis", basis, "-o", str(out)]
+        )
+        == 0
+    )
     got = json.loads(out.read_text())
     ref = schedule(adept_cycle(2.0, N), "auto", basis)  # not through the CSV reader
     np.testing.assert_allclose(got["times"], ref.times, rtol=0, atol=1e-15)
@@ -70,44 +74,109 @@ def test_schedule_round_trip_equals_the_library(tmp_path, cycle_csv, basis):
 
 def test_units_flags_read_mm_and_degrees(tmp_path):
     p = tmp_path / "mm.csv"
-    assert main(["-q", "adept", "--samples", str(N), "--length-unit", "mm", "--angle-unit",
-                 "deg", "-o", str(p)]) == 0
+    assert (
+        main(
+            [
+                "-q",
+                "adept",
+                "--samples",
+                str(N),
+                "--length-unit",
+                "mm",
+                "--angle-unit",
+                "deg",
+                "-o",
+                str(p),
+            ]
+        )
+        == 0
+    )
     row = [float(v) for v in _lines(p)[-1].split(",")]
     assert row[1] == pytest.approx(150.0) and row[4] == pytest.approx(0.0, abs=1e-9)
     mid = [float(v) for v in _lines(p)[1 + N // 2].split(",")]
     assert mid[4] == pytest.approx(-180.0)  # the 180 degree turn, in degrees
     out = tmp_path / "r.json"
-    assert main(["-q", "schedule", str(p), "--length-unit", "mm", "--angle-unit", "deg",
-                 "--basis", "acceleration", "-o", str(out)]) == 0
+    assert (
+        main(
+            [
+                "-q",
+                "schedule",
+                str(p),
+                "--length-unit",
+                "mm",
+                "--angle-unit",
+                "deg",
+                "--basis",
+                "acceleration",
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
+    )
     ref = schedule(adept_cycle(1.0, N), "auto", "acceleration")
     np.testing.assert_allclose(json.loads(out.read_text())["ct"], ref.ct, rtol=1e-9)
 
 
 def test_json_in_and_given_points(tmp_path):
     tr = adept_cycle(1.0, N)
-    body = {"trajectory": {"times": tr.times.tolist(), "poses": (tr.poses * [1e3, 1e3, 1e3, 1]
-                                                                   ).tolist()},
-            "units": {"length": "mm"}}
+    body = {
+        "trajectory": {
+            "times": tr.times.tolist(),
+            "poses": (tr.poses * [1e3, 1e3, 1e3, 1]).tolist(),
+        },
+        "units": {"length": "mm"},
+    }
     src = tmp_path / "body.json"
     src.write_text(json.dumps(body))
     out = tmp_path / "r.json"
-    assert main(["-q", "schedule", str(src), "--points", "table1", "--basis", "acceleration",
-                 "-o", str(out)]) == 0
+    assert (
+        main(
+            [
+                "-q",
+                "schedule",
+                str(src),
+                "--points",
+                "table1",
+                "--basis",
+                "acceleration",
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
+    )
     from pmc_core import TABLE1_POINTS
 
     ref = schedule(tr, TABLE1_POINTS, "acceleration")
     got = json.loads(out.read_text())
     np.testing.assert_allclose(got["times"], ref.times, atol=1e-12)
-    assert main(["-q", "schedule", str(src), "--points", "0.15,0.5,0.15;0.85,0.5,0.15",
-                 "--basis", "acceleration", "-o", str(out)]) == 0
+    assert (
+        main(
+            [
+                "-q",
+                "schedule",
+                str(src),
+                "--points",
+                "0.15,0.5,0.15;0.85,0.5,0.15",
+                "--basis",
+                "acceleration",
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
+    )
     assert len(json.loads(out.read_text())["critical_points"]) == 2
 
 
 def test_schedule_plot_and_summary(tmp_path, cycle_csv, capsys):
     pytest.importorskip("matplotlib")
     fig = tmp_path / "fig.svg"
-    assert main(["schedule", str(cycle_csv), "--plot", str(fig), "--width", "800",
-                 "--height", "500"]) == 0
+    assert (
+        main(["schedule", str(cycle_csv), "--plot", str(fig), "--width", "800", "--height", "500"])
+        == 0
+    )
     out = capsys.readouterr()
     assert "peak torque" in out.out and "critical points" in out.out
     assert f"wrote {fig}" in out.err
@@ -124,15 +193,18 @@ def _write_bad(cycle_csv: Path, line: int, new: str) -> Path:
     return cycle_csv
 
 
-@pytest.mark.parametrize("line,new,expect", [
-    (1, "time,x,y,z,phi", "line 1: expected the header"),
-    (7, "0.1,0.2,0.3", "line 7: expected 5 values"),
-    (9, "0.02,abc,0.3,-0.45,0", "line 9: column x: 'abc' is not a number"),
-    (12, "0.02,0.15,0.36,-0.45,nan", "line 12: column phi"),
-    (20, "0.0,0.15,0.36,-0.45,0", "line 20: column t: times must be strictly increasing"),
-    (30, "{t},-0.15,0.36,-0.45,0", "line 30: poses[28], limb 2: outside_quadrant"),
-    (40, "{t},0.15,0.36,-2.45,0", "line 40: poses[38], limb 1: unreachable"),
-])
+@pytest.mark.parametrize(
+    "line,new,expect",
+    [
+        (1, "time,x,y,z,phi", "line 1: expected the header"),
+        (7, "0.1,0.2,0.3", "line 7: expected 5 values"),
+        (9, "0.02,abc,0.3,-0.45,0", "line 9: column x: 'abc' is not a number"),
+        (12, "0.02,0.15,0.36,-0.45,nan", "line 12: column phi"),
+        (20, "0.0,0.15,0.36,-0.45,0", "line 20: column t: times must be strictly increasing"),
+        (30, "{t},-0.15,0.36,-0.45,0", "line 30: poses[28], limb 2: outside_quadrant"),
+        (40, "{t},0.15,0.36,-2.45,0", "line 40: poses[38], limb 1: unreachable"),
+    ],
+)
 def test_bad_csv_gives_one_line_with_the_line_number(cycle_csv, capsys, line, new, expect):
     bad = _write_bad(cycle_csv, line, new)
     assert main(["schedule", str(bad)]) == 2
@@ -142,8 +214,12 @@ def test_bad_csv_gives_one_line_with_the_line_number(cycle_csv, capsys, line, ne
 
 def test_bad_csv_in_a_subprocess_exit_code_and_no_traceback(cycle_csv):
     bad = _write_bad(cycle_csv, 7, "0.03,0.15,0.36,-0.45")
-    proc = subprocess.run([sys.executable, "-m", "pmc_core.cli", "schedule", str(bad)],
-                          capture_output=True, text=True, timeout=60)
+    proc = subprocess.run(
+        [sys.executable, "-m", "pmc_core.cli", "schedule", str(bad)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert proc.returncode == 2
     assert proc.stdout == ""
     expect = f"pmc: error: {bad} line 7: expected 5 values (t,x,y,z,phi), found 4"
@@ -192,8 +268,22 @@ def test_csv_comments_blank_lines_and_bom():
 def test_simulate_and_compare(tmp_path, capsys, cycle_csv):
     pytest.importorskip("pmc_core.control.simulate")
     out = tmp_path / "sim.json"
-    assert main(["simulate", "--controller", "lqr", "--frequency", "4", "--samples", "201",
-                 "-o", str(out)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--controller",
+                "lqr",
+                "--frequency",
+                "4",
+                "--samples",
+                "201",
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
+    )
     sim = json.loads(out.read_text())
     assert sim["status"] == "ok" and len(sim["max_torque"]) == 4
     assert "lqr at 4 Hz: ok" in capsys.readouterr().out
@@ -224,8 +314,20 @@ def test_figures_writes_every_paper_figure(tmp_path, capsys):
     from pmc_core.plots import PAPER_FIGURES
 
     out = tmp_path / "figs"
-    rc = main(["figures", str(out), "--samples", "201", "--width", "600", "--height", "400",
-               "--frequencies", "4"])
+    rc = main(
+        [
+            "figures",
+            str(out),
+            "--samples",
+            "201",
+            "--width",
+            "600",
+            "--height",
+            "400",
+            "--frequencies",
+            "4",
+        ]
+    )
     err = capsys.readouterr().err
     assert rc == 0, err
     assert "figures [" in err  # the progress bar, on stderr

@@ -48,8 +48,10 @@ def sweep():
     return control.control_sweep([2.0, 4.0])
 
 
-@pytest.mark.parametrize("fmt,size", [("png", (1200, 800)), ("svg", (1200, 800)),
-                                      ("png", (640, 480)), ("svg", (900, 600))])
+@pytest.mark.parametrize(
+    "fmt,size",
+    [("png", (1200, 800)), ("svg", (1200, 800)), ("png", (640, 480)), ("svg", (900, 600))],
+)
 def test_schedule_figures_have_the_requested_size(sched_acc, sched_tq, fmt, size):
     w, h = size
     decode = png_size if fmt == "png" else svg_size
@@ -111,8 +113,10 @@ def test_matplotlib_is_not_imported_by_the_library():
     import subprocess
     import sys
 
-    code = ("import sys, pmc_core, pmc_core.plots, pmc_core.cli, pmc_core.csvio\n"
-            "print('matplotlib' in sys.modules, 'fastapi' in sys.modules)")
+    code = (
+        "import sys, pmc_core, pmc_core.plots, pmc_core.cli, pmc_core.csvio\n"
+        "print('matplotlib' in sys.modules, 'fastapi' in sys.modules)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["False", "False"]
 

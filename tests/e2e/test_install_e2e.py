@@ -50,22 +50,29 @@ def test_script_installs_and_starts_in_a_fresh_venv(tmp_path):
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
     py = venv / "bin" / "python"
-    site = Path(subprocess.check_output(
-        [py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"], text=True).strip())
+    site = Path(
+        subprocess.check_output(
+            [py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"], text=True
+        ).strip()
+    )
     # dependencies (and pip itself) from the dev venv; .pth files there are not run
     (site / "_deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
     env = {**os.environ, "PYTHON": str(py), "PIP_ARGS": "--no-deps -q"}
-    subprocess.run(["sh", str(SCRIPT), "install", str(project)], cwd=tmp_path, env=env,
-                   check=True, timeout=300)
+    subprocess.run(
+        ["sh", str(SCRIPT), "install", str(project)], cwd=tmp_path, env=env, check=True, timeout=300
+    )
     where = subprocess.check_output(
         [py, "-c", "import app, pmc_core; print(app.__file__); print(pmc_core.__file__)"],
-        cwd=tmp_path, text=True)
+        cwd=tmp_path,
+        text=True,
+    )
     assert all(line.startswith(str(site)) for line in where.split()), where
 
     port = free_port()
     env.update(PMC_PORT=str(port), WORKERS="2")
-    server = start_server(["sh", str(SCRIPT), "start"], tmp_path / "server.log", cwd=tmp_path,
-                          env=env, port=port)
+    server = start_server(
+        ["sh", str(SCRIPT), "start"], tmp_path / "server.log", cwd=tmp_path, env=env, port=port
+    )
     try:
         check = subprocess.run(["sh", str(SCRIPT), "healthcheck"], env=env, timeout=30)
         assert check.returncode == 0
@@ -74,8 +81,9 @@ def test_script_installs_and_starts_in_a_fresh_venv(tmp_path):
         assert "2 worker(s)" in server.log.read_text()
     finally:
         assert server.stop() == 0, server.log.read_text()
-    down = subprocess.run(["sh", str(SCRIPT), "healthcheck"], env=env, timeout=30,
-                          capture_output=True)
+    down = subprocess.run(
+        ["sh", str(SCRIPT), "healthcheck"], env=env, timeout=30, capture_output=True
+    )
     assert down.returncode == 1
 
 

@@ -17,8 +17,9 @@ def test_adept_cycle_through_the_real_server(server):
         adept = c.get("/v1/trajectories/adept")
         assert adept.status_code == 200
         body = adept.json()
-        r = c.post("/v1/schedule", content=adept.content,
-                   headers={"content-type": "application/json"})
+        r = c.post(
+            "/v1/schedule", content=adept.content, headers={"content-type": "application/json"}
+        )
         assert r.status_code == 200, r.text
         data = r.json()
     tr = adept_cycle()
@@ -30,22 +31,28 @@ def test_adept_cycle_through_the_real_server(server):
     np.testing.assert_array_equal(data["ct"], ref.ct)
     np.testing.assert_array_equal(data["torque"], ref.torque_scheduled)
     np.testing.assert_array_equal(data["joints"]["psi_dot"], ref.scheduled.psi_dot)
-    np.testing.assert_array_equal(data["peaks"]["torque"]["scheduled"],
-                                  ref.peaks["torque"]["scheduled"])
+    np.testing.assert_array_equal(
+        data["peaks"]["torque"]["scheduled"], ref.peaks["torque"]["scheduled"]
+    )
     assert data["peaks"]["torque"]["reduction"] == ref.peaks["torque"]["reduction"]
     assert data["limits"]["scheduled"]["ok"] == ref.limits["scheduled"]["ok"]
 
 
 def test_healthz_answers_while_a_large_request_computes(server):
     tr = adept_cycle(samples=100_000)
-    big = orjson.dumps({"trajectory": {"times": tr.times, "poses": tr.poses}},
-                       option=orjson.OPT_SERIALIZE_NUMPY)
+    big = orjson.dumps(
+        {"trajectory": {"times": tr.times, "poses": tr.poses}}, option=orjson.OPT_SERIALIZE_NUMPY
+    )
     done: dict[str, float] = {}
 
     def post() -> None:
         t0 = time.perf_counter()
-        r = httpx.post(f"{server.url}/v1/schedule", content=big, timeout=60,
-                       headers={"content-type": "application/json"})
+        r = httpx.post(
+            f"{server.url}/v1/schedule",
+            content=big,
+            timeout=60,
+            headers={"content-type": "application/json"},
+        )
         done["status"] = r.status_code
         done["seconds"] = time.perf_counter() - t0
 

@@ -45,8 +45,7 @@ def no_internal_leak(ctx: Any, response: Any, case: Any) -> bool | None:
     """Fail on a traceback, a ``File "...", line N`` or a server path in an error body."""
     if _LOG:
         with _LOCK, open(_LOG, "a", encoding="utf-8") as f:
-            f.write(f"{case.method} {case.path} {response.status_code} "
-                    f"{response.elapsed:.4f}\n")
+            f.write(f"{case.method} {case.path} {response.status_code} {response.elapsed:.4f}\n")
     if response.status_code >= 400:
         text = response.content.decode("utf-8", "replace") if response.content else ""
         found = leaks(text)
@@ -95,7 +94,9 @@ def _cap(body: dict[str, Any], key: str, hi: float, top: float = math.inf) -> No
 #: Compute knobs lowered in every body (key, cheap value, largest valid value): the
 #: compare, cycle-time and plot routes otherwise spend up to 60 s per case.
 COST_CAPS = (
-    ("compute_limit", 0.5, 60.0), ("gridpoints", 100, 20000), ("knots", 40, 400),
+    ("compute_limit", 0.5, 60.0),
+    ("gridpoints", 100, 20000),
+    ("knots", 40, 400),
     ("time_limit", 1.0, 30.0),
 )
 #: Routes whose absent knobs get the cheap value too (their defaults: 10 s, 1000 points).

@@ -36,19 +36,38 @@ SEED = 20261214
 MAX_EXAMPLES = {"all": 50, "valid": 10}
 CHECKS = "all"
 EXCLUDE = "positive_data_acceptance,not_a_server_error"
-VALID_CHECKS = ("status_code_conformance,content_type_conformance,"
-                "response_schema_conformance,no_server_error,no_internal_leak")
+VALID_CHECKS = (
+    "status_code_conformance,content_type_conformance,"
+    "response_schema_conformance,no_server_error,no_internal_leak"
+)
 
 
 def schemathesis_cmd(url: str, mode: str, report_dir: Path) -> list[str]:
     """The CLI call of one run (what the README shows)."""
     exe = Path(sys.executable).with_name("schemathesis")
     cmd = [
-        str(exe), "run", f"{url}/openapi.json", "--include-path-regex", "^/v1/",
-        "-H", f"X-API-Key: {API_KEY}", "--seed", str(SEED),
-        "--max-examples", str(MAX_EXAMPLES[mode]), "--workers", "2",
-        "--request-timeout", "60", "--generation-database", "none", "--no-color",
-        "--report", "junit", "--report-dir", str(report_dir),
+        str(exe),
+        "run",
+        f"{url}/openapi.json",
+        "--include-path-regex",
+        "^/v1/",
+        "-H",
+        f"X-API-Key: {API_KEY}",
+        "--seed",
+        str(SEED),
+        "--max-examples",
+        str(MAX_EXAMPLES[mode]),
+        "--workers",
+        "2",
+        "--request-timeout",
+        "60",
+        "--generation-database",
+        "none",
+        "--no-color",
+        "--report",
+        "junit",
+        "--report-dir",
+        str(report_dir),
     ]
     if mode == "all":
         cmd += ["--mode", "all", "--checks", CHECKS, "--exclude-checks", EXCLUDE]
@@ -62,8 +81,14 @@ def run(url: str, mode: str, tmp: Path) -> tuple[subprocess.CompletedProcess[str
     env = {**os.environ, "SCHEMATHESIS_HOOKS": str(HOOKS), "PMC_FUZZ_LOG": str(log)}
     if mode == "valid":
         env["PMC_FUZZ_VALID"] = "1"
-    proc = subprocess.run(schemathesis_cmd(url, mode, tmp / f"report-{mode}"), cwd=tmp,
-                          env=env, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(
+        schemathesis_cmd(url, mode, tmp / f"report-{mode}"),
+        cwd=tmp,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     lines = log.read_text().splitlines() if log.exists() else []
     return proc, lines
 
@@ -82,8 +107,10 @@ def test_fuzz_every_v1_operation(served, tmp_path):
             ops.add(f"{method} {path}")
     total = sum(statuses.values())
     five = {s: n for s, n in statuses.items() if s.startswith("5")}
-    summary = (f"fuzz: {total} cases in {wall:.0f} s, statuses {dict(sorted(statuses.items()))}, "
-               f"5xx {five}")
+    summary = (
+        f"fuzz: {total} cases in {wall:.0f} s, statuses {dict(sorted(statuses.items()))}, "
+        f"5xx {five}"
+    )
     print(summary)
     (tmp_path / "summary.txt").write_text(summary + "\n")
     for mode, (proc, _) in results.items():
@@ -93,7 +120,15 @@ def test_fuzz_every_v1_operation(served, tmp_path):
     # no_server_error); every /v1 operation of the spec was called
     assert set(five) <= {"504"}, summary
     assert srv.process.poll() is None
-    spec_ops = {l.split()[0] + " " + l.split()[1] for l in results["all"][1]
-                if l.split()[0] in ("GET", "POST")}
-    assert {"POST /v1/schedule", "GET /v1/trajectories/adept", "GET /v1/robots/default",
-            "POST /v1/simulate", "POST /v1/compare/toppra"} <= spec_ops, sorted(ops)
+    spec_ops = {
+        l.split()[0] + " " + l.split()[1]
+        for l in results["all"][1]
+        if l.split()[0] in ("GET", "POST")
+    }
+    assert {
+        "POST /v1/schedule",
+        "GET /v1/trajectories/adept",
+        "GET /v1/robots/default",
+        "POST /v1/simulate",
+        "POST /v1/compare/toppra",
+    } <= spec_ops, sorted(ops)

@@ -33,11 +33,17 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     from fastapi.testclient import TestClient
 
-SETTINGS = settings(max_examples=100, deadline=None, derandomize=True,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+SETTINGS = settings(
+    max_examples=100,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
 
 pose = st.tuples(
-    st.floats(0.02, 0.6), st.floats(0.02, 0.6), st.floats(-0.7, -0.1),
+    st.floats(0.02, 0.6),
+    st.floats(0.02, 0.6),
+    st.floats(-0.7, -0.1),
     st.floats(-2 * math.pi, 2 * math.pi),
 )
 
@@ -61,13 +67,15 @@ def test_ik_fk_round_trip(poses):
     np.testing.assert_allclose(inverse_kinematics(back), psi, rtol=0, atol=1e-8)
 
 
-cycle = st.fixed_dictionaries({
-    "frequency": st.floats(0.1, 8.0),
-    "samples": st.integers(5, 301),
-    "length": st.floats(0.0, 0.3),
-    "lift": st.floats(0.0, 0.05),
-    "rotation": st.floats(-2 * math.pi, 2 * math.pi),
-})
+cycle = st.fixed_dictionaries(
+    {
+        "frequency": st.floats(0.1, 8.0),
+        "samples": st.integers(5, 301),
+        "length": st.floats(0.0, 0.3),
+        "lift": st.floats(0.0, 0.05),
+        "rotation": st.floats(-2 * math.pi, 2 * math.pi),
+    }
+)
 
 
 def make_cycle(c: dict) -> PoseTrajectory:
@@ -79,12 +87,17 @@ def make_cycle(c: dict) -> PoseTrajectory:
 
 
 critical_points = st.lists(
-    st.tuples(st.floats(0.0, 1.0), st.floats(-0.3, 2.0), st.floats(0.02, 0.5)), max_size=3)
+    st.tuples(st.floats(0.0, 1.0), st.floats(-0.3, 2.0), st.floats(0.02, 0.5)), max_size=3
+)
 
 
 @SETTINGS
-@given(cycle, critical_points, st.sampled_from(["acceleration", "torque"]),
-       st.none() | st.floats(0.05, 20.0))
+@given(
+    cycle,
+    critical_points,
+    st.sampled_from(["acceleration", "torque"]),
+    st.none() | st.floats(0.05, 20.0),
+)
 def test_schedule_keeps_cycle_time_and_every_pose(c, points, basis, cycle_time):
     tr = make_cycle(c)
     r = schedule(tr, critical_points=points, basis=basis, cycle_time=cycle_time)
@@ -98,8 +111,12 @@ def test_schedule_keeps_cycle_time_and_every_pose(c, points, basis, cycle_time):
 
 
 @SETTINGS
-@given(cycle, st.sampled_from(["acceleration", "torque"]), st.floats(0.0, 5.0),
-       st.none() | st.floats(0.0, 3.0))
+@given(
+    cycle,
+    st.sampled_from(["acceleration", "torque"]),
+    st.floats(0.0, 5.0),
+    st.none() | st.floats(0.0, 3.0),
+)
 def test_no_nan_in_any_output_for_a_reachable_trajectory(c, basis, payload, gain):
     from pmc_core import PMCParameters
 
@@ -123,20 +140,28 @@ def client():
         yield c
 
 
-@settings(max_examples=30, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
-@given(cycle, st.sampled_from(["acceleration", "torque"]),
-       st.sampled_from([("mm", "deg"), ("mm", "rad"), ("m", "deg")]))
+@settings(
+    max_examples=30,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
+@given(
+    cycle,
+    st.sampled_from(["acceleration", "torque"]),
+    st.sampled_from([("mm", "deg"), ("mm", "rad"), ("m", "deg")]),
+)
 def test_mm_deg_input_equals_m_rad_input(client, c, basis, units):
     tr = make_cycle(c)
     length, angle = units
     lf = 1e3 if length == "mm" else 1.0
     af = 180.0 / math.pi if angle == "deg" else 1.0
-    si = {"trajectory": {"times": tr.times.tolist(), "poses": tr.poses.tolist()},
-          "basis": basis}
-    scaled = {"trajectory": {"times": tr.times.tolist(),
-                             "poses": (tr.poses * [lf, lf, lf, af]).tolist()},
-              "basis": basis, "units": {"length": length, "angle": angle}}
+    si = {"trajectory": {"times": tr.times.tolist(), "poses": tr.poses.tolist()}, "basis": basis}
+    scaled = {
+        "trajectory": {"times": tr.times.tolist(), "poses": (tr.poses * [lf, lf, lf, af]).tolist()},
+        "basis": basis,
+        "units": {"length": length, "angle": angle},
+    }
     a, b = client.post("/v1/schedule", json=si), client.post("/v1/schedule", json=scaled)
     assert a.status_code == b.status_code == 200, (a.text[:300], b.text[:300])
     a, b = a.json(), b.json()
@@ -144,10 +169,12 @@ def test_mm_deg_input_equals_m_rad_input(client, c, basis, units):
     np.testing.assert_allclose(b["times"], a["times"], **tol)
     np.testing.assert_allclose(b["ct"], a["ct"], **tol)
     for key in ("psi", "psi_dot", "psi_ddot"):
-        np.testing.assert_allclose(np.array(b["joints"][key]) / af, a["joints"][key],
-                                   rtol=1e-7, atol=1e-7)
+        np.testing.assert_allclose(
+            np.array(b["joints"][key]) / af, a["joints"][key], rtol=1e-7, atol=1e-7
+        )
     if basis == "torque":
         np.testing.assert_allclose(b["torque"], a["torque"], rtol=1e-7, atol=1e-9)
     assert [p["t"] for p in b["critical_points"]] == pytest.approx(
-        [p["t"] for p in a["critical_points"]], rel=1e-7)
+        [p["t"] for p in a["critical_points"]], rel=1e-7
+    )
     np.testing.assert_allclose(b["trajectory"]["poses"], scaled["trajectory"]["poses"])

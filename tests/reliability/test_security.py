@@ -30,8 +30,13 @@ def test_every_v1_operation_needs_the_key(make_client):
     ops = v1_operations(c.app)
     assert len(ops) >= 5
     for method, path in ops:
-        for headers in ({}, {"X-API-Key": "wrong"}, {"X-API-Key": ""},
-                        {"X-API-Key": API_KEY + "x"}, {"x-api-key": API_KEY[:-1]}):
+        for headers in (
+            {},
+            {"X-API-Key": "wrong"},
+            {"X-API-Key": ""},
+            {"X-API-Key": API_KEY + "x"},
+            {"x-api-key": API_KEY[:-1]},
+        ):
             r = c.request(method, path, headers=headers, json={})
             assert r.status_code == 401, (method, path, headers, r.text)
             body = r.json()
@@ -70,8 +75,10 @@ def test_unauthenticated_large_body_is_not_read(served):
     srv = served(PMC_API_KEY=API_KEY)
     port = int(srv.url.rsplit(":", 1)[1])
     with socket.create_connection(("127.0.0.1", port), timeout=10) as s:
-        s.sendall(b"POST /v1/schedule HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                  b"Content-Length: 10000000\r\n\r\n" + b"[" * 1000)
+        s.sendall(
+            b"POST /v1/schedule HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+            b"Content-Length: 10000000\r\n\r\n" + b"[" * 1000
+        )
         answer = s.recv(4096)
     assert answer.startswith(b"HTTP/1.1 401"), answer[:200]
 
@@ -94,8 +101,12 @@ def test_chunked_body_over_the_limit_is_413(served):
             yield b"0.0, "
         yield b"0]}}"
 
-    r = httpx.post(f"{srv.url}/v1/schedule", content=chunks(), timeout=30,
-                   headers={"content-type": "application/json"})
+    r = httpx.post(
+        f"{srv.url}/v1/schedule",
+        content=chunks(),
+        timeout=30,
+        headers={"content-type": "application/json"},
+    )
     assert r.status_code == 413, r.text
     assert not leaks(r.text)
 
@@ -116,23 +127,33 @@ def test_an_unexpected_error_leaks_nothing(make_client):
 
     r = c.get("/v1/boom")
     assert r.status_code == 500
-    assert r.json() == {"code": "internal_error",
-                        "message": "internal server error; the error was logged", "detail": {}}
+    assert r.json() == {
+        "code": "internal_error",
+        "message": "internal server error; the error was logged",
+        "detail": {},
+    }
     assert "secret" not in r.text and not leaks(r.text)
 
 
-@pytest.mark.parametrize(("method", "path", "kw"), [
-    ("GET", "/nope", {}), ("DELETE", "/v1/schedule", {}),
-    ("POST", "/v1/schedule", {"content": b"{"}),
-    ("POST", "/v1/schedule", {"content": b"\x00\xff"}),
-    ("POST", "/v1/schedule", {"json": {"trajectory": {"times": [0, 1, 2, 3, 4],
-                                                     "poses": [[9, 9, 9, 9]] * 5}}}),
-    ("POST", "/v1/schedule", {"json": {"robot": {"no_such_parameter": 1}}}),
-    ("POST", "/v1/schedule", {"json": adept_body(samples=11, robot={"l": -1.0})}),
-    ("POST", "/v1/simulate", {"json": {"adept": {"samples": 11}, "Q": [[1]]}}),
-    ("GET", "/v1/trajectories/adept?samples=1e999", {}),
-    ("GET", "/static/docs/../../../etc/passwd", {}),
-])
+@pytest.mark.parametrize(
+    ("method", "path", "kw"),
+    [
+        ("GET", "/nope", {}),
+        ("DELETE", "/v1/schedule", {}),
+        ("POST", "/v1/schedule", {"content": b"{"}),
+        ("POST", "/v1/schedule", {"content": b"\x00\xff"}),
+        (
+            "POST",
+            "/v1/schedule",
+            {"json": {"trajectory": {"times": [0, 1, 2, 3, 4], "poses": [[9, 9, 9, 9]] * 5}}},
+        ),
+        ("POST", "/v1/schedule", {"json": {"robot": {"no_such_parameter": 1}}}),
+        ("POST", "/v1/schedule", {"json": adept_body(samples=11, robot={"l": -1.0})}),
+        ("POST", "/v1/simulate", {"json": {"adept": {"samples": 11}, "Q": [[1]]}}),
+        ("GET", "/v1/trajectories/adept?samples=1e999", {}),
+        ("GET", "/static/docs/../../../etc/passwd", {}),
+    ],
+)
 def test_error_bodies_leak_no_internals(make_client, method, path, kw):
     r = make_client().request(method, path, **kw)
     assert 400 <= r.status_code < 500, (r.status_code, r.text[:300])
@@ -142,8 +163,9 @@ def test_error_bodies_leak_no_internals(make_client, method, path, kw):
 
 def test_dockerfile_runs_as_non_root():
     text = (REPO / "Dockerfile").read_text()
-    instructions = [ln.strip() for ln in text.splitlines() if ln.strip()
-                    and not ln.lstrip().startswith("#")]
+    instructions = [
+        ln.strip() for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")
+    ]
     users = [ln.split(None, 1)[1].strip() for ln in instructions if ln.upper().startswith("USER ")]
     assert users, "no USER instruction: the container would run as root"
     final = users[-1].split(":")[0]
