@@ -102,8 +102,8 @@ def format_table(sweep: SweepResult) -> str:
     for row in sweep.rows():
         lines.append(
             f"| {row['frequency']:g} | {row['scheme']} | {row['max_torque']:.3f} "
-            f"| {row['max_position_error_mm']:.4f} | {row['rms_position_error_mm']:.4f} "
-            f"| {row['max_orientation_error_mrad']:.3f} "
+            f"| {row['max_position_error_mm']:.3g} | {row['rms_position_error_mm']:.3g} "
+            f"| {row['max_orientation_error_mrad']:.3g} "
             f"| {100 * row['saturation_fraction']:.1f} % | {row['status']} |"
         )
     return "\n".join(lines)
