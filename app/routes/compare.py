@@ -17,9 +17,10 @@ from ..schemas_compare import CompareToppraRequest, CompareToppraResponse
 from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encode
 
 if TYPE_CHECKING:
-    from pmc_core.toppra_compare import MethodResult
+    from pmc_core import PMCParameters, PoseTrajectory
+    from pmc_core.toppra_compare import MethodResult, ToppraComparison
 
-__all__ = ["router", "run_compare"]
+__all__ = ["compare_request", "router", "run_compare"]
 
 router = APIRouter(tags=["comparison"], route_class=FastJSONRoute)
 
@@ -45,8 +46,14 @@ def _method(m: MethodResult, angle: float) -> dict[str, Any]:
     return out
 
 
-def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
-    """Validate, compare with the library's defaults for everything not given, encode."""
+def compare_request(
+    req: CompareToppraRequest, *, max_samples: int
+) -> tuple[ToppraComparison, PoseTrajectory, PMCParameters]:
+    """Validate and compare with the library's defaults for everything not given.
+
+    Shared by ``/v1/compare/toppra`` and its ``/plot`` twin, so both answer the same
+    comparison for the same body. Returns the comparison, the trajectory and the robot.
+    """
     # imported here: toppra (and its matplotlib) load on the first comparison, not in every
     # idle worker
     from pmc_core.toppra_compare import ComputeLimitError, compare_toppra
@@ -76,6 +83,12 @@ def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
         )
     except ComputeLimitError as exc:
         raise ApiError(504, exc.code, exc.message, exc.to_detail()) from exc
+    return r, trajectory, params
+
+
+def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
+    """The comparison of :func:`compare_request`, encoded as the JSON answer."""
+    r, _, _ = compare_request(req, max_samples=max_samples)
     angle = 1.0 / ANGLE_TO_RAD[req.units.angle]
     return encode(
         {

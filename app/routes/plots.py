@@ -25,6 +25,7 @@ from ..errors import ApiError
 from ..schemas import ErrorBody, ScheduleRequest
 from ..schemas_compare import CompareToppraRequest
 from ..service import _check_size, _robot, build_trajectory
+from .compare import compare_request
 from .schedule import CSV_OPENAPI, CsvOrJSONRoute
 
 __all__ = ["choose_format", "router"]
@@ -185,33 +186,8 @@ def render_compare(
     req: CompareToppraRequest, *, fmt: str, width: int, height: int, max_samples: int
 ) -> bytes:
     """Compare as ``POST /v1/compare/toppra`` does, then draw torque per method."""
-    from pmc_core.toppra_compare import ComputeLimitError, compare_toppra
-
     plots = _plots()
-    _check_size(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
-    params = _robot(req)
-    trajectory = build_trajectory(req, params)
-    points: Any = req.critical_points
-    if not isinstance(points, str):
-        points = [(p.t, p.A, p.B) for p in points]
-    wrench = None if req.wrench is None else np.asarray(req.wrench, dtype=float)
-    try:
-        r = compare_toppra(
-            trajectory,
-            critical_points=points,
-            params=params,
-            wrench=wrench,
-            cycle_time=req.cycle_time,
-            torque_limit=req.torque_limit,
-            velocity_limit=req.velocity_limit,
-            gridpoints=req.gridpoints,
-            compute_limit=req.compute_limit,
-            discretization=req.discretization,
-            basis=req.basis,
-            gain=req.gain,
-        )
-    except ComputeLimitError as exc:
-        raise ApiError(504, exc.code, exc.message, exc.to_detail()) from exc
+    r, trajectory, params = compare_request(req, max_samples=max_samples)
     data: bytes = plots.toppra_figure(
         r, trajectory, params=params, fmt=fmt, width=width, height=height
     )
