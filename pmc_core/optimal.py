@@ -54,15 +54,7 @@ from scipy.interpolate import BSpline
 from .differentiation import STENCIL, GridDerivative
 from .errors import SchedulingError
 from .params import PMCParameters
-from .scheduling import (
-    Basis,
-    ScheduleResult,
-    _limits,
-    _peaks,
-    _rms,
-    retime_profiles,
-    schedule,
-)
+from .scheduling import Basis, ScheduleResult, assemble_result, retime_profiles, schedule
 from .trajectory import PoseTrajectory
 
 __all__ = [
@@ -199,44 +191,11 @@ def _result(
     np.cumsum(factor * dt, out=new_times[1:])
     new_times[1:] += base.times[0]
     new_times[-1] = base.times[0] + T
-    use_torque = basis == "torque"
-    scheduled, xv, xa = retime_profiles(base, new_times, poses=use_torque)
-    original = base.joints
-    peaks = {"acceleration": _peaks(original.psi_ddot, scheduled.psi_ddot)}
-    rms = {
-        "acceleration": {
-            "original": _rms(base.times, original.psi_ddot),
-            "scheduled": _rms(new_times, scheduled.psi_ddot),
-        }
-    }
-    tau1 = torques = None
-    if use_torque:
-        from .dynamics import inverse_dynamics
-
-        assert tau0 is not None and xv is not None and xa is not None
-        tau1 = inverse_dynamics(base.poses, xv, xa, P, wrench, check=False)
-        peaks["torque"] = _peaks(tau0, tau1)
-        rms["torque"] = {"original": _rms(base.times, tau0), "scheduled": _rms(new_times, tau1)}
-        torques = {"original": tau0, "scheduled": tau1}
-    limits = _limits(P, torques, {"original": original.psi_dot, "scheduled": scheduled.psi_dot})
-    return ScheduleResult(
-        times=new_times,
-        ct=factor,
-        critical_points=points,
-        cycle_time=T,
-        basis=basis,
-        original=original,
-        scheduled=scheduled,
-        peaks=peaks,
-        rms=rms,
-        trajectory=base.with_times(new_times),
-        torque_original=tau0,
-        torque_scheduled=tau1,
-        limits=limits,
-        status=status,
-        message=message,
-        extra=extra,
-    )
+    scheduled, xv, xa = retime_profiles(base, new_times, poses=basis == "torque")
+    return assemble_result(
+        base, new_times, factor, points, T, basis, P, wrench, tau0, scheduled, xv, xa,
+        trajectory=base.with_times(new_times), status=status, message=message, extra=extra,
+    )  # fmt: skip
 
 
 def _motor_torque(abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any) -> Any:

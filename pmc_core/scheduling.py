@@ -528,7 +528,53 @@ def schedule(
                 field=times_field,
             ) from exc
         raise
-    new_traj = base._retimed(new_times)  # scale_steps checked it strictly increasing
+    result = assemble_result(
+        base,
+        new_times,
+        factor,
+        points,
+        T,
+        basis,
+        P,
+        wrench,
+        tau0,
+        scheduled,
+        xv,
+        xa,
+        trajectory=base._retimed(new_times),  # scale_steps checked it strictly increasing
+    )
+    _check_finite(
+        result.peaks, result.rms, result.limits or {}, wrench,
+        times_field=times_field, extreme=extreme,
+    )  # fmt: skip
+    return result
+
+
+def assemble_result(
+    base: PoseTrajectory,
+    new_times: Array,
+    factor: Array,
+    points: list[CriticalPoint],
+    T: float,
+    basis: str,
+    P: PMCParameters,
+    wrench: ArrayLike | None,
+    tau0: Array | None,
+    scheduled: JointProfiles,
+    xv: Array | None,
+    xa: Array | None,
+    *,
+    trajectory: PoseTrajectory,
+    status: str = "ok",
+    message: str = "",
+    extra: dict[str, Any] | None = None,
+) -> ScheduleResult:
+    """The :class:`ScheduleResult` of a re-timing: peaks, RMS, torques and limits.
+
+    ``scheduled, xv, xa`` are :func:`retime_profiles` of ``base`` on ``new_times``; ``tau0``
+    the original torques (torque basis only). Shared by :func:`schedule` and the optimiser,
+    so every scheduler reports the same quantities the same way.
+    """
     original = base.joints
     peaks = {"acceleration": _peaks(original.psi_ddot, scheduled.psi_ddot)}
     rms = {
@@ -539,7 +585,7 @@ def schedule(
     }
     tau1 = None
     torques = None
-    if use_torque:
+    if basis == "torque":
         from .dynamics import inverse_dynamics
 
         assert tau0 is not None and xv is not None and xa is not None
@@ -548,7 +594,6 @@ def schedule(
         rms["torque"] = {"original": _rms(base.times, tau0), "scheduled": _rms(new_times, tau1)}
         torques = {"original": tau0, "scheduled": tau1}
     limits = _limits(P, torques, {"original": original.psi_dot, "scheduled": scheduled.psi_dot})
-    _check_finite(peaks, rms, limits, wrench, times_field=times_field, extreme=extreme)
     return ScheduleResult(
         times=new_times,
         ct=factor,
@@ -559,8 +604,11 @@ def schedule(
         scheduled=scheduled,
         peaks=peaks,
         rms=rms,
-        trajectory=new_traj,
+        trajectory=trajectory,
         torque_original=tau0,
         torque_scheduled=tau1,
         limits=limits,
+        status=status,
+        message=message,
+        extra={} if extra is None else extra,
     )
