@@ -9,6 +9,7 @@ scipy's integrator and finite differences.
 import casadi as ca
 import numpy as np
 import pytest
+from _workspace import workspace_poses
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -33,7 +34,6 @@ from pmc_core import (
     simulate,
     twist_shaping,
     twist_shaping_rate,
-    validate_poses,
 )
 from pmc_core.dynamics import COULOMB_SPEED, inertia_dyads
 from pmc_core.trajectory import adept_pose
@@ -58,30 +58,6 @@ OTHER = PMCParameters(
     b_motor=3.0e-4,
 )
 WRENCH = np.array([0.3, -0.2, 0.15, 2.0, -1.5, -4.0])
-
-
-def workspace_poses(n, seed=0, params=None):
-    """Random reachable, non-singular poses (rejection sampling with validate_poses)."""
-    rng = np.random.default_rng(seed)
-    out, count = [], 0
-    while count < n:
-        x = np.column_stack(
-            [
-                rng.uniform(0.05, 0.6, 4 * n),
-                rng.uniform(0.05, 0.6, 4 * n),
-                rng.uniform(-0.7, -0.15, 4 * n),
-                rng.uniform(-7, 7, 4 * n),
-            ]
-        )
-        ok = np.ones(len(x), bool)
-        for i in range(len(x)):
-            try:
-                validate_poses(x[i], params)
-            except UnreachablePoseError:
-                ok[i] = False
-        out.append(x[ok])
-        count += int(ok.sum())
-    return np.concatenate(out)[:n]
 
 
 def random_states(n, seed, params=None):

@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from _workspace import workspace_poses
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -13,7 +14,6 @@ from pmc_core import (
     jacobian,
     joint_coordinates,
     joint_derivatives,
-    validate_poses,
 )
 
 # PMC_MODEL.md section 2 check values (IK, default parameters, 6 decimals)
@@ -24,29 +24,6 @@ CHECK = [
     ),
     ([0.250000, 0.250000, -0.430000, -np.pi / 2], [42.008864, -36.530953, 227.043066, 148.503250]),
 ]
-
-
-def workspace_poses(n, seed=0, params=None):
-    """Random poses of the reachable, non-singular workspace (rejection sampling)."""
-    rng = np.random.default_rng(seed)
-    out = []
-    while sum(len(o) for o in out) < n:
-        x = np.column_stack(
-            [
-                rng.uniform(0.05, 0.6, 4 * n),
-                rng.uniform(0.05, 0.6, 4 * n),
-                rng.uniform(-0.7, -0.15, 4 * n),
-                rng.uniform(-7, 7, 4 * n),
-            ]
-        )
-        ok = np.ones(len(x), bool)
-        for i in range(len(x)):
-            try:
-                validate_poses(x[i], params)
-            except UnreachablePoseError:
-                ok[i] = False
-        out.append(x[ok])
-    return np.concatenate(out)[:n]
 
 
 @pytest.mark.parametrize("pose,psi", CHECK)
