@@ -37,6 +37,7 @@ __all__ = [
     "release_task",
     "run_adept",
     "run_schedule",
+    "schedule_request",
     "warm_up",
 ]
 
@@ -186,8 +187,12 @@ def result_body(result: ScheduleResult, req: ScheduleRequest, *, summary: bool) 
     return body
 
 
-def run_schedule(req: ScheduleRequest, *, max_samples: int, summary: bool = False) -> bytes:
-    """Validate, schedule with the library's defaults for everything not given, encode."""
+def schedule_request(req: ScheduleRequest, *, max_samples: int) -> ScheduleResult:
+    """Validate and schedule with the library's defaults for everything not given.
+
+    Shared by ``/v1/schedule`` and ``/v1/schedule/plot``, so the figure of a body is the
+    figure of the very schedule the JSON endpoint answers for it.
+    """
     _check_size(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
     params = _robot(req)
     trajectory = build_trajectory(req, params)
@@ -199,9 +204,14 @@ def run_schedule(req: ScheduleRequest, *, max_samples: int, summary: bool = Fals
         kwargs["max_jerk_ratio"] = req.max_jerk_ratio
     if req.wrench is not None:
         kwargs["wrench"] = np.asarray(req.wrench, dtype=float)
-    result = schedule(
+    return schedule(
         trajectory, critical_points=points, basis=req.basis, cycle_time=req.cycle_time, **kwargs
     )
+
+
+def run_schedule(req: ScheduleRequest, *, max_samples: int, summary: bool = False) -> bytes:
+    """The schedule of :func:`schedule_request`, encoded as the JSON answer."""
+    result = schedule_request(req, max_samples=max_samples)
     return encode(result_body(result, req, summary=summary))
 
 

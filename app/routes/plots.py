@@ -13,18 +13,15 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-import numpy as np
 from fastapi import APIRouter, Header, Query
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
-
-from pmc_core import schedule
 
 from ..deps import SettingsDep
 from ..errors import ApiError
 from ..schemas import ErrorBody, ScheduleRequest
 from ..schemas_compare import CompareToppraRequest
-from ..service import _check_size, _robot, build_trajectory
+from ..service import schedule_request
 from .compare import compare_request
 from .schedule import CSV_OPENAPI, CsvOrJSONRoute
 
@@ -117,18 +114,7 @@ def render_schedule(
 ) -> bytes:
     """Schedule as ``POST /v1/schedule`` does, then draw ``kind``."""
     plots = _plots()
-    _check_size(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
-    params = _robot(req)
-    trajectory = build_trajectory(req, params)
-    points: Any = req.critical_points
-    if not isinstance(points, str):
-        points = [(p.t, p.A, p.B) for p in points]
-    kwargs: dict[str, Any] = {"gain": req.gain}
-    if req.wrench is not None:
-        kwargs["wrench"] = np.asarray(req.wrench, dtype=float)
-    result = schedule(
-        trajectory, critical_points=points, basis=req.basis, cycle_time=req.cycle_time, **kwargs
-    )
+    result = schedule_request(req, max_samples=max_samples)
     kind = kind or ("torque" if result.torque_original is not None else "acceleration")
     if kind == "torque" and result.torque_original is None:
         raise ApiError(

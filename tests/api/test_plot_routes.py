@@ -196,3 +196,17 @@ def test_csv_query_parameters_with_a_json_body_are_rejected(client, url, query, 
         headers={"content-type": "text/csv"},
     )
     assert r.status_code == 200, r.text
+
+
+@pytest.mark.parametrize("route", ["/v1/schedule/plot", "/v1/compare/toppra/plot"])
+def test_plot_routes_take_every_field_of_the_json_body(client, route):
+    """The plot of a body is the schedule of that body: max_jerk_ratio is not dropped (the
+    plot routes once had their own copy of the request path and ignored it)."""
+    body = {**adept_body(SMALL), "max_jerk_ratio": 2.0}
+    json_route = route.removesuffix("/plot")
+    plot, answer = client.post(route, json=body), client.post(json_route, json=body)
+    assert answer.status_code in (200, 422)
+    if answer.status_code == 422:
+        assert plot.status_code == 422 and plot.json() == answer.json()
+    else:
+        assert plot.status_code == 200
