@@ -22,7 +22,7 @@ $(DEVSTAMP): pyproject.toml | $(PY)
 	touch $@ $(STAMP)
 
 run: $(STAMP)
-	$(PY) -m pmc_core
+	$(PY) -m app
 
 openapi: $(STAMP)
 	$(PY) -m app.openapi

@@ -1,8 +1,8 @@
 """The library's defaults and named constants, read from its source without importing it.
 
 The request models take their defaults from the library (so the API and ``pmc_core`` cannot
-disagree), but importing :mod:`pmc_core.toppra_compare` (toppra, which imports matplotlib),
-:mod:`pmc_core.cycle_time` (casadi) or :mod:`pmc_core.control` (scipy.signal) to build the
+disagree), but importing :mod:`pmc_core.topp` (toppra, which imports matplotlib),
+:mod:`pmc_core.topp.cycle_time` (casadi) or :mod:`pmc_core.control` (scipy.signal) to build the
 app would keep ~65 MB in every idle worker. So the values are read from the modules' source
 with :mod:`ast`: literals, names bound to literals at module level, and names imported from a
 sibling module (``from .pid import PID_BANDWIDTH_HZ``). Anything else falls back to importing

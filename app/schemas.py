@@ -13,7 +13,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from pmc_core import PoseTrajectory, adept_cycle, schedule
-from pmc_core.trajectory import MIN_SAMPLES
+from pmc_core.defaults import MIN_SAMPLES
 
 __all__ = [
     "ADEPT_DEFAULTS",
@@ -132,7 +132,7 @@ class ScheduleRequest(_Model):
     critical_points: Literal["auto", "optimal"] | list[CriticalPoint] = Field(
         SCHEDULE_DEFAULTS["critical_points"],
         description="'auto' (peak/RMS rule on the basis signal), 'optimal' (the C_t that "
-        "minimises the basis peak, pmc_core.optimal) or explicit points",
+        "minimises the basis peak, pmc_core.optimal_schedule) or explicit points",
     )
     max_jerk_ratio: float | None = Field(
         SCHEDULE_DEFAULTS["max_jerk_ratio"],
@@ -256,7 +256,7 @@ class ScheduleSummary(BaseModel):
     message: str = Field(..., description="human-readable status")
     units: Units
     optimizer: dict[str, Any] | None = Field(
-        None, description="'optimal' only: the optimiser's report (pmc_core.optimal)"
+        None, description="'optimal' only: the optimiser's report (pmc_core.optimal_schedule)"
     )
 
 

@@ -9,9 +9,9 @@ from pydantic import BaseModel, BeforeValidator, Field
 from .libdefaults import constants
 from .schemas import ScheduleRequest, Units
 
-# read from pmc_core.toppra_compare's source: importing it loads toppra and matplotlib
+# read from pmc_core.topp's source: importing it loads toppra and matplotlib
 _TOPPRA = constants(
-    "pmc_core.toppra_compare",
+    "pmc_core.topp",
     "DEFAULT_COMPUTE_LIMIT",
     "DEFAULT_GRIDPOINTS",
     "MAX_GRIDPOINTS",

@@ -11,10 +11,10 @@ from .schemas import SCHEDULE_DEFAULTS, Trajectory, Units, Vec6
 
 __all__ = ["CycleTimeMethod", "MinimumCycleTimeRequest", "MinimumCycleTimeResponse"]
 
-#: Defaults of :func:`pmc_core.cycle_time.minimum_cycle_time` (the API takes them over).
-#: Read from the source: importing pmc_core.cycle_time loads casadi.
+#: Defaults of :func:`pmc_core.topp.cycle_time.minimum_cycle_time` (the API takes them over).
+#: Read from the source: importing pmc_core.topp.cycle_time loads casadi.
 CYCLE_TIME_DEFAULTS: dict[str, Any] = signature_defaults(
-    "pmc_core.cycle_time", "minimum_cycle_time"
+    "pmc_core.topp.cycle_time", "minimum_cycle_time"
 )
 #: Largest compute budget of the optimal solve a request may ask for (s).
 MAX_TIME_LIMIT = 30.0

@@ -41,7 +41,7 @@ def _defaults(func: Any) -> dict[str, Any]:
 #: Defaults of :func:`pmc_core.control.simulate_closed_loop`.
 #: Read from the source: importing pmc_core.control loads scipy.signal.
 SIMULATE_DEFAULTS: dict[str, Any] = signature_defaults(
-    "pmc_core.control.simulate", "simulate_closed_loop"
+    "pmc_core.control.closed_loop", "simulate_closed_loop"
 )
 _ADEPT = _defaults(adept_cycle)
 #: Most controller samples (duration x control_rate) one request may simulate (~1 ms each).

@@ -17,7 +17,7 @@ import numpy as np
 
 from pmc_core import rk4_step
 from pmc_core.control import control_sweep, simulate_adept
-from pmc_core.control.simulate import adept_design_pose
+from pmc_core.control.closed_loop import adept_design_pose
 
 
 def median_time(fn, repeat=3):

@@ -37,10 +37,12 @@ def main() -> None:
             "inverse_kinematics (checked)": lambda: inverse_kinematics(x),
             "joint profiles (fresh trajectory)": lambda: PoseTrajectory(tr.times, x).joints,
             "schedule auto, acceleration (fresh)": lambda: schedule(
-                PoseTrajectory(tr.times, x, check_workspace=False), "auto", basis="acceleration"
+                PoseTrajectory(tr.times, x, check_workspace=False),
+                critical_points="auto",
+                basis="acceleration",
             ),
             "schedule auto, acceleration (reused)": lambda: schedule(
-                tr, "auto", basis="acceleration"
+                tr, critical_points="auto", basis="acceleration"
             ),
         }
         for name, fn in cases.items():

@@ -17,10 +17,10 @@ import time
 import numpy as np
 
 from pmc_core import PoseTrajectory, adept_cycle, schedule
-from pmc_core.cycle_time import minimum_cycle_time
 from pmc_core.dynamics import motor_torques
-from pmc_core.optimal import optimal_schedule
-from pmc_core.toppra_compare import compare_toppra
+from pmc_core.scheduling.optimal import optimal_schedule
+from pmc_core.topp import compare_toppra
+from pmc_core.topp.cycle_time import minimum_cycle_time
 
 CAPS = (1.5, 2.0, 4.0, None)
 FREQUENCIES = (1.0, 2.0, 3.0, 4.0)

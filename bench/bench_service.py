@@ -41,11 +41,11 @@ from tests._server import start_server  # noqa: E402
 
 
 def start(workers: int) -> tuple[subprocess.Popen[bytes], int]:
-    """``python -m pmc_core`` (what ``make run`` runs) with ``WORKERS``, ready; the tests'
+    """``python -m app`` (what ``make run`` runs) with ``WORKERS``, ready; the tests'
     start-and-wait code (:func:`tests._server.start_server`)."""
     log = Path(tempfile.gettempdir()) / f"pmc-bench-{os.getpid()}-{workers}.log"
     srv = start_server(
-        [sys.executable, "-m", "pmc_core"],
+        [sys.executable, "-m", "app"],
         log,
         workers=workers,
         env={"WORKERS": str(workers), "PMC_LOG_LEVEL": "warning"},

@@ -20,12 +20,12 @@ from toppra.constraint import DiscretizationType, SecondOrderConstraint
 from pmc_core import adept_cycle
 from pmc_core.dynamics import inverse_dynamics, path_coefficients
 from pmc_core.kinematics import jacobian
-from pmc_core.toppra_compare import (
+from pmc_core.topp import (
     DEFAULT_GRIDPOINTS,
     SpeedConstraint,
     TorqueConstraint,
-    _segment_path,
     compare_toppra,
+    segment_path,
 )
 
 REPEAT = 5
@@ -51,7 +51,7 @@ def main() -> None:
     for k, m in r.methods.items():  # of the last run
         print(f"  {k:22s} {m.compute_ms:7.1f} ms")
 
-    path, _ = _segment_path(tr, 0, 500)
+    path, _ = segment_path(tr, 0, 500)
     grid = np.linspace(0.0, 1.0, 1000)
     lim = np.full(4, 10.0)
     wlim = np.full(4, 628.0)

@@ -27,7 +27,7 @@ def section_schedule() -> None:
         tr = adept_cycle(frequency=f)
         for basis in ("torque", "acceleration"):
             for name, pts in (("auto", "auto"), ("table1", TABLE1_POINTS)):
-                r = schedule(tr, pts, basis=basis)
+                r = schedule(tr, critical_points=pts, basis=basis)
                 # torque peaks re-evaluated independently on the scheduled grid's own derivatives
                 tau0 = np.abs(motor_torques(tr)).max()
                 tau1 = np.abs(motor_torques(PoseTrajectory(r.times, tr.poses))).max()

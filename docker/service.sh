@@ -22,8 +22,7 @@ install)
     "$PYTHON" -c "import app.main, pmc_core; app.main.create_app()"
     ;;
 start)
-    # not `python -m pmc_core`: that falls back to a text summary when app/ is missing
-    exec "$PYTHON" -c "import sys; from app.server import serve; sys.exit(serve())"
+    exec "$PYTHON" -m app
     ;;
 healthcheck)
     exec "$PYTHON" - <<'PY'

@@ -1,11 +1,18 @@
 """pmc_core: kinematics, dynamics, velocity scheduling and control of the Peppermill Carrier.
 
 A plain numerical library (numpy, scipy, casadi, toppra); the HTTP service lives in ``app``.
-The model is PMC_MODEL.md; equation numbers in docstrings are the paper's.
+The model is described in ``docs/model.md``; equation numbers in docstrings are the paper's.
+
+Layers, each importing only those before it (an import-linter contract holds the line):
+``errors, params, defaults, units, differentiation`` -> ``kinematics`` -> ``trajectory`` ->
+``dynamics`` -> ``scheduling`` -> ``topp`` -> ``control`` -> ``io`` -> ``plots`` -> ``cli``.
 """
 
+import warnings
+from typing import Any
+
 from .dynamics import (
-    SimulationResult,
+    OpenLoopResult,
     bias_forces,
     energy,
     forward_dynamics,
@@ -54,25 +61,33 @@ __version__ = "0.1.0"
 # Heavy optional parts (casadi/IPOPT, toppra with its matplotlib, scipy.signal) load on first
 # use, so that importing the library for kinematics or scheduling stays light.
 _LAZY: dict[str, str] = {
-    "compare_toppra": "toppra_compare",
-    "ToppraComparison": "toppra_compare",
+    "compare_toppra": "topp.compare",
+    "ToppraComparison": "topp.result",
+    "minimum_cycle_time": "topp.cycle_time",
+    "CycleTimeEntry": "scheduling.cycle_time",
+    "MinimumCycleTime": "scheduling.cycle_time",
+    "optimal_schedule": "scheduling.optimal",
     "control_sweep": "control",
     "design_lqr": "control",
     "simulate_closed_loop": "control",
-    "optimal_schedule": "optimal",
-    "minimum_cycle_time": "cycle_time",
-    "CycleTimeEntry": "cycle_time",
-    "MinimumCycleTime": "cycle_time",
 }
 
 
-def __getattr__(name: str) -> object:
+def __getattr__(name: str) -> Any:
     """Resolve the lazily loaded names of :data:`_LAZY` on first access."""
+    import importlib
+
+    if name == "SimulationResult":  # the open-loop result's name before 0.2
+        warnings.warn(
+            "pmc_core.SimulationResult is the open-loop result, now OpenLoopResult "
+            "(pmc_core.control.SimulationResult is the closed loop's)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return OpenLoopResult
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'pmc_core' has no attribute {name!r}")
-    import importlib
-
     value = getattr(importlib.import_module(f".{module}", __name__), name)
     globals()[name] = value
     return value
@@ -83,22 +98,28 @@ __all__ = [
     "DEFAULT_PARAMETERS",
     "PARAMETER_UNITS",
     "TABLE1_POINTS",
+    "CycleTimeEntry",
     "DimensionError",
     "JointProfiles",
+    "MinimumCycleTime",
+    "OpenLoopResult",
     "PMCParameters",
     "ParameterError",
     "PmcError",
     "PoseTrajectory",
     "ScheduleResult",
-    "SimulationResult",
     "SchedulingError",
+    "ToppraComparison",
     "TrajectoryError",
     "UnreachablePoseError",
     "adept_cycle",
-    "bias_forces",
     "auto_critical_points",
+    "bias_forces",
+    "compare_toppra",
+    "control_sweep",
     "ct",
     "ct_integral",
+    "design_lqr",
     "drive_matrix",
     "energy",
     "forward_dynamics",
@@ -109,22 +130,16 @@ __all__ = [
     "joint_coordinates",
     "joint_derivatives",
     "mass_matrix",
+    "minimum_cycle_time",
     "motor_torques",
+    "optimal_schedule",
     "path_coefficients",
     "pose_accelerations",
     "rk4_step",
     "schedule",
     "simulate",
+    "simulate_closed_loop",
     "twist_shaping",
     "twist_shaping_rate",
     "validate_poses",
-    "control_sweep",
-    "design_lqr",
-    "simulate_closed_loop",
-    "ToppraComparison",
-    "compare_toppra",
-    "optimal_schedule",
-    "minimum_cycle_time",
-    "CycleTimeEntry",
-    "MinimumCycleTime",
 ]

@@ -1,18 +1,19 @@
-"""``python -m pmc_core``: start the service when it is installed, else print a summary."""
+"""``python -m pmc_core``: a summary of the library on the reference cycle (the service is
+``python -m app``)."""
 
 from __future__ import annotations
 
 import sys
 
+from . import adept_cycle, schedule
+
 
 def summary() -> str:
     """Schedule of the default Adept cycle at 1 Hz, as text."""
-    from . import adept_cycle, schedule
-
     tr = adept_cycle()
     lines = [f"Adept cycle, 1 Hz, N = {len(tr)}"]
     for basis in ("torque", "acceleration"):  # torque is schedule()'s default basis
-        r = schedule(tr, "auto", basis=basis)
+        r = schedule(tr, basis=basis)
         pk = r.peaks[basis]
         lines.append(
             f"  basis {basis}: peak {pk['original'].max():.4g} -> {pk['scheduled'].max():.4g} "
@@ -23,12 +24,9 @@ def summary() -> str:
 
 
 def main() -> int:
-    try:
-        from app.server import serve  # the service, once it exists
-    except ImportError:
-        print(summary())
-        return 0
-    return serve()
+    print(summary())
+    print("The HTTP service: python -m app (or make run); the command line: pmc --help")
+    return 0
 
 
 if __name__ == "__main__":

@@ -18,11 +18,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .defaults import COS_BETA_MAX
 from .errors import DimensionError, ParameterError, UnreachablePoseError
-from .params import DEFAULT_PARAMETERS, PMCParameters
+from .params import PMCParameters, or_default
 
 __all__ = [
     "COS_BETA_MAX",
+    "TWO_PI",
+    "as_samples",
     "drive_matrix",
     "joint_coordinates",
     "inverse_kinematics",
@@ -34,15 +37,10 @@ __all__ = [
     "limb_motion",
 ]
 
+#: One turn (rad).
 TWO_PI = 2.0 * np.pi
-#: Default singularity margin: poses with ``|cos beta_i|`` above it are rejected.
-COS_BETA_MAX = 0.98
 
 Array = NDArray[np.float64]
-
-
-def _params(params: PMCParameters | None) -> PMCParameters:
-    return DEFAULT_PARAMETERS if params is None else params
 
 
 def as_samples(values: ArrayLike, field: str, width: int = 4) -> tuple[Array, bool]:
@@ -57,7 +55,7 @@ def as_samples(values: ArrayLike, field: str, width: int = 4) -> tuple[Array, bo
 
 def drive_matrix(params: PMCParameters | None = None) -> Array:
     """The C-drive Jacobian ``J_C`` of eq. 3b, ``psi = J_C d`` (G in both blocks, card sec. 2)."""
-    P = _params(params)
+    P = or_default(params)
     a, b = TWO_PI / P.p, P.G
     return np.array([[a, b, 0, 0], [-a, b, 0, 0], [0, 0, a, b], [0, 0, -a, b]], dtype=float)
 
@@ -121,7 +119,7 @@ def validate_poses(
     UnreachablePoseError
         For the first offending sample, with its index, the limb and the reason.
     """
-    P = _params(params)
+    P = or_default(params)
     if not 0.0 < cos_beta_max <= 1.0:  # also rejects NaN, which would disable the check
         raise ParameterError(
             f"cos_beta_max: must be in (0, 1], got {cos_beta_max}", field="cos_beta_max"
@@ -187,7 +185,7 @@ def joint_coordinates(
     cos_beta_max: float = COS_BETA_MAX,
 ) -> Array:
     """C-drive outputs ``d = [u1, theta1, u2, theta2]`` of eq. 3b for poses (N, 4) -> (N, 4)."""
-    P = _params(params)
+    P = or_default(params)
     if check:
         x = validate_poses(poses, P, cos_beta_max=cos_beta_max)
         single = np.ndim(poses) == 1
@@ -237,7 +235,7 @@ def forward_kinematics(psi: ArrayLike, params: PMCParameters | None = None) -> A
     elbow in the workspace; the root whose elbow angle IK reproduces is taken, so the pair is an
     exact inverse). Raises :class:`UnreachablePoseError` when a forearm cannot reach.
     """
-    P = _params(params)
+    P = or_default(params)
     m, single = as_samples(psi, "psi")
     finite = np.isfinite(m).all(axis=1)
     if not finite.all():
@@ -380,7 +378,7 @@ def joint_derivatives(
     psi, psi_dot, psi_ddot, psi_dddot : ndarray, shape (N, 4)
         ``psi_dddot`` is ``None`` without ``jerks``.
     """
-    P = _params(params)
+    P = or_default(params)
     x = validate_poses(poses, P) if check else as_samples(poses, "poses")[0]
     n = x.shape[0]
     arrs = []
@@ -415,7 +413,7 @@ def jacobian(poses: ArrayLike, params: PMCParameters | None = None, *, check: bo
     Row ``i`` is motor ``i``; column ``j`` is pose coordinate ``j`` (xc, yc, zc, phi).
     From the closure constraint: ``dg/dw = D_w / (r D.n)``, ``dg/dh = D_h / (r D.n)``.
     """
-    P = _params(params)
+    P = or_default(params)
     x = validate_poses(poses, P) if check else as_samples(poses, "poses")[0]
     single = np.ndim(poses) == 1
     n = x.shape[0]

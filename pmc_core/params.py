@@ -9,10 +9,11 @@ from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .errors import ParameterError
 
-__all__ = ["PMCParameters", "PARAMETER_UNITS", "DEFAULT_PARAMETERS"]
+__all__ = ["PMCParameters", "PARAMETER_UNITS", "DEFAULT_PARAMETERS", "limit_vector", "or_default"]
 
 #: SI unit of every parameter, by name.
 PARAMETER_UNITS: dict[str, str] = {
@@ -145,3 +146,30 @@ class PMCParameters:
 
 
 DEFAULT_PARAMETERS = PMCParameters()
+
+
+def or_default(params: PMCParameters | None) -> PMCParameters:
+    """``params``, or the default set for ``None`` (every function's ``params=None``)."""
+    return DEFAULT_PARAMETERS if params is None else params
+
+
+def limit_vector(value: ArrayLike | float | None, default: float, name: str) -> NDArray[np.float64]:
+    """Per-motor limits (4,) from one number, four numbers or ``None`` (``default`` for all).
+
+    The one check of motor torque and speed limits: a :class:`ParameterError` naming ``name``
+    unless every value is finite and > 0.
+    """
+    if value is None:
+        return np.full(4, float(default))
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        arr = np.full(4, float(arr))
+    if arr.shape != (4,):
+        raise ParameterError(
+            f"{name}: expected a number or 4 values, got shape {arr.shape}", field=name
+        )
+    if not (np.isfinite(arr).all() and (arr > 0).all()):
+        raise ParameterError(
+            f"{name}: every value must be finite and > 0, got {arr.tolist()}", field=name
+        )
+    return arr

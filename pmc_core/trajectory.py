@@ -10,6 +10,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .defaults import MIN_SAMPLES
 from .differentiation import GridDerivative
 from .errors import DimensionError, TrajectoryError
 from .kinematics import COS_BETA_MAX, joint_derivatives, validate_poses
@@ -17,8 +18,6 @@ from .params import DEFAULT_PARAMETERS, PMCParameters
 
 __all__ = ["MIN_SAMPLES", "PoseTrajectory", "JointProfiles", "adept_cycle", "adept_pose"]
 
-#: Fewest samples a trajectory may have (the derivative stencil has 5).
-MIN_SAMPLES = 5
 
 Array = NDArray[np.float64]
 
@@ -161,18 +160,23 @@ class PoseTrajectory:
         assert pddd is not None
         return JointProfiles(psi, pd, pdd, pddd)
 
-    def with_times(self, times: ArrayLike) -> PoseTrajectory:
-        """The same poses on another time grid (poses are not re-validated)."""
-        t = _check_times(times)
-        if t.shape != self.times.shape:
-            raise DimensionError("times", f"({len(self)},)", t.shape)
-        return self._retimed(t)
+    def with_times(
+        self, times: ArrayLike, *, check: bool = True, params: PMCParameters | None = None
+    ) -> PoseTrajectory:
+        """The same poses on another time grid (poses are not re-validated).
 
-    def _retimed(self, times: Array) -> PoseTrajectory:
-        """:meth:`with_times` for a grid the caller has already checked (the scheduler's)."""
+        ``check=False`` skips the grid's checks, for a grid its maker has already checked
+        strictly increasing (the scheduler's); ``params`` changes the robot.
+        """
+        if check:
+            t = _check_times(times)
+            if t.shape != self.times.shape:
+                raise DimensionError("times", f"({len(self)},)", t.shape)
+        else:
+            t = np.asarray(times, dtype=float)
         out = PoseTrajectory.__new__(PoseTrajectory)
-        out.params = self.params
-        out.times = times
+        out.params = self.params if params is None else params
+        out.times = t
         out.times.setflags(write=False)
         out.poses = self.poses
         return out

@@ -1,6 +1,6 @@
 """Real server processes for the e2e and reliability tests and the load/fault scripts.
 
-One copy of the start-and-wait code: a command (``python -m pmc_core``, uvicorn with
+One copy of the start-and-wait code: a command (``python -m app``, uvicorn with
 ``--workers N``, or ``docker/service.sh start``) on 127.0.0.1 and a free port, ready once
 ``/readyz`` answers 200, stopped with SIGINT (then SIGKILL). Nothing here binds another
 address. Importable as ``_server`` from the conftests (``tests/`` is on ``sys.path`` under

@@ -18,7 +18,7 @@ from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encod
 
 if TYPE_CHECKING:
     from pmc_core import PMCParameters, PoseTrajectory
-    from pmc_core.toppra_compare import MethodResult, ToppraComparison
+    from pmc_core.topp import MethodResult, ToppraComparison
 
 __all__ = ["compare_request", "router", "run_compare"]
 
@@ -56,7 +56,7 @@ def compare_request(
     """
     # imported here: toppra (and its matplotlib) load on the first comparison, not in every
     # idle worker
-    from pmc_core.toppra_compare import ComputeLimitError, compare_toppra
+    from pmc_core.topp import ComputeLimitError, compare_toppra
 
     _check_size(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
     params = _robot(req)

@@ -16,7 +16,7 @@ from ..schemas_cycle_time import MinimumCycleTimeRequest, MinimumCycleTimeRespon
 from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encode
 
 if TYPE_CHECKING:
-    from pmc_core.cycle_time import CycleTimeEntry
+    from pmc_core.scheduling.cycle_time import CycleTimeEntry
 
 __all__ = ["router", "run_minimum_cycle_time"]
 
@@ -34,13 +34,13 @@ def _entry(e: CycleTimeEntry, angle: float) -> dict[str, Any]:
 
 def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) -> bytes:
     """Validate, compute with the library's defaults for everything not given, encode."""
-    from pmc_core.cycle_time import minimum_cycle_time  # casadi loads on first use
+    from pmc_core.topp.cycle_time import minimum_cycle_time  # casadi loads on first use
 
     _check_size(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
     params = _robot(req)  # type: ignore[arg-type]  # same fields as ScheduleRequest
     trajectory = build_trajectory(req, params)  # type: ignore[arg-type]
     r = minimum_cycle_time(
-        trajectory, params, wrench=None if req.wrench is None else np.asarray(req.wrench),
+        trajectory, params=params, wrench=None if req.wrench is None else np.asarray(req.wrench),
         torque_limit=req.torque_limit, velocity_limit=req.velocity_limit,
         max_jerk_ratio=req.max_jerk_ratio, knots=req.knots, time_limit=req.time_limit,
         toppra=req.toppra,
@@ -68,7 +68,7 @@ async def minimum_cycle_time_route(
 ) -> Response:
     """The shortest cycle time at which the path keeps the motor torque and speed limits:
     unscheduled (uniform scaling), automatic C_t, optimal C_t and TOPP-RA's time-optimal
-    duration, side by side (``pmc_core.cycle_time.minimum_cycle_time``)."""
+    duration, side by side (``pmc_core.minimum_cycle_time``)."""
     content = await run_in_threadpool(
         run_minimum_cycle_time, body, max_samples=settings.max_samples
     )

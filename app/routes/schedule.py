@@ -10,7 +10,8 @@ from fastapi import APIRouter, Body, Query, Request
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
-from pmc_core.csvio import ANGLE_TO_RAD, LENGTH_TO_M, CsvError, parse_csv, rows_trajectory
+from pmc_core.io.csv import CsvError, parse_csv, rows_trajectory
+from pmc_core.units import ANGLE_TO_RAD, LENGTH_TO_M
 
 from ..deps import SettingsDep
 from ..errors import ApiError

@@ -86,7 +86,7 @@ def run_simulate(req: SimulateRequest, *, max_samples: int, summary: bool) -> by
 
     res = simulate_closed_loop(
         traj,
-        req.controller,
+        controller=req.controller,
         params=plant,
         unknown_payload=req.mismatch.payload,
         velocity_scheduling=req.velocity_scheduling,

@@ -4,10 +4,18 @@
 - :mod:`.lqr`: per-C-drive LQR from the CARE with cross term (eq. 10-17);
 - :mod:`.observer`: minimum-order Luenberger observer of ``sigma_v`` (eq. 19-23);
 - :mod:`.pid`: the PID baseline;
-- :mod:`.simulate`: sampled closed loop on the 11-body plant, :class:`SimulationResult`;
+- :mod:`.closed_loop`: sampled closed loop on the 11-body plant, :class:`SimulationResult`;
 - :mod:`.sweep`: PID / LQR / LQR + velocity scheduling at 1-4 Hz (Fig. 8-9).
 """
 
+from .closed_loop import (
+    CONTROLLERS,
+    DEFAULT_CONTROL_RATE,
+    SimulationResult,
+    adept_design_pose,
+    simulate_adept,
+    simulate_closed_loop,
+)
 from .lqr import (
     DEFAULT_Q_P,
     DEFAULT_Q_V,
@@ -37,15 +45,7 @@ from .observer import (
     design_observer,
 )
 from .pid import PID_BANDWIDTH_HZ, PIDGains, tune_pid
-from .simulate import (
-    CONTROLLERS,
-    DEFAULT_CONTROL_RATE,
-    SimulationResult,
-    adept_design_pose,
-    simulate_adept,
-    simulate_closed_loop,
-)
-from .sweep import SweepResult, control_sweep, format_table, plot_sweep
+from .sweep import SweepResult, control_sweep, format_table
 
 __all__ = [
     "CONTROLLERS",
@@ -73,7 +73,6 @@ __all__ = [
     "drive_inertia",
     "format_table",
     "normalized_states",
-    "plot_sweep",
     "position_matrix",
     "simulate_adept",
     "simulate_closed_loop",

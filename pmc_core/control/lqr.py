@@ -31,6 +31,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
+from ..dynamics import mass_matrix
 from ..errors import DimensionError, ParameterError
 from ..params import DEFAULT_PARAMETERS, PMCParameters
 from .normalized import check_frequency, position_matrix, velocity_matrix
@@ -40,14 +41,14 @@ __all__ = [
     "DEFAULT_Q_V",
     "DEFAULT_R",
     "DRIVE_INDICES",
-    "LQRDesign",
     "design_pose",
     "drive_inertia",
     "state_space",
+    "default_weights",
     "care_residual",
     "solve_lqr",
+    "LQRDesign",
     "design_lqr",
-    "default_weights",
 ]
 
 Array = NDArray[np.float64]
@@ -77,8 +78,6 @@ def design_pose(trajectory_poses: ArrayLike) -> Array:
 
 def drive_inertia(pose: ArrayLike, params: PMCParameters | None = None) -> Array:
     """``M*`` of each C-drive: its 2x2 block of ``I(psi)`` at ``pose`` (eq. 10), shape (2, 2, 2)."""
-    from ..dynamics import mass_matrix
-
     x = np.asarray(pose, dtype=float).reshape(1, 4)
     I = np.asarray(mass_matrix(x, params)).reshape(4, 4)
     return np.stack([I[np.ix_(ix, ix)] for ix in DRIVE_INDICES])

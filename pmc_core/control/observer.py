@@ -29,21 +29,13 @@ import scipy.linalg
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
+from ..defaults import OBSERVER_POLE_FACTOR
 from ..errors import DimensionError, ParameterError
 from .lqr import DRIVE_INDICES, LQRDesign
 
-__all__ = [
-    "OBSERVER_POLE_FACTOR",
-    "MinimumOrderObserver",
-    "DiscreteObserver",
-    "default_observer_poles",
-    "design_observer",
-]
+__all__ = ["DiscreteObserver", "MinimumOrderObserver", "default_observer_poles", "design_observer"]
 
 Array = NDArray[np.float64]
-
-#: Observer poles are this multiple of the dominant closed-loop pole magnitudes.
-OBSERVER_POLE_FACTOR = 3.0
 
 
 @dataclass(frozen=True)

@@ -27,27 +27,17 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..defaults import PID_BANDWIDTH_HZ, PID_BANDWIDTH_MAX_HZ
+from ..dynamics import mass_matrix
 from ..errors import DimensionError, ParameterError
 from ..params import DEFAULT_PARAMETERS, PMCParameters
 
-__all__ = [
-    "PID_BANDWIDTH_HZ",
-    "PID_BANDWIDTH_MAX_HZ",
-    "PID_DERIVATIVE_FILTER",
-    "PIDGains",
-    "tune_pid",
-]
+__all__ = ["PID_DERIVATIVE_FILTER", "PIDGains", "tune_pid"]
 
 Array = NDArray[np.float64]
 
-#: Closed-loop bandwidth of the PID design (Hz), chosen on the 1 Hz cycle.
-PID_BANDWIDTH_HZ = 25.0
 #: The derivative low-pass is this many times faster than the loop bandwidth.
 PID_DERIVATIVE_FILTER = 10.0
-#: Largest accepted bandwidth (Hz): far above any sampled loop's Nyquist rate, and low enough
-#: that ``m w^3`` stays finite (above ~1e100 Hz it overflowed: OverflowError, or inf gains
-#: that made the simulated torques NaN).
-PID_BANDWIDTH_MAX_HZ = 1e9
 
 
 @dataclass(frozen=True)
@@ -83,8 +73,6 @@ def tune_pid(
     bandwidth_hz : float
         ``omega / (2 pi)`` of the triple pole.
     """
-    from ..dynamics import mass_matrix
-
     if not (np.isfinite(bandwidth_hz) and 0 < bandwidth_hz <= PID_BANDWIDTH_MAX_HZ):
         raise ParameterError(
             f"pid_bandwidth: must be in (0, {PID_BANDWIDTH_MAX_HZ:g}] Hz, got {bandwidth_hz}",

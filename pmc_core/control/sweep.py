@@ -2,32 +2,21 @@
 on the Adept cycle at several cycle frequencies.
 
 :func:`control_sweep` runs the simulations; :func:`format_table` prints the max torque per run
-(Fig. 8) with the tracking errors; :func:`plot_sweep` writes Fig. 8 (max torque against
-frequency) and Fig. 9 (tracking error against time at the highest frequency) with the
-figures of :mod:`pmc_core.plots` when matplotlib is installed.
-``python -m pmc_core.control.sweep`` (or ``scripts/sweep_control.py``) does all three.
+(Fig. 8) with the tracking errors. The figures (Fig. 8 and 9) are drawn by
+:func:`pmc_core.plots.sweep_figure` and :func:`pmc_core.plots.tracking_figure`; ``pmc sweep``
+runs it from the shell.
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
-from .simulate import DEFAULT_CONTROL_RATE, SimulationResult, simulate_adept
+from ..defaults import DEFAULT_CONTROL_RATE
+from .closed_loop import SimulationResult, simulate_adept
 
-__all__ = [
-    "SWEEP_CASES",
-    "SWEEP_FREQUENCIES",
-    "SweepResult",
-    "control_sweep",
-    "format_table",
-    "plot_sweep",
-    "main",
-]
+__all__ = ["SWEEP_CASES", "SWEEP_FREQUENCIES", "SweepResult", "control_sweep", "format_table"]
 
 #: ``(label, controller, velocity_scheduling)`` of the paper's three schemes.
 SWEEP_CASES: tuple[tuple[str, str, bool], ...] = (
@@ -107,61 +96,3 @@ def format_table(sweep: SweepResult) -> str:
             f"| {100 * row['saturation_fraction']:.1f} % | {row['status']} |"
         )
     return "\n".join(lines)
-
-
-def plot_sweep(sweep: SweepResult, directory: str | Path) -> list[Path]:
-    """Write ``control_max_torque.png`` (Fig. 8) and ``control_tracking_error.png`` (Fig. 9).
-
-    Drawn by :func:`pmc_core.plots.sweep_figure` and :func:`pmc_core.plots.tracking_figure`
-    (the figures of ``pmc figures``; object API, no pyplot state). Returns the written
-    paths; an empty list when matplotlib is not installed.
-    """
-    try:
-        import matplotlib  # noqa: F401
-    except ImportError:
-        return []
-    from ..plots import sweep_figure, tracking_figure
-
-    out = Path(directory)
-    out.mkdir(parents=True, exist_ok=True)
-    f_hi = max(sweep.frequencies)
-    paths = [out / "control_max_torque.png", out / "control_tracking_error.png"]
-    sweep_figure(sweep, path=paths[0])
-    tracking_figure({lab: sweep.runs[(lab, f_hi)] for lab in sweep.labels}, path=paths[1])
-    return paths
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Command line: run the sweep, print the table, write the PNGs."""
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--frequencies", type=float, nargs="+", default=list(SWEEP_FREQUENCIES))
-    ap.add_argument("--control-rate", type=float, default=DEFAULT_CONTROL_RATE)
-    ap.add_argument(
-        "--unknown-payload",
-        type=float,
-        default=0.0,
-        help="payload on the plant unknown to the controller (kg)",
-    )
-    ap.add_argument("--noise-std", type=float, default=0.0, help="angle noise (rad)")
-    ap.add_argument("--encoder-counts", type=int, default=None)
-    ap.add_argument("--plots", default="sweep_plots", help="directory for the PNGs ('' = none)")
-    args = ap.parse_args(argv)
-    sw = control_sweep(
-        args.frequencies,
-        control_rate=args.control_rate,
-        unknown_payload=args.unknown_payload,
-        noise_std=args.noise_std,
-        encoder_counts=args.encoder_counts,
-    )
-    print(format_table(sw))
-    if args.plots:
-        paths = plot_sweep(sw, args.plots)
-        for p in paths:
-            print(f"wrote {p}")
-        if not paths:
-            print("matplotlib not installed: no plots")
-    return 0 if all(r.status == "ok" for r in sw.runs.values()) else 1
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -32,15 +32,15 @@ def _signature(func: Any) -> dict[str, Any]:
 
 
 def test_static_defaults_equal_the_imported_ones() -> None:
-    import pmc_core.toppra_compare as tc
+    import pmc_core.topp as tc
     from pmc_core import schedule
     from pmc_core.control import simulate_closed_loop
-    from pmc_core.cycle_time import minimum_cycle_time
+    from pmc_core.topp.cycle_time import minimum_cycle_time
 
     cases = [
-        ("pmc_core.control.simulate", "simulate_closed_loop", simulate_closed_loop),
-        ("pmc_core.cycle_time", "minimum_cycle_time", minimum_cycle_time),
-        ("pmc_core.scheduling", "schedule", schedule),
+        ("pmc_core.control.closed_loop", "simulate_closed_loop", simulate_closed_loop),
+        ("pmc_core.topp.cycle_time", "minimum_cycle_time", minimum_cycle_time),
+        ("pmc_core.scheduling.schedule", "schedule", schedule),
     ]
     for module, name, func in cases:
         static = _static_defaults(module, name)  # the source path itself, no fallback
@@ -53,8 +53,8 @@ def test_static_defaults_equal_the_imported_ones() -> None:
         "MIN_SEGMENT_INTERVALS",
     )
     expected = {n: getattr(tc, n) for n in names}
-    assert _static_constants("pmc_core.toppra_compare", names) == expected
-    assert constants("pmc_core.toppra_compare", *names) == expected
+    assert _static_constants("pmc_core.defaults", names) == expected
+    assert constants("pmc_core.defaults", *names) == expected
 
 
 def test_non_literal_values_fall_back_to_the_import() -> None:
@@ -72,8 +72,8 @@ from app.service import warm_up
 app = create_app(Settings())
 app.openapi()
 warm_up()
-heavy = ("toppra", "matplotlib", "casadi", "pmc_core.control", "pmc_core.toppra_compare",
-         "pmc_core.cycle_time", "pmc_core.optimal", "scipy.signal")
+heavy = ("toppra", "matplotlib", "casadi", "pmc_core.control", "pmc_core.topp",
+         "pmc_core.topp.cycle_time", "pmc_core.scheduling.optimal", "scipy.signal")
 print(json.dumps(sorted(m for m in sys.modules if m.startswith(heavy))))
 """
 

@@ -101,7 +101,7 @@ def test_compare_plot(client):
 
 def _csv(samples=SMALL, **units):
     from pmc_core import adept_cycle
-    from pmc_core.csvio import to_csv
+    from pmc_core.io.csv import to_csv
 
     tr = adept_cycle(samples=samples)
     return to_csv(tr.times, tr.poses, **units)

@@ -12,7 +12,7 @@ import pytest
 
 from pmc_core import adept_cycle, schedule
 from pmc_core.cli import Progress, main
-from pmc_core.csvio import CsvError, csv_trajectory, parse_csv, to_csv
+from pmc_core.io.csv import CsvError, csv_trajectory, parse_csv, to_csv
 
 N = 201
 
@@ -57,7 +57,9 @@ def test_schedule_round_trip_equals_the_library(tmp_path, cycle_csv, basis):
         == 0
     )
     got = json.loads(out.read_text())
-    ref = schedule(adept_cycle(2.0, N), "auto", basis)  # not through the CSV reader
+    ref = schedule(
+        adept_cycle(2.0, N), critical_points="auto", basis=basis
+    )  # not through the CSV reader
     np.testing.assert_allclose(got["times"], ref.times, rtol=0, atol=1e-15)
     np.testing.assert_allclose(got["ct"], ref.ct, rtol=1e-14)
     assert [(p["t"], p["A"], p["B"]) for p in got["critical_points"]] == ref.critical_points
@@ -114,7 +116,7 @@ def test_units_flags_read_mm_and_degrees(tmp_path):
         )
         == 0
     )
-    ref = schedule(adept_cycle(1.0, N), "auto", "acceleration")
+    ref = schedule(adept_cycle(1.0, N), critical_points="auto", basis="acceleration")
     np.testing.assert_allclose(json.loads(out.read_text())["ct"], ref.ct, rtol=1e-9)
 
 
@@ -148,7 +150,7 @@ def test_json_in_and_given_points(tmp_path):
     )
     from pmc_core import TABLE1_POINTS
 
-    ref = schedule(tr, TABLE1_POINTS, "acceleration")
+    ref = schedule(tr, critical_points=TABLE1_POINTS, basis="acceleration")
     got = json.loads(out.read_text())
     np.testing.assert_allclose(got["times"], ref.times, atol=1e-12)
     assert (
@@ -266,7 +268,7 @@ def test_csv_comments_blank_lines_and_bom():
 
 
 def test_simulate_and_compare(tmp_path, capsys, cycle_csv):
-    pytest.importorskip("pmc_core.control.simulate")
+    pytest.importorskip("pmc_core.control.closed_loop")
     out = tmp_path / "sim.json"
     assert (
         main(
@@ -287,7 +289,7 @@ def test_simulate_and_compare(tmp_path, capsys, cycle_csv):
     sim = json.loads(out.read_text())
     assert sim["status"] == "ok" and len(sim["max_torque"]) == 4
     assert "lqr at 4 Hz: ok" in capsys.readouterr().out
-    pytest.importorskip("pmc_core.toppra_compare")
+    pytest.importorskip("pmc_core.topp")
     assert main(["compare", str(cycle_csv), "--gridpoints", "200"]) == 0
     text = capsys.readouterr().out
     assert "toppra_time_optimal" in text and "min_peak_bound" in text

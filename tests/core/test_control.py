@@ -27,7 +27,7 @@ from pmc_core.control import (
     velocity_matrix,
     weighted_frobenius_norm,
 )
-from pmc_core.control.simulate import adept_design_pose
+from pmc_core.control.closed_loop import adept_design_pose
 from pmc_core.kinematics import inverse_kinematics
 
 POSE = adept_design_pose()
@@ -271,11 +271,11 @@ def test_unknown_payload_degrades_but_stays_stable():
 def test_bad_options_raise_with_the_field():
     tr = adept_cycle(4.0, 101)
     with pytest.raises(ParameterError, match="controller"):
-        simulate_closed_loop(tr, "mpc")  # type: ignore[arg-type]
+        simulate_closed_loop(tr, controller="mpc")  # type: ignore[arg-type]
     with pytest.raises(ParameterError, match="control_rate"):
-        simulate_closed_loop(tr, "pid", control_rate=-1.0)
+        simulate_closed_loop(tr, controller="pid", control_rate=-1.0)
     with pytest.raises(ParameterError, match="encoder_counts"):
-        simulate_closed_loop(tr, "pid", encoder_counts=0)
+        simulate_closed_loop(tr, controller="pid", encoder_counts=0)
 
 
 def test_state_space_is_eq10_in_normalised_coordinates():

@@ -2,7 +2,7 @@
 
 Every peak is re-evaluated on a trajectory rebuilt from the result's grid and the original
 poses (its own grid derivatives, :func:`pmc_core.dynamics.motor_torques`), and compared with
-TOPP-RA's bound (:func:`pmc_core.toppra_compare.compare_toppra`), never with stored numbers.
+TOPP-RA's bound (:func:`pmc_core.topp.compare_toppra`), never with stored numbers.
 """
 
 from __future__ import annotations
@@ -11,11 +11,12 @@ import numpy as np
 import pytest
 
 from pmc_core import PoseTrajectory, SchedulingError, adept_cycle, schedule
-from pmc_core.cycle_time import minimum_cycle_time
 from pmc_core.differentiation import GridDerivative
 from pmc_core.dynamics import motor_torques, path_coefficients
-from pmc_core.optimal import TimeMap, optimal_schedule
-from pmc_core.toppra_compare import compare_toppra
+from pmc_core.scheduling.optimal import optimal_schedule
+from pmc_core.scheduling.timemap import TimeMap
+from pmc_core.topp import compare_toppra
+from pmc_core.topp.cycle_time import minimum_cycle_time
 
 #: Model peak vs the rebuilt trajectory's: the two differ only by the grid derivatives.
 INDEPENDENT_RTOL = 1e-3
@@ -132,7 +133,9 @@ def test_eq2_form_is_reproduced_by_the_library_eq2():
     tr = adept_cycle(2.0, samples=401)
     res = optimal_schedule(tr, form="eq2", bumps=2)
     assert res.status in ("optimal", "improved", "not_improved")
-    again = schedule(tr, res.critical_points)  # the library's own eq. 2 with those points
+    again = schedule(
+        tr, critical_points=res.critical_points
+    )  # the library's own eq. 2 with those points
     np.testing.assert_allclose(res.times, again.times, rtol=0, atol=1e-12)
     np.testing.assert_allclose(res.torque_scheduled, again.torque_scheduled, atol=1e-9)
     if res.status != "not_improved":
@@ -157,11 +160,11 @@ def test_acceleration_basis_lowers_the_independent_acceleration_peak():
 
 def test_schedule_dispatches_optimal_and_guards_the_jerk_cap():
     tr = adept_cycle(2.0, samples=401)
-    via = schedule(tr, "optimal", max_jerk_ratio=4.0)
+    via = schedule(tr, critical_points="optimal", max_jerk_ratio=4.0)
     direct = optimal_schedule(tr, max_jerk_ratio=4.0)
     np.testing.assert_array_equal(via.times, direct.times)
     with pytest.raises(SchedulingError, match="max_jerk_ratio"):
-        schedule(tr, "auto", max_jerk_ratio=2.0)
+        schedule(tr, critical_points="auto", max_jerk_ratio=2.0)
 
 
 @pytest.mark.parametrize(

@@ -34,12 +34,12 @@ def svg_size(data: bytes) -> tuple[int, int]:
 
 @pytest.fixture(scope="module")
 def sched_acc():
-    return schedule(adept_cycle(1.0, 201), "auto", "acceleration")
+    return schedule(adept_cycle(1.0, 201), critical_points="auto", basis="acceleration")
 
 
 @pytest.fixture(scope="module")
 def sched_tq():
-    return schedule(adept_cycle(4.0, 201), "auto", "torque")
+    return schedule(adept_cycle(4.0, 201), critical_points="auto", basis="torque")
 
 
 @pytest.fixture(scope="module")
@@ -79,7 +79,7 @@ def test_control_figures(sweep):
 
 
 def test_toppra_figure_and_profiles_match_the_comparison():
-    tc = pytest.importorskip("pmc_core.toppra_compare")
+    tc = pytest.importorskip("pmc_core.topp")
     tr = adept_cycle(4.0, 201)
     cmp = tc.compare_toppra(tr, gridpoints=200)
     prof = plots.toppra_profiles(cmp, tr)
@@ -94,7 +94,7 @@ def test_toppra_figure_and_profiles_match_the_comparison():
 
 def test_ct_figure_plots_the_applied_factor(sched_acc):
     # the original grid rebuilt from dt' = ct dt is the uniform grid the schedule started from
-    t0 = plots._original_times(sched_acc)
+    t0 = sched_acc.original_times
     np.testing.assert_allclose(t0, np.linspace(0.0, 1.0, 201), atol=1e-12)
 
 
@@ -114,7 +114,7 @@ def test_matplotlib_is_not_imported_by_the_library():
     import sys
 
     code = (
-        "import sys, pmc_core, pmc_core.plots, pmc_core.cli, pmc_core.csvio\n"
+        "import sys, pmc_core, pmc_core.plots, pmc_core.cli, pmc_core.io.csv\n"
         "print('matplotlib' in sys.modules, 'fastapi' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
@@ -123,6 +123,6 @@ def test_matplotlib_is_not_imported_by_the_library():
 
 def test_ct_figure_of_a_schedule_without_critical_points():
     # 'optimal' schedules have no (t_i, A_i, B_i): the figure draws the applied factor
-    r = schedule(adept_cycle(4.0, 101), "optimal")
+    r = schedule(adept_cycle(4.0, 101), critical_points="optimal")
     assert r.critical_points == []
     assert png_size(plots.ct_figure(r, width=600, height=400)) == (600, 400)

@@ -51,7 +51,7 @@ def test_ct_shape_of_eq_2():
 
 def test_schedule_keeps_poses_and_cycle_time_and_scales_steps():
     tr = adept_cycle()
-    r = schedule(tr, TABLE1_POINTS, basis="acceleration")
+    r = schedule(tr, critical_points=TABLE1_POINTS, basis="acceleration")
     T = tr.duration
     assert abs((r.times[-1] - r.times[0]) - T) / T <= 1e-12
     assert r.cycle_time_error <= 1e-12
@@ -67,7 +67,7 @@ def test_schedule_keeps_poses_and_cycle_time_and_scales_steps():
 
 def test_scheduled_profiles_equal_direct_differentiation_on_the_new_grid():
     tr = adept_cycle()
-    r = schedule(tr, "auto", basis="acceleration")
+    r = schedule(tr, critical_points="auto", basis="acceleration")
     direct = PoseTrajectory(r.times, tr.poses).joints
     for name, tol in (("psi", 1e-15), ("psi_dot", 1e-6), ("psi_ddot", 1e-4), ("psi_dddot", 2e-2)):
         a, b = getattr(r.scheduled, name), getattr(direct, name)
@@ -76,7 +76,7 @@ def test_scheduled_profiles_equal_direct_differentiation_on_the_new_grid():
 
 def test_auto_points_on_the_adept_cycle_and_peak_reduction():
     tr = adept_cycle()
-    r = schedule(tr, "auto", basis="acceleration")
+    r = schedule(tr, critical_points="auto", basis="acceleration")
     pts = np.array(r.critical_points)
     assert len(pts) == 4  # one per accelerating/braking phase, like Table 1
     np.testing.assert_allclose(np.sort(pts[:, 0]), np.sort(1 - pts[:, 0]), atol=2e-3)  # symmetric
@@ -91,7 +91,7 @@ def test_auto_points_on_the_adept_cycle_and_peak_reduction():
 def test_table1_points_report_what_they_do():
     """With Table 1 the peak acceleration of our cycle goes up: report it as measured."""
     tr = adept_cycle()
-    r = schedule(tr, TABLE1_POINTS, basis="acceleration")
+    r = schedule(tr, critical_points=TABLE1_POINTS, basis="acceleration")
     before = np.abs(tr.joints.psi_ddot).max(axis=0)
     np.testing.assert_allclose(r.peaks["acceleration"]["original"], before, rtol=1e-12)
     after = np.abs(PoseTrajectory(r.times, tr.poses).joints.psi_ddot).max()
@@ -112,10 +112,10 @@ def test_auto_rule_on_a_single_synthetic_peak():
 
 def test_empty_points_is_identity_and_cycle_time_rescales():
     tr = adept_cycle(samples=401)
-    r = schedule(tr, [], basis="acceleration")
+    r = schedule(tr, critical_points=[], basis="acceleration")
     np.testing.assert_allclose(r.times, tr.times, atol=1e-15)
     assert r.peaks["acceleration"]["reduction"] == pytest.approx(0, abs=1e-12)
-    r2 = schedule(tr, [], basis="acceleration", cycle_time=0.5)
+    r2 = schedule(tr, critical_points=[], basis="acceleration", cycle_time=0.5)
     assert r2.times[-1] == pytest.approx(0.5, rel=1e-12)
     np.testing.assert_allclose(r2.original.psi_ddot, 4 * tr.joints.psi_ddot, rtol=1e-9, atol=1e-6)
 
@@ -134,7 +134,7 @@ def test_empty_points_is_identity_and_cycle_time_rescales():
 )
 def test_bad_critical_points(points, match):
     with pytest.raises(SchedulingError, match=match):
-        schedule(adept_cycle(samples=101), points, basis="acceleration")
+        schedule(adept_cycle(samples=101), critical_points=points, basis="acceleration")
 
 
 def test_bad_basis_and_cycle_time():
@@ -157,7 +157,7 @@ def test_bad_basis_and_cycle_time():
 @pytest.mark.parametrize("basis", ["acceleration", "torque"])
 def test_degenerate_critical_points_are_blamed_not_the_times(points, match, basis):
     with pytest.raises(SchedulingError, match=match) as err:
-        schedule(adept_cycle(), points, basis=basis)
+        schedule(adept_cycle(), critical_points=points, basis=basis)
     assert err.value.field == "critical_points"
     assert err.value.index is not None
 
@@ -168,7 +168,7 @@ def test_rms_is_over_each_grid_and_per_cycle_time():
 
     tr = adept_cycle()
     T = 0.5
-    r = schedule(tr, TABLE1_POINTS, basis="torque", cycle_time=T)
+    r = schedule(tr, critical_points=TABLE1_POINTS, basis="torque", cycle_time=T)
     t0 = tr.times * T
     for key, before, after in (
         ("acceleration", r.original.psi_ddot, r.scheduled.psi_ddot),

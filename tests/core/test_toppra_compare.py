@@ -17,11 +17,11 @@ from pmc_core import PmcError, adept_cycle
 from pmc_core.dynamics import inverse_dynamics
 from pmc_core.errors import ParameterError
 from pmc_core.kinematics import jacobian
-from pmc_core.toppra_compare import (
+from pmc_core.topp import (
     ComputeLimitError,
-    _segment_path,
     compare_toppra,
     rest_segments,
+    segment_path,
 )
 
 GRID = 400  # small grid: the checks below hold on any grid; keeps the tests fast
@@ -42,7 +42,7 @@ def test_rest_points_split_the_round_trip(cycle):
 
 
 def test_path_interpolates_the_samples_along_the_trajectory_tangent(cycle):
-    path, length = _segment_path(cycle, 0, 500)
+    path, length = segment_path(cycle, 0, 500)
     k = np.arange(50, 451, 50)
     v = cycle.velocities[k]
     # find each sample's s on the path: the spline passes through the kept samples
@@ -63,7 +63,7 @@ def test_fixed_duration_lasts_the_cycle_time(result):
     assert m.status == "ok"
     assert abs(m.duration - 1.0) < 1e-4
     # toppra's own output parametrisation agrees on the duration
-    from pmc_core.toppra_compare import PosePath  # noqa: F401  (type of the path)
+    from pmc_core.topp import PosePath  # noqa: F401  (type of the path)
 
     total = 0.0
     for grid, sd in zip(m.extra["grid"], m.extra["sd"], strict=True):
@@ -109,7 +109,7 @@ def test_grid_torque_keeps_the_limit_and_dense_exceedance_is_measured(result):
 def test_dense_torque_matches_an_independent_evaluation(result, cycle):
     m = result.methods["toppra_time_optimal"]
     grid, sd = m.extra["grid"][0], m.extra["sd"][0]
-    path, _ = _segment_path(cycle, 0, 500)
+    path, _ = segment_path(cycle, 0, 500)
     # midpoints of each interval in time under constant sdd
     u = 0.5 * np.diff(sd**2) / np.diff(grid)
     dt = 2 * np.diff(grid) / (sd[1:] + sd[:-1])
@@ -204,12 +204,13 @@ def test_invalid_options_name_the_argument(cycle, kw, field):
 
 def test_bound_search_failure_is_a_result_not_an_exception(monkeypatch):
     """A lost bracket in the bound's root search comes back as status 'failed' (no 500)."""
-    import pmc_core.toppra_compare as tc
+    import pmc_core.topp as tc
+    import pmc_core.topp.bound as tb
 
     def broken(*args, **kwargs):
         raise ValueError("f(a) and f(b) must have different signs")
 
-    monkeypatch.setattr(tc, "brentq", broken)
+    monkeypatch.setattr(tb, "brentq", broken)
     c = tc.compare_toppra(adept_cycle(samples=201), gridpoints=200)
     bound = c.methods["min_peak_bound"]
     assert bound.status == "failed"

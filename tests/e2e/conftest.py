@@ -17,8 +17,8 @@ __all__ = ["REPO", "Server", "free_port", "start_server"]
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
-    """``python -m pmc_core`` (what ``make run`` runs) on a free port."""
+    """``python -m app`` (what ``make run`` runs) on a free port."""
     log = tmp_path_factory.mktemp("server") / "server.log"
-    srv = start_server([sys.executable, "-m", "pmc_core"], log)
+    srv = start_server([sys.executable, "-m", "app"], log)
     yield srv
     srv.stop()

@@ -120,7 +120,7 @@ def library_answer(frequency: float, wrench: list[float] | None, basis: str, poi
     """The library's :func:`schedule` result as plain arrays (every number it reports)."""
     tr = adept_cycle(frequency, SAMPLES)
     pts: Any = TABLE1_POINTS if points == "table1" else points
-    r = schedule(tr, pts, basis=basis, wrench=wrench)
+    r = schedule(tr, critical_points=pts, basis=basis, wrench=wrench)
     out: dict[str, Any] = {
         "times": r.times,
         "ct": r.ct,

@@ -1,4 +1,4 @@
-"""The C_t that minimises the peak motor torque at a fixed cycle time (issue 7).
+"""The C_t that minimises the peak motor torque at a fixed cycle time .
 
 The scheduled motion keeps every pose sample and changes only the time steps,
 ``dt'_k = C_k dt_k`` (card section 6). Take the path parameter ``s`` to be the *original* time
@@ -49,37 +49,33 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
-from scipy.interpolate import BSpline
 
-from .differentiation import STENCIL, GridDerivative
-from .errors import SchedulingError
-from .params import PMCParameters
-from .scheduling import Basis, ScheduleResult, assemble_result, retime_profiles, schedule
-from .trajectory import PoseTrajectory
-
-__all__ = [
-    "DEFAULT_TIME_LIMIT",
-    "DEFAULT_KNOTS",
-    "CT_MIN",
-    "SPLINE_DEGREE",
-    "IMPROVEMENT_RTOL",
-    "JERK_RTOL",
-    "TimeMap",
-    "optimal_schedule",
-]
+from ..defaults import CT_MIN, DEFAULT_KNOTS, DEFAULT_TIME_LIMIT
+from ..errors import SchedulingError
+from ..params import PMCParameters
+from ..trajectory import PoseTrajectory
+from .eq2 import schedule_ct
+from .nlp import (
+    IPOPT_SUCCESS,
+    SPLINE_DEGREE,
+    casadi_sparse,
+    motor_jerk_expr,
+    motor_torque_expr,
+    retiming_coefficients,
+    spline_basis,
+)
+from .result import Basis, ScheduleResult
+from .retime import retimed_uniformly, schedule_from_factors
+from .timemap import TimeMap
 
 Array = NDArray[np.float64]
+
+__all__ = ["IMPROVEMENT_RTOL", "JERK_RTOL", "optimal_schedule"]
+
+
 Form = Literal["spline", "eq2"]
 
-#: Compute budget of one optimisation (s): IPOPT's ``max_wall_time`` and ``max_cpu_time``.
-DEFAULT_TIME_LIMIT = 2.0
-#: Coefficients of the spline form (uniform knots). 40 brings the Adept cycle within 2 %
-#: of the TOPP-RA bound at 1-4 Hz in well under the time limit (bench/bench_optimal.py).
-DEFAULT_KNOTS = 40
-#: Degree of the spline form (cubic: C_t is C^2, the motor jerk stays continuous).
-SPLINE_DEGREE = 3
-#: Default lower bound on C_t: the scheduled steps stay positive (``C_t > 0``).
-CT_MIN = 1e-2
+
 #: The optimum must beat the automatic schedule's peak by this fraction to be kept.
 IMPROVEMENT_RTOL = 1e-6
 #: Tolerance on the jerk cap, checked on the full grid after the solve.
@@ -88,139 +84,6 @@ JERK_RTOL = 1e-4
 #: divided by the number of bumps, so ``1 + sum A_i exp(..) >= 0.05``: C_t > 0 without a
 #: constraint per sample (those are added only for explicit ``ct_bounds``).
 _EQ2_BOUNDS = ((0.0, 1.0), (-0.95, 20.0), (0.01, 2.0))
-_SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
-
-
-class TimeMap:
-    """The time map's grid derivatives as linear maps of the scheduled steps.
-
-    For the grid ``times`` (N,) and scheduled steps ``h = C dt`` (N-1,), the new grid is
-    ``t' = t_0 + cumsum(h)`` and ``s_n = GridDerivative(times)(t')[n-1] = D_n h`` (n = 1, 2, 3)
-    with ``D_n`` sparse (N, N-1): row ``k`` only touches the four steps of its five-sample
-    stencil (the stencil's weights sum to zero, so the constant ``t_0`` drops out).
-
-    Parameters
-    ----------
-    times : ndarray, shape (N,)
-        The original grid (strictly increasing).
-    """
-
-    def __init__(self, times: Array):
-        n = times.shape[0]
-        # stencil weights w_kj on nodes start_k + j, read off the public operator with five
-        # indicator signals (each stencil has five consecutive nodes, distinct modulo 5)
-        ind = (np.arange(n)[:, None] % STENCIL == np.arange(STENCIL)).astype(float)
-        W = np.stack(GridDerivative(times)(ind))  # (3, N, 5): by residue
-        start = np.clip(np.arange(n) - STENCIL // 2, 0, n - STENCIL)
-        nodes = start[:, None] + np.arange(STENCIL)  # (N, 5)
-        Wn = np.take_along_axis(W, (nodes % STENCIL)[None], axis=2)  # (3, N, 5): by node
-        # t'_{start+j} - t'_start = sum_{i<j} h_{start+i}  =>  D[k, start+i] = sum_{j>i} w_kj
-        tail = np.cumsum(Wn[..., ::-1], axis=2)[..., ::-1][..., 1:]  # (3, N, 4)
-        rows = np.repeat(np.arange(n), STENCIL - 1)
-        cols = (start[:, None] + np.arange(STENCIL - 1)).ravel()
-        self.D = [
-            sparse.csr_matrix((tail[p].ravel(), (rows, cols)), shape=(n, n - 1)) for p in range(3)
-        ]
-
-    def __call__(self, steps: Array) -> list[Array]:
-        """``[s1, s2, s3]`` for the scheduled steps ``steps`` (N-1,)."""
-        return [D @ steps for D in self.D]
-
-
-def _dm(m: sparse.spmatrix) -> ca.DM:
-    c = sparse.csc_matrix(m)
-    c.sort_indices()
-    sp = ca.Sparsity(c.shape[0], c.shape[1], c.indptr.tolist(), c.indices.tolist())
-    return ca.DM(sp, c.data)
-
-
-def _base(trajectory: PoseTrajectory, P: PMCParameters, T: float) -> PoseTrajectory:
-    """The trajectory re-timed uniformly to ``T`` with robot ``P`` (as :func:`schedule`)."""
-    if P is trajectory.params and abs(T - trajectory.duration) <= 1e-15 * T:
-        return trajectory
-    t = trajectory.times
-    base = PoseTrajectory.__new__(PoseTrajectory)
-    base.params = P
-    base.poses = trajectory.poses
-    base.times = t[0] + (t - t[0]) * (T / trajectory.duration)
-    return base
-
-
-def _spline_basis(t: Array, T: float, knots: int) -> Array:
-    """Clamped B-spline design matrix (len(t), knots) of degree :data:`SPLINE_DEGREE`."""
-    d = SPLINE_DEGREE
-    inner = np.linspace(0.0, T, knots - d + 1)
-    kv = np.r_[np.zeros(d), inner, np.full(d, T)]
-    return BSpline.design_matrix(np.clip(t, 0.0, T), kv, d).toarray()
-
-
-def _coefficients(
-    base: PoseTrajectory, P: PMCParameters, wrench: ArrayLike | None, basis: Basis
-) -> tuple[Array, Array, Array, Array]:
-    """``(a, b, c, f)`` (N, 4) with ``y = a (-s2/s1^3) + b/s1^2 + c + f/s1`` (module doc)."""
-    J = base.joints
-    if basis == "acceleration":  # psi_ddot' = v (-s2/s1^3) + psi_ddot / s1^2
-        z = np.zeros_like(J.psi_dot)
-        return J.psi_dot, J.psi_ddot, z, z
-    from .dynamics import path_coefficients
-
-    a, b, c = path_coefficients(
-        base.poses, base.velocities, base.accelerations, P, wrench, check=False
-    )
-    return a, b, c, P.b_motor * J.psi_dot
-
-
-def _result(
-    base: PoseTrajectory,
-    P: PMCParameters,
-    wrench: ArrayLike | None,
-    basis: Basis,
-    T: float,
-    factor: Array,
-    points: list[tuple[float, float, float]],
-    tau0: Array | None,
-    status: str,
-    message: str,
-    extra: dict[str, Any],
-) -> ScheduleResult:
-    """A :class:`ScheduleResult` for per-step factors ``factor``, built as :func:`schedule`."""
-    dt = np.diff(base.times)
-    factor = factor * (T / float(np.dot(factor, dt)))  # the cycle time on the grid exactly
-    new_times = np.empty_like(base.times)
-    new_times[0] = base.times[0]
-    np.cumsum(factor * dt, out=new_times[1:])
-    new_times[1:] += base.times[0]
-    new_times[-1] = base.times[0] + T
-    scheduled, xv, xa = retime_profiles(base, new_times, poses=basis == "torque")
-    return assemble_result(
-        base, new_times, factor, points, T, basis, P, wrench, tau0, scheduled, xv, xa,
-        trajectory=base.with_times(new_times), status=status, message=message, extra=extra,
-    )  # fmt: skip
-
-
-def _motor_torque(abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any) -> Any:
-    """Casadi ``tau / scale`` (n, 4) on the re-timed grid: with ``d/dt' = (1/s1) d/dt``,
-    ``tau = a (-s2 / s1^3) + b / s1^2 + c + f / s1`` (``a..f`` the path coefficients on the
-    original grid, ``f`` the viscous term)."""
-    a, b, c, f = abcf
-    i1 = 1.0 / s1
-    I1 = ca.repmat(i1, 1, 4)
-    return (
-        ca.DM(a) * ca.repmat(-s2 * i1**3, 1, 4) + ca.DM(b) * I1**2 + ca.DM(c) + ca.DM(f) * I1
-    ) / scale
-
-
-def _motor_jerk(J: Any, jerk0: float, s1: Any, s2: Any, s3: Any) -> Any:
-    """Casadi motor jerk / ``jerk0`` (n, 4) on the re-timed grid (the chain rule of
-    :func:`pmc_core.scheduling.retime_profiles`)."""
-    i1 = 1.0 / s1
-    q2 = ca.repmat(s2 * i1, 1, 4)
-    q3 = ca.repmat(s3 * i1, 1, 4)
-    return (
-        ca.DM(J.psi_dddot / jerk0)
-        - 3.0 * ca.DM(J.psi_ddot / jerk0) * q2
-        - ca.DM(J.psi_dot / jerk0) * (q3 - 3.0 * q2**2)
-    ) * ca.repmat(i1, 1, 4) ** 3
 
 
 def _check_options(
@@ -271,10 +134,10 @@ def _eq2_start(points: list[tuple[float, float, float]], bumps: int | None) -> A
 
 def optimal_schedule(
     trajectory: PoseTrajectory,
+    *,
     basis: Basis = "torque",
     params: PMCParameters | None = None,
     cycle_time: float | None = None,
-    *,
     wrench: ArrayLike | None = None,
     gain: float | None = None,
     form: Form = "spline",
@@ -314,14 +177,17 @@ def optimal_schedule(
     """
     t_start = time.perf_counter()
     lo, hi = _check_options(form, knots, bumps, max_jerk_ratio, ct_bounds, time_limit)
-    auto = schedule(trajectory, "auto", basis, params, cycle_time, wrench=wrench, gain=gain)
+    auto = schedule_ct(
+        trajectory, critical_points="auto", basis=basis, params=params, cycle_time=cycle_time,
+        wrench=wrench, gain=gain,
+    )  # fmt: skip
     P = trajectory.params if params is None else params
     T = auto.cycle_time
-    base = _base(trajectory, P, T)
+    base = retimed_uniformly(trajectory, P, T)
     t = base.times
     n = t.shape[0]
     dt = np.diff(t)
-    a, b, c, f = _coefficients(base, P, wrench, basis)
+    a, b, c, f = retiming_coefficients(base, P, wrench, basis)
     J = base.joints
     y_auto = auto.torque_scheduled if basis == "torque" else auto.scheduled.psi_ddot
     assert y_auto is not None
@@ -335,13 +201,13 @@ def optimal_schedule(
 
     # ---- the parameterisation of C and the warm start
     if form == "spline":
-        Bm = _spline_basis(t[:-1] - t[0], T, knots)
+        Bm = spline_basis(t[:-1] - t[0], T, knots)
         w0 = np.linalg.lstsq(Bm, auto.ct, rcond=None)[0]
         w0 = np.clip(w0, lo, hi)
         w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
         x = ca.MX.sym("w", knots)
         Bh = sparse.csr_matrix(Bm * dt[:, None])
-        s1, s2, s3 = (ca.mtimes(_dm(D @ Bh), x) for D in tmap.D)
+        s1, s2, s3 = (ca.mtimes(casadi_sparse(D @ Bh), x) for D in tmap.D)
         g_extra = [ca.mtimes(ca.DM(dt @ Bm).T, x) - T]
         g_lb, g_ub = [0.0], [0.0]
         x0, lbx, ubx = w0, np.full(knots, lo), np.full(knots, hi)
@@ -356,7 +222,7 @@ def optimal_schedule(
             raw = raw + Ai * ca.exp(-3.0 * ((tau - ti) / Bi) ** 2)
         fac = raw * (T / ca.dot(raw, ca.DM(dt)))
         h: Any = fac * ca.DM(dt)
-        s1, s2, s3 = (ca.mtimes(_dm(D), h) for D in tmap.D)
+        s1, s2, s3 = (ca.mtimes(casadi_sparse(D), h) for D in tmap.D)
         explicit = ct_bounds != (None, None)
         g_extra = [fac] if explicit else []
         g_lb, g_ub = ([lo] * (n - 1), [hi] * (n - 1)) if explicit else ([], [])
@@ -367,13 +233,13 @@ def optimal_schedule(
 
     # ---- epigraph of the peak (module doc)
     Z = ca.MX.sym("Z")
-    y = _motor_torque((a, b, c, f), s1, s2, ref)
+    y = motor_torque_expr((a, b, c, f), s1, s2, ref)
     g = [ca.vec(y**2) - Z]
     lbg: list[Any] = [np.full(4 * n, -np.inf)]
     ubg: list[Any] = [np.zeros(4 * n)]
     cap = max_jerk_ratio
     if cap is not None and jerk0 > 0:
-        jk = _motor_jerk(J, jerk0, s1, s2, s3)
+        jk = motor_jerk_expr(J, jerk0, s1, s2, s3)
         g.append(ca.vec(jk**2))
         lbg.append(np.full(4 * n, -np.inf))
         ubg.append(np.full(4 * n, cap * cap))
@@ -443,7 +309,9 @@ def optimal_schedule(
     ok_factor = bool(np.isfinite(factor).all() and (factor > 0).all())
     cand = None
     if ok_factor:
-        cand = _result(base, P, wrench, basis, T, factor, points, tau0, "optimal", "", {})
+        cand = schedule_from_factors(
+            base, P, wrench, basis, T, factor, points, tau0, "optimal", "", {}
+        )
         y1 = cand.torque_scheduled if basis == "torque" else cand.scheduled.psi_ddot
         assert y1 is not None
         peak = float(np.abs(y1).max())
@@ -463,12 +331,12 @@ def optimal_schedule(
         reason = "the optimiser returned a non-positive C_t"
     info["compute_s"] = time.perf_counter() - t_start
     if cand is not None and reason is None:
-        status = "optimal" if ret in _SUCCESS else "improved"
+        status = "optimal" if ret in IPOPT_SUCCESS else "improved"
         msg = (
             f"IPOPT {ret} after {info['iterations']} iterations: peak "
             f"{info['peak']:.6g} vs automatic {peak_auto:.6g}"
         )
-        return _result(
+        return schedule_from_factors(
             base, P, wrench, basis, T, factor, points, tau0, status, msg, {"optimizer": info}
         )
     msg = f"IPOPT {ret}; the automatic schedule is kept: {reason}"

@@ -40,29 +40,29 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import make_interp_spline
 
+from .. import dynamics
+from ..defaults import DEFAULT_CONTROL_RATE, OBSERVER_POLE_FACTOR, PID_BANDWIDTH_HZ
 from ..errors import ParameterError, PmcError
 from ..kinematics import inverse_kinematics, jacobian, joint_derivatives, validate_poses
 from ..params import PMCParameters
+from ..scheduling import schedule
 from ..trajectory import PoseTrajectory, adept_cycle, adept_pose
 from .lqr import LQRDesign, design_lqr, design_pose
 from .normalized import check_frequency, position_matrix, velocity_matrix
-from .observer import OBSERVER_POLE_FACTOR, default_observer_poles, design_observer
-from .pid import PID_BANDWIDTH_HZ, PIDGains, tune_pid
+from .observer import default_observer_poles, design_observer
+from .pid import PIDGains, tune_pid
 
 __all__ = [
-    "DEFAULT_CONTROL_RATE",
     "CONTROLLERS",
+    "adept_design_pose",
     "SimulationResult",
     "simulate_closed_loop",
     "simulate_adept",
-    "adept_design_pose",
 ]
 
 Array = NDArray[np.float64]
 Controller = Literal["pid", "lqr"]
 
-#: Default controller sampling rate (Hz).
-DEFAULT_CONTROL_RATE = 2000.0
 #: Controllers :func:`simulate_closed_loop` knows.
 CONTROLLERS = ("pid", "lqr")
 #: Spline degree of the desired-motion interpolation.
@@ -184,8 +184,8 @@ def _desired(trajectory: PoseTrajectory, times: Array) -> tuple[Array, Array, Ar
 
 def simulate_closed_loop(
     trajectory: PoseTrajectory,
-    controller: Controller = "lqr",
     *,
+    controller: Controller = "lqr",
     params: PMCParameters | None = None,
     model_params: PMCParameters | None = None,
     unknown_payload: float = 0.0,
@@ -255,8 +255,6 @@ def simulate_closed_loop(
     SimulationResult
         ``status`` other than ``"ok"`` when the plant leaves the workspace or diverges.
     """
-    from .. import dynamics
-
     if controller not in CONTROLLERS:
         raise ParameterError(
             f"controller: expected one of {CONTROLLERS}, got {controller!r}", field="controller"
@@ -298,9 +296,7 @@ def simulate_closed_loop(
         "unknown_payload": extra_payload,
     }
     if velocity_scheduling:
-        from ..scheduling import schedule
-
-        sched = schedule(trajectory, "auto", basis="torque", params=model, wrench=w)
+        sched = schedule(trajectory, critical_points="auto", basis="torque", params=model, wrench=w)
         trajectory = sched.trajectory
         info["critical_points"] = [list(p) for p in sched.critical_points]
 
@@ -498,7 +494,7 @@ def simulate_adept(
     options.setdefault("pose", adept_design_pose())
     return simulate_closed_loop(
         traj,
-        controller,
+        controller=controller,
         params=params,
         frequency=f,
         velocity_scheduling=velocity_scheduling,

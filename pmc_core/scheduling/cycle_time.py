@@ -1,4 +1,4 @@
-"""The shortest cycle time at which a path keeps the motor torque and speed limits (issue 7).
+"""The shortest cycle time at which a path keeps the motor torque and speed limits.
 
 Four ways to time the same pose path, side by side:
 
@@ -36,39 +36,31 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 
-from .errors import ParameterError, PmcError
-from .optimal import (
-    DEFAULT_KNOTS,
-    TimeMap,
-    _base,
-    _coefficients,
-    _dm,
-    _motor_jerk,
-    _motor_torque,
-    _result,
-    _spline_basis,
+from ..dynamics import inverse_dynamics
+from ..params import PMCParameters
+from ..trajectory import PoseTrajectory
+from .eq2 import schedule_ct
+from .nlp import (
+    IPOPT_SUCCESS,
+    casadi_sparse,
+    motor_jerk_expr,
+    motor_torque_expr,
+    retiming_coefficients,
+    spline_basis,
 )
-from .params import PMCParameters
-from .scheduling import ScheduleResult, schedule
-from .trajectory import PoseTrajectory
-
-__all__ = [
-    "BISECTION_RTOL",
-    "CYCLE_TIME_LIMIT",
-    "CycleTimeEntry",
-    "MinimumCycleTime",
-    "minimum_cycle_time",
-]
+from .result import ScheduleResult
+from .retime import retimed_uniformly, schedule_from_factors
+from .timemap import TimeMap
 
 Array = NDArray[np.float64]
 
+__all__ = ["BISECTION_RTOL", "LIMIT_RTOL", "CycleTimeEntry", "MinimumCycleTime", "ct_cycle_times"]
+
+
 #: Relative width at which the bisection of ``ct_auto`` stops.
 BISECTION_RTOL = 1e-5
-#: Default compute budget of the ``ct_optimal`` solve (s).
-CYCLE_TIME_LIMIT = 5.0
 #: Relative slack on the limits when a result is checked (IPOPT's constraint tolerance).
 LIMIT_RTOL = 1e-6
-_SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 
 @dataclass(frozen=True)
@@ -118,18 +110,6 @@ class MinimumCycleTime:
     torque_limit: Array
     velocity_limit: Array
     compute_ms: float
-
-
-def _limit_vector(value: ArrayLike | float | None, default: float, name: str) -> Array:
-    arr = np.full(4, float(default)) if value is None else np.asarray(value, dtype=float)
-    if arr.ndim == 0:
-        arr = np.full(4, float(arr))
-    if arr.shape != (4,) or not (np.isfinite(arr).all() and (arr > 0).all()):
-        raise ParameterError(
-            f"{name}: expected a positive number or 4 positive values, got {np.asarray(value)!r}",
-            field=name,
-        )
-    return arr
 
 
 def _measure(
@@ -188,7 +168,14 @@ def _auto(
     t0 = time.perf_counter()
 
     def run(T: float) -> tuple[bool, ScheduleResult]:
-        res = schedule(trajectory, "auto", "torque", P, T, wrench=wrench)
+        res = schedule_ct(
+            trajectory,
+            critical_points="auto",
+            basis="torque",
+            params=P,
+            cycle_time=T,
+            wrench=wrench,
+        )
         assert res.torque_scheduled is not None
         return _measure(res.torque_scheduled, res.scheduled.psi_dot, tau_lim, w_lim)[3], res
 
@@ -234,13 +221,13 @@ def _optimal(
     dt = np.diff(t)
     n = t.shape[0]
     J = base.joints
-    Bm = _spline_basis(t[:-1] - t[0], T0, knots)
+    Bm = spline_basis(t[:-1] - t[0], T0, knots)
     Bh = sparse.csr_matrix(Bm * dt[:, None])
     w = ca.MX.sym("w", knots)
-    s1, s2, s3 = (ca.mtimes(_dm(D @ Bh), w) for D in TimeMap(t).D)
+    s1, s2, s3 = (ca.mtimes(casadi_sparse(D @ Bh), w) for D in TimeMap(t).D)
     Tn = ca.mtimes(ca.DM(dt @ Bm).T, w) / T0  # the new cycle time / T0
     lim = ca.DM(np.broadcast_to(tau_lim, (n, 4)))
-    y = _motor_torque(abcf, s1, s2, lim)
+    y = motor_torque_expr(abcf, s1, s2, lim)
     # |psi_dot / s1| <= omega_max is linear: s1 >= max_m |psi_dot_m| / omega_max_m
     smin = (np.abs(J.psi_dot) / w_lim).max(axis=1)
     g = [ca.vec(y**2), ca.DM(smin) / s1]
@@ -248,7 +235,7 @@ def _optimal(
     jerk0 = float(np.abs(J.psi_dddot).max())
     lbg_extra = 0
     if max_jerk_ratio is not None and jerk0 > 0:
-        jk = _motor_jerk(J, jerk0, s1, s2, s3)
+        jk = motor_jerk_expr(J, jerk0, s1, s2, s3)
         # unscheduled at the same T: jerk0 / Tn^3, so |jk| Tn^3 <= ratio; Tn enters as its
         # own variable (one equality) so each row stays local in w (a sparse Jacobian)
         tv = ca.MX.sym("T")
@@ -282,11 +269,11 @@ def _optimal(
     T_opt = float(factor @ dt)
     if not (np.isfinite(T_opt) and T_opt > 0 and (factor > 0).all()):
         return CycleTimeEntry(status="failed", message=f"IPOPT {ret}: no usable solution")
-    res = _result(
-        _base(base, P, T_opt), P, wrench, "torque", T_opt, factor, [],
+    res = schedule_from_factors(
+        retimed_uniformly(base, P, T_opt), P, wrench, "torque", T_opt, factor, [],
         _tau_uniform(base, P, wrench, T_opt), "ok", "", {},
     )  # fmt: skip
-    status = "ok" if ret in _SUCCESS else "not_converged"
+    status = "ok" if ret in IPOPT_SUCCESS else "not_converged"
     entry = _entry_from(
         res, tau_lim, w_lim, status=status,
         message=f"IPOPT {ret} after {st.get('iter_count')} iterations (spline C_t, {knots} "
@@ -303,92 +290,27 @@ def _optimal(
 
 
 def _tau_uniform(base: PoseTrajectory, P: PMCParameters, wrench: Any, T: float) -> Array:
-    from .dynamics import inverse_dynamics
-
     u = base.duration / T
     return inverse_dynamics(
         base.poses, base.velocities * u, base.accelerations * u * u, P, wrench, check=False
     )
 
 
-def _toppra(
-    trajectory: PoseTrajectory, P: PMCParameters, wrench: Any, tau_lim: Array, w_lim: Array,
-    compute_limit: float,
-) -> CycleTimeEntry:  # fmt: skip
-    t0 = time.perf_counter()
-    try:
-        from .toppra_compare import compare_toppra
-
-        cmp = compare_toppra(
-            trajectory, params=P, wrench=wrench, torque_limit=tau_lim, velocity_limit=w_lim,
-            compute_limit=compute_limit,
-        )  # fmt: skip
-    except PmcError as exc:
-        return CycleTimeEntry(status="failed", message=str(exc),
-                              compute_ms=1e3 * (time.perf_counter() - t0))  # fmt: skip
-    m = cmp.methods["toppra_time_optimal"]
-    return CycleTimeEntry(
-        status=m.status, cycle_time=m.duration, peak_torque=m.peak_torque_dense,
-        peak_speed=m.peak_speed, within_limits=m.within_limits, message=m.message,
-        compute_ms=1e3 * (time.perf_counter() - t0),
-        extra={"limit_exceedance": m.limit_exceedance, "gridpoints": cmp.gridpoints},
-    )  # fmt: skip
-
-
-def minimum_cycle_time(
+def ct_cycle_times(
     trajectory: PoseTrajectory,
-    params: PMCParameters | None = None,
+    P: PMCParameters,
     *,
-    wrench: ArrayLike | None = None,
-    torque_limit: ArrayLike | float | None = None,
-    velocity_limit: ArrayLike | float | None = None,
-    max_jerk_ratio: float | None = None,
-    knots: int = DEFAULT_KNOTS,
-    time_limit: float = CYCLE_TIME_LIMIT,
-    toppra: bool = True,
-    toppra_compute_limit: float = 10.0,
-) -> MinimumCycleTime:
-    """Shortest cycle time keeping the motor torque and speed limits, four ways (module doc).
-
-    Parameters
-    ----------
-    trajectory : PoseTrajectory
-        The path (its poses; its timing is the unscheduled shape, scaled).
-    params : PMCParameters, optional
-        Robot; defaults to the trajectory's.
-    wrench : array_like (6,), optional
-        Constant external wrench ``[n; f]`` on the peppermill at C.
-    torque_limit, velocity_limit : float or array_like (4,), optional
-        Motor limits (N m, rad/s); defaults ``params.tau_max``, ``params.omega_max``.
-    max_jerk_ratio : float, optional
-        ``ct_optimal`` only: peak motor jerk at most this times the unscheduled trajectory's
-        at the same cycle time.
-    knots : int
-        Spline coefficients of ``ct_optimal``.
-    time_limit : float
-        Compute budget of the ``ct_optimal`` solve (s).
-    toppra : bool
-        Include TOPP-RA's time-optimal duration.
-
-    Returns
-    -------
-    MinimumCycleTime
-    """
-    t_start = time.perf_counter()
-    if not isinstance(trajectory, PoseTrajectory):
-        raise ParameterError("trajectory: expected a PoseTrajectory", field="trajectory")
-    if max_jerk_ratio is not None and not (np.isfinite(max_jerk_ratio) and max_jerk_ratio > 0):
-        raise ParameterError(f"max_jerk_ratio: must be > 0, got {max_jerk_ratio}",
-                             field="max_jerk_ratio")  # fmt: skip
-    if isinstance(knots, bool) or int(knots) != knots or not 4 <= knots <= 400:
-        raise ParameterError(f"knots: expected an integer in [4, 400], got {knots}", field="knots")
-    if not (np.isfinite(time_limit) and time_limit > 0):
-        raise ParameterError(f"time_limit: must be > 0 s, got {time_limit}", field="time_limit")
-    P = trajectory.params if params is None else params
-    tau_lim = _limit_vector(torque_limit, P.tau_max, "torque_limit")
-    w_lim = _limit_vector(velocity_limit, P.omega_max, "velocity_limit")
-    base = _base(trajectory, P, trajectory.duration)
-    abcf = _coefficients(base, P, wrench, "torque")
+    wrench: ArrayLike | None,
+    tau_lim: Array,
+    w_lim: Array,
+    max_jerk_ratio: float | None,
+    knots: int,
+    time_limit: float,
+) -> dict[str, CycleTimeEntry]:
+    """The minimum cycle times of ``unscheduled``, ``ct_auto`` and ``ct_optimal`` (module doc),
+    for limits and options already checked (:func:`pmc_core.topp.minimum_cycle_time`)."""
+    base = retimed_uniformly(trajectory, P, trajectory.duration)
+    abcf = retiming_coefficients(base, P, wrench, "torque")
     methods: dict[str, CycleTimeEntry] = {}
 
     t0 = time.perf_counter()
@@ -398,7 +320,9 @@ def minimum_cycle_time(
             methods[name] = CycleTimeEntry(status="infeasible", message=why)
     else:
         T_u = base.duration / u
-        res = schedule(trajectory, [], "torque", P, T_u, wrench=wrench)
+        res = schedule_ct(
+            trajectory, critical_points=[], basis="torque", params=P, cycle_time=T_u, wrench=wrench
+        )
         methods["unscheduled"] = _entry_from(
             res, tau_lim, w_lim, status="ok",
             message="uniform time scaling, first crossing of a limit in closed form",
@@ -409,11 +333,4 @@ def minimum_cycle_time(
             base, P, wrench, abcf, tau_lim, w_lim, time.perf_counter(), int(knots),
             max_jerk_ratio, float(time_limit),
         )  # fmt: skip
-    if toppra:
-        methods["toppra_time_optimal"] = _toppra(
-            trajectory, P, wrench, tau_lim, w_lim, toppra_compute_limit
-        )
-    return MinimumCycleTime(
-        methods=methods, torque_limit=tau_lim, velocity_limit=w_lim,
-        compute_ms=1e3 * (time.perf_counter() - t_start),
-    )  # fmt: skip
+    return methods

@@ -19,39 +19,31 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import PmcError, TrajectoryError
-from .kinematics import COS_BETA_MAX
-from .params import PMCParameters
-from .trajectory import PoseTrajectory
+from ..defaults import COS_BETA_MAX
+from ..errors import ParameterError, PmcError, TrajectoryError
+from ..params import PMCParameters
+from ..trajectory import PoseTrajectory
+from ..units import AngleUnit, LengthUnit, pose_scale
 
 __all__ = [
-    "ANGLE_TO_RAD",
     "CSV_HEADER",
-    "LENGTH_TO_M",
     "CsvError",
-    "csv_trajectory",
     "parse_csv",
-    "read_csv",
+    "csv_trajectory",
     "rows_trajectory",
+    "read_csv",
     "to_csv",
     "write_csv",
 ]
 
 Array = NDArray[np.float64]
-LengthUnit = Literal["m", "mm"]
-AngleUnit = Literal["rad", "deg"]
 
 #: The columns, in order.
 CSV_HEADER = ("t", "x", "y", "z", "phi")
-#: Factor from a length unit to metres.
-LENGTH_TO_M = {"m": 1.0, "mm": 1e-3}
-#: Factor from an angle unit to radians.
-ANGLE_TO_RAD = {"rad": 1.0, "deg": math.pi / 180.0}
 
 
 class CsvError(TrajectoryError):
@@ -84,16 +76,11 @@ class CsvError(TrajectoryError):
 
 
 def _unit_scale(length_unit: str, angle_unit: str) -> Array:
-    if length_unit not in LENGTH_TO_M:
-        raise CsvError(
-            f"length unit must be 'm' or 'mm', got {length_unit!r}", line=None, field="length_unit"
-        )
-    if angle_unit not in ANGLE_TO_RAD:
-        raise CsvError(
-            f"angle unit must be 'rad' or 'deg', got {angle_unit!r}", line=None, field="angle_unit"
-        )
-    lf, af = LENGTH_TO_M[length_unit], ANGLE_TO_RAD[angle_unit]
-    return np.array([lf, lf, lf, af])
+    """:func:`pmc_core.units.pose_scale`, its error as a :class:`CsvError`."""
+    try:
+        return pose_scale(length_unit, angle_unit)
+    except ParameterError as exc:
+        raise CsvError(exc.message, line=None, field=exc.field) from None
 
 
 def parse_csv(

@@ -1,0 +1,304 @@
+"""The commands of ``pmc``: one function per subcommand, from parsed arguments to an exit code."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..io.csv import to_csv
+from ..scheduling.result import ScheduleResult
+from ..scheduling.schedule import schedule
+from ..trajectory import PoseTrajectory, adept_cycle
+from .common import (
+    EXIT_FAILED,
+    EXIT_OK,
+    CliError,
+    Progress,
+    draw,
+    plain,
+    plots_module,
+    pose_scale_of,
+    robot_of,
+    say,
+    units_of,
+    write_json,
+)
+from .inputs import load_trajectory, parse_points
+
+__all__ = [
+    "schedule_json",
+    "cmd_adept",
+    "cmd_schedule",
+    "cmd_compare",
+    "cmd_simulate",
+    "run_sweep",
+    "cmd_sweep",
+    "cmd_figures",
+]
+
+
+def schedule_json(result: ScheduleResult) -> dict[str, Any]:
+    """The result as ``POST /v1/schedule`` answers it (SI units, radians)."""
+    body: dict[str, Any] = {
+        "cycle_time": result.cycle_time,
+        "basis": result.basis,
+        "critical_points": [{"t": t, "A": A, "B": B} for t, A, B in result.critical_points],
+        "peaks": result.peaks,
+        "limits": result.limits,
+        "status": result.status,
+        "message": result.message,
+        "units": {"length": "m", "angle": "rad"},
+        "times": result.times,
+        "ct": result.ct,
+        "trajectory": {"times": result.times, "poses": result.trajectory.poses},
+        "joints": {
+            "psi": result.scheduled.psi,
+            "psi_dot": result.scheduled.psi_dot,
+            "psi_ddot": result.scheduled.psi_ddot,
+        },
+        "torque": result.torque_scheduled,
+        "torque_original": result.torque_original,
+        "rms": result.rms,
+    }
+    return plain(body)
+
+
+def cmd_adept(args: argparse.Namespace) -> int:
+    tr = adept_cycle(args.frequency, args.samples)
+    units = units_of(args)
+    out = args.output
+    if out and out.endswith(".json"):
+        write_json(
+            {
+                "trajectory": {"times": tr.times, "poses": tr.poses / pose_scale_of(units)},
+                "units": units,
+            },
+            out,
+        )
+    else:
+        text = to_csv(
+            tr.times,
+            tr.poses,
+            length_unit=units["length"],
+            angle_unit=units["angle"],
+        )
+        if out in (None, "-"):
+            sys.stdout.write(text)
+        else:
+            Path(out).write_text(text, encoding="utf-8")
+    if out not in (None, "-"):
+        say(
+            args,
+            f"wrote {out}: Adept cycle at {args.frequency:g} Hz, {len(tr)} samples "
+            f"({units['length']}, {units['angle']})",
+        )
+    return EXIT_OK
+
+
+def _schedule_from_args(args: argparse.Namespace) -> tuple[ScheduleResult, PoseTrajectory]:
+    params = robot_of(args)
+    tr, body = load_trajectory(args.input, units_of(args), params)
+    points: Any = parse_points(args.points) if args.points else body.get("critical_points", "auto")
+    if isinstance(points, list) and points and isinstance(points[0], dict):
+        points = [(p["t"], p["A"], p["B"]) for p in points]
+    basis = args.basis or body.get("basis", "torque")
+    cycle_time = args.cycle_time if args.cycle_time is not None else body.get("cycle_time")
+    kw: dict[str, Any] = {} if args.gain is None else {"gain": args.gain}
+    res = schedule(
+        tr, critical_points=points, basis=basis, params=params, cycle_time=cycle_time, **kw
+    )
+    return res, tr
+
+
+def cmd_schedule(args: argparse.Namespace) -> int:
+    res, _ = _schedule_from_args(args)
+    if args.output:
+        write_json(schedule_json(res), args.output)
+        if args.output != "-":
+            say(args, f"wrote {args.output}")
+    if args.plot:
+        kind = args.plot_kind or ("torque" if res.torque_original is not None else "acceleration")
+        figure = {
+            "torque": "torque_figure",
+            "acceleration": "acceleration_figure",
+            "ct": "ct_figure",
+        }
+        draw(args, figure[kind], res, note=f" ({kind}, {args.width}x{args.height})")
+    if not args.output or args.output != "-":
+        key = res.basis
+        pk = res.peaks[key]
+        unit = "N·m" if key == "torque" else "rad/s²"
+        lines = [
+            f"cycle time {res.cycle_time:.6g} s, basis {key}, "
+            f"{len(res.critical_points)} critical points"
+        ]
+        lines += [f"  t/T = {t:.4f}  A = {A:.4f}  B/T = {B:.4f}" for t, A, B in res.critical_points]
+        lines.append(
+            f"peak {key}: {pk['original'].max():.6g} -> {pk['scheduled'].max():.6g} "
+            f"{unit} ({100 * pk['reduction']:.2f} % lower)"
+        )
+        lim = (res.limits or {}).get("scheduled", {})
+        lines.append("limits: " + ("kept" if lim.get("ok", True) else "EXCEEDED"))
+        if not args.quiet:
+            print("\n".join(lines))
+    return EXIT_OK
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    try:
+        from ..topp import compare_toppra  # defers toppra
+    except ImportError as exc:
+        raise CliError(f"the TOPP-RA comparison is not available: {exc}", EXIT_FAILED) from None
+    params = robot_of(args)
+    tr, _ = load_trajectory(args.input, units_of(args), params)
+    points = parse_points(args.points) if args.points else "auto"
+    kw: dict[str, Any] = {"gridpoints": args.gridpoints}
+    if args.torque_limit is not None:
+        kw["torque_limit"] = args.torque_limit
+    cmp = compare_toppra(tr, critical_points=points, params=params, **kw)
+    if args.output:
+        write_json(_comparison_json(cmp), args.output)
+    if args.plot:
+        draw(args, "toppra_figure", cmp, tr)
+    if not args.quiet and args.output != "-":
+        print(
+            f"cycle time {cmp.cycle_time:.6g} s, torque limit "
+            f"{float(np.max(cmp.torque_limit)):g} N·m"
+        )
+        print(f"{'method':24s} {'status':20s} {'duration (s)':>12s} {'peak torque (N·m)':>18s}")
+        for name, m in cmp.methods.items():
+            dur = "" if m.duration is None else f"{m.duration:.6g}"
+            pk = (
+                m.value
+                if m.value is not None
+                else (None if m.peak_torque_dense is None else float(np.max(m.peak_torque_dense)))
+            )
+            print(f"{name:24s} {m.status:20s} {dur:>12s} {'' if pk is None else f'{pk:.6g}':>18s}")
+        if cmp.ct_auto_over_bound is not None:
+            print(f"C_t (auto) peak / bound = {cmp.ct_auto_over_bound:.4f}")
+    return EXIT_OK
+
+
+def _comparison_json(cmp: Any) -> dict[str, Any]:
+    from dataclasses import asdict
+
+    methods = {}
+    for name, m in cmp.methods.items():
+        d = asdict(m)
+        d.pop("extra", None)
+        methods[name] = d
+    return {
+        "cycle_time": cmp.cycle_time,
+        "torque_limit": cmp.torque_limit,
+        "velocity_limit": cmp.velocity_limit,
+        "gridpoints": cmp.gridpoints,
+        "ct_auto_over_bound": cmp.ct_auto_over_bound,
+        "methods": methods,
+    }
+
+
+_CONTROLLERS = {"pid": ("pid", False), "lqr": ("lqr", False), "lqr-vs": ("lqr", True)}
+
+
+def _simulation_json(r: Any) -> dict[str, Any]:
+    return {
+        "controller": r.controller,
+        "frequency": r.frequency,
+        "velocity_scheduling": r.velocity_scheduling,
+        "status": r.status,
+        "message": r.message,
+        "max_torque": r.max_torque,
+        "tau_max": r.tau_max,
+        "max_position_error_mm": float(np.max(r.position_error_mm)),
+        "max_orientation_error_mrad": float(np.max(r.orientation_error_mrad)),
+        "saturation_fraction": r.saturation_fraction,
+        "time": r.time,
+        "position_error_mm": r.position_error_mm,
+        "orientation_error_mrad": r.orientation_error_mrad,
+        "torques": r.torques,
+    }
+
+
+def _control() -> Any:
+    try:
+        from ..control import closed_loop as simulate  # defers scipy.signal
+        from ..control import sweep
+    except ImportError as exc:
+        raise CliError(f"closed-loop simulation is not available: {exc}", EXIT_FAILED) from None
+    return simulate, sweep
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    simulate, _ = _control()
+    controller, vs = _CONTROLLERS[args.controller]
+    r = simulate.simulate_adept(
+        args.frequency, controller, velocity_scheduling=vs or args.vs, samples=args.samples
+    )
+    if args.output:
+        write_json(_simulation_json(r), args.output)
+    if args.plot:
+        label = "LQR+VS" if r.velocity_scheduling else r.controller.upper()
+        draw(args, "tracking_figure", {label: r})
+    if not args.quiet and args.output != "-":
+        print(
+            f"{args.controller} at {args.frequency:g} Hz: {r.status}; max torque "
+            f"{float(np.max(r.max_torque)):.4g} N·m (limit {r.tau_max:g}), max position error "
+            f"{float(np.max(r.position_error_mm)):.4g} mm, max orientation error "
+            f"{float(np.max(r.orientation_error_mrad)):.4g} mrad"
+        )
+    return EXIT_OK if r.status == "ok" else EXIT_FAILED
+
+
+def run_sweep(frequencies: Sequence[float], progress: Progress) -> Any:
+    """The controller sweep, one run at a time so that the bar moves."""
+    _, sweep = _control()
+    runs: dict[tuple[str, float], Any] = {}
+    for f in frequencies:
+        for case in sweep.SWEEP_CASES:
+            part = sweep.control_sweep([f], [case])
+            runs.update(part.runs)
+            progress.step(f"{case[0]} at {f:g} Hz")
+    return sweep.SweepResult(
+        tuple(float(f) for f in frequencies), tuple(c[0] for c in sweep.SWEEP_CASES), runs
+    )
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    _, sweep = _control()
+    bar = Progress(len(args.frequencies) * len(sweep.SWEEP_CASES), "sweep", enabled=not args.quiet)
+    sw = run_sweep(args.frequencies, bar)
+    if args.output:
+        write_json({"rows": sw.rows()}, args.output)
+    if args.plot:
+        draw(args, "sweep_figure", sw)
+    if not args.quiet and args.output != "-":
+        print(sweep.format_table(sw))
+    return EXIT_OK if all(r.status == "ok" for r in sw.runs.values()) else EXIT_FAILED
+
+
+def cmd_figures(args: argparse.Namespace) -> int:
+    plots = plots_module()
+    out = Path(args.directory)
+    out.mkdir(parents=True, exist_ok=True)
+    bar = Progress(len(plots.PAPER_FIGURES), "figures", enabled=not args.quiet)
+    written, failed = plots.paper_figures(
+        out,
+        fmt=args.format,
+        width=args.width,
+        height=args.height,
+        samples=args.samples,
+        sweep_frequencies=args.frequencies,
+        progress=bar.step,
+    )
+    for name, why in failed.items():
+        print(f"pmc: {name}: not drawn: {why}", file=sys.stderr)
+    if not args.quiet:
+        for p in written:
+            print(p)
+    say(args, f"{len(written)} of {len(plots.PAPER_FIGURES)} figures in {out}/")
+    return EXIT_OK if not failed else EXIT_FAILED

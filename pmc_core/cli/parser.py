@@ -1,0 +1,144 @@
+"""The argument parser of ``pmc``: one function per subcommand's options."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from .commands import (
+    _CONTROLLERS,
+    cmd_adept,
+    cmd_compare,
+    cmd_figures,
+    cmd_schedule,
+    cmd_simulate,
+    cmd_sweep,
+)
+
+__all__ = ["add_units", "add_figure", "add_robot", "build_parser"]
+
+
+def add_units(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--length-unit",
+        choices=("m", "mm"),
+        default="m",
+        help="unit of x, y, z in CSV/JSON trajectories (default m)",
+    )
+    p.add_argument(
+        "--angle-unit",
+        choices=("rad", "deg"),
+        default="rad",
+        help="unit of phi in CSV/JSON trajectories (default rad)",
+    )
+
+
+def add_figure(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument("--plot", metavar="FIG", help=f"draw {what} (.png or .svg)")
+    p.add_argument("--format", choices=("png", "svg"), help="figure format (default: by suffix)")
+    p.add_argument("--width", type=int, default=1200, help="figure width (px, default 1200)")
+    p.add_argument("--height", type=int, default=800, help="figure height (px, default 800)")
+
+
+def add_robot(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--robot",
+        action="append",
+        metavar="NAME=VALUE",
+        help="override a robot parameter (model card names, SI), repeatable",
+    )
+    p.add_argument("--payload", type=float, help="payload at C (kg)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="pmc",
+        description="Velocity scheduling, dynamics and control of the PMC.",
+        epilog="Trajectories: CSV with header t,x,y,z,phi, or JSON. Exit 2 on bad input.",
+    )
+    ap.add_argument("-q", "--quiet", action="store_true", help="no progress bars or messages")
+    ap.add_argument("--debug", action="store_true", help="show tracebacks")
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    # -q / --debug also after the command (``pmc figures out -q``)
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument(
+        "-q",
+        "--quiet",
+        action="store_true",
+        default=argparse.SUPPRESS,
+        help="no progress bars or messages",
+    )
+    common.add_argument(
+        "--debug", action="store_true", default=argparse.SUPPRESS, help="show tracebacks"
+    )
+
+    def command(name: str, **kw: Any) -> argparse.ArgumentParser:
+        return sub.add_parser(name, parents=[common], **kw)
+
+    p = command("adept", help="write the reference Adept cycle (CSV, or JSON by suffix)")
+    p.add_argument("--frequency", type=float, default=1.0, help="cycles per second (Hz)")
+    p.add_argument("--samples", type=int, default=1001, help="samples, both ends included")
+    p.add_argument("-o", "--output", help="file (.csv or .json); default: CSV on stdout")
+    add_units(p)
+    p.set_defaults(func=cmd_adept)
+
+    p = command("schedule", help="velocity scheduling with C_t (eq. 1-2)")
+    p.add_argument("input", help="trajectory: .csv (t,x,y,z,phi), .json, or - (CSV on stdin)")
+    p.add_argument(
+        "--points", help="'auto' (default), 'optimal', 'table1', 't,A,B;t,A,B' or a .json file"
+    )
+    p.add_argument("--basis", choices=("torque", "acceleration"), help="default torque")
+    p.add_argument("--cycle-time", type=float, help="T (s); default: the trajectory's duration")
+    p.add_argument("--gain", type=float, help="gain of the automatic rule (default: the library's)")
+    p.add_argument("-o", "--output", help="result JSON (- for stdout)")
+    p.add_argument(
+        "--plot-kind",
+        choices=("torque", "acceleration", "ct"),
+        help="figure of --plot (default torque, or acceleration without torques)",
+    )
+    add_units(p)
+    add_robot(p)
+    add_figure(p, "the torques (or --plot-kind) before and after")
+    p.set_defaults(func=cmd_schedule)
+
+    p = command("compare", help="C_t against TOPP-RA and the peak-torque bound")
+    p.add_argument("input", help="trajectory: .csv, .json or -")
+    p.add_argument("--points", help="critical points for 'ct_given' (see schedule)")
+    p.add_argument("--gridpoints", type=int, default=1000, help="TOPP-RA gridpoints")
+    p.add_argument("--torque-limit", type=float, help="motor torque limit (N·m)")
+    p.add_argument("-o", "--output", help="result JSON (- for stdout)")
+    add_units(p)
+    add_robot(p)
+    add_figure(p, "torque against normalised time per method")
+    p.set_defaults(func=cmd_compare)
+
+    p = command("simulate", help="closed loop on the Adept cycle (PID, LQR, LQR+VS)")
+    p.add_argument("--controller", choices=tuple(_CONTROLLERS), default="lqr")
+    p.add_argument("--frequency", type=float, default=1.0, help="cycle frequency (Hz)")
+    p.add_argument("--vs", action="store_true", help="with velocity scheduling")
+    p.add_argument("--samples", type=int, default=1001)
+    p.add_argument("-o", "--output", help="result JSON (- for stdout)")
+    add_figure(p, "the tracking error")
+    p.set_defaults(func=cmd_simulate)
+
+    p = command("sweep", help="PID / LQR / LQR+VS over frequencies (paper Fig. 8)")
+    p.add_argument("--frequencies", type=float, nargs="+", default=[1.0, 2.0, 3.0, 4.0])
+    p.add_argument("-o", "--output", help="rows as JSON (- for stdout)")
+    add_figure(p, "the max torque per scheme and frequency")
+    p.set_defaults(func=cmd_sweep)
+
+    p = command("figures", help="every figure of the paper's sections 2-5")
+    p.add_argument("directory")
+    p.add_argument("--format", choices=("png", "svg"), default="png")
+    p.add_argument("--width", type=int, default=1200)
+    p.add_argument("--height", type=int, default=800)
+    p.add_argument("--samples", type=int, default=1001, help="samples of the Adept cycle")
+    p.add_argument(
+        "--frequencies",
+        type=float,
+        nargs="+",
+        default=[1.0, 2.0, 3.0, 4.0],
+        help="cycle frequencies of the controller sweep (Hz)",
+    )
+    p.set_defaults(func=cmd_figures)
+    return ap

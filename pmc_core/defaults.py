@@ -1,0 +1,93 @@
+"""Named defaults and limits that every layer and the service read.
+
+Light on purpose: no import but the standard library, so ``app`` can build its request
+models from these values without loading scipy, casadi or toppra. Each value is used as the
+default of the function it governs (named in its comment), so the library and the API
+cannot disagree.
+"""
+
+__all__ = [
+    "COS_BETA_MAX",
+    "MIN_SAMPLES",
+    "AUTO_GAIN",
+    "AUTO_GAIN_TORQUE",
+    "DEFAULT_TIME_LIMIT",
+    "DEFAULT_KNOTS",
+    "CT_MIN",
+    "CYCLE_TIME_LIMIT",
+    "DEFAULT_GRIDPOINTS",
+    "MIN_SEGMENT_INTERVALS",
+    "MAX_GRIDPOINTS",
+    "DEFAULT_COMPUTE_LIMIT",
+    "DEFAULT_CONTROL_RATE",
+    "PID_BANDWIDTH_HZ",
+    "PID_BANDWIDTH_MAX_HZ",
+    "OBSERVER_POLE_FACTOR",
+]
+
+# --- workspace
+
+#: Default singularity margin: poses with ``|cos beta_i|`` above it are rejected.
+COS_BETA_MAX = 0.98
+
+# --- trajectories
+
+#: Fewest samples a trajectory may have (the derivative stencil has 5).
+MIN_SAMPLES = 5
+
+# --- automatic critical points (pmc_core.scheduling.critical)
+
+#: Gain on ``peak/rms - 1`` of the automatic rule.
+AUTO_GAIN = 1.0
+#: The gain :func:`schedule` uses with ``basis="torque"`` (unless ``gain`` is given). The torque
+#: envelope carries a static (gravity) part that no retiming lowers, so the same peak/RMS
+#: ratio asks for less slowing: with 1.0 the sped-up rest of the Adept cycle rose above the
+#: slowed peaks (-15 % at 1 Hz); a scan over 1-4 Hz gives 10-13 % at 1 Hz for 0.3-0.45 and
+#: 0.35 sits mid-plateau (12 % at 1 Hz, 12-14 % at 2-4 Hz).
+AUTO_GAIN_TORQUE = 0.35
+
+# --- optimal C_t (pmc_core.scheduling.optimal)
+
+#: Compute budget of one optimisation (s): IPOPT's ``max_wall_time`` and ``max_cpu_time``.
+DEFAULT_TIME_LIMIT = 2.0
+#: Coefficients of the spline form (uniform knots). 40 brings the Adept cycle within 2 %
+#: of the TOPP-RA bound at 1-4 Hz in well under the time limit (bench/bench_optimal.py).
+DEFAULT_KNOTS = 40
+#: Default lower bound on C_t: the scheduled steps stay positive (``C_t > 0``).
+CT_MIN = 1e-2
+
+# --- minimum cycle time (pmc_core.topp.cycle_time)
+
+#: Default compute budget of the ``ct_optimal`` solve (s).
+CYCLE_TIME_LIMIT = 5.0
+
+# --- TOPP-RA comparison (pmc_core.topp)
+
+#: Default number of TOPP-RA gridpoints over the whole cycle (shared among the segments in
+#: proportion to their motor-space path length).
+DEFAULT_GRIDPOINTS = 1000
+#: Fewest grid intervals a segment gets.
+MIN_SEGMENT_INTERVALS = 20
+#: Largest accepted ``gridpoints``.
+MAX_GRIDPOINTS = 20000
+#: Default compute budget per comparison (s).
+DEFAULT_COMPUTE_LIMIT = 10.0
+
+# --- closed loop (pmc_core.control.closed_loop)
+
+#: Default controller sampling rate (Hz).
+DEFAULT_CONTROL_RATE = 2000.0
+
+# --- PID (pmc_core.control.pid)
+
+#: Closed-loop bandwidth of the PID design (Hz), chosen on the 1 Hz cycle.
+PID_BANDWIDTH_HZ = 25.0
+#: Largest accepted bandwidth (Hz): far above any sampled loop's Nyquist rate, and low enough
+#: that ``m w^3`` stays finite (above ~1e100 Hz it overflowed: OverflowError, or inf gains
+#: that made the simulated torques NaN).
+PID_BANDWIDTH_MAX_HZ = 1e9
+
+# --- observer (pmc_core.control.observer)
+
+#: Observer poles are this multiple of the dominant closed-loop pole magnitudes.
+OBSERVER_POLE_FACTOR = 3.0

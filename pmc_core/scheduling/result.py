@@ -1,0 +1,219 @@
+"""The outcome of a schedule: the re-timed profiles and what they are judged by (peaks, RMS,
+limit checks), built the same way by every scheduler (:func:`assemble_result`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..dynamics import inverse_dynamics
+from ..errors import SchedulingError
+from ..params import PMCParameters
+from ..trajectory import JointProfiles, PoseTrajectory
+from .ct import CriticalPoint
+
+Array = NDArray[np.float64]
+
+__all__ = ["Basis", "BASES", "retime_profiles", "ScheduleResult", "assemble_result"]
+
+
+Basis = Literal["torque", "acceleration"]
+#: The signals a schedule can lower.
+BASES: tuple[str, ...] = ("torque", "acceleration")
+
+
+def _peaks(original: Array, scheduled: Array) -> dict[str, Any]:
+    po, ps = np.abs(original).max(axis=0), np.abs(scheduled).max(axis=0)
+    top = float(po.max())
+    return {
+        "original": po,
+        "scheduled": ps,
+        "reduction": (top - float(ps.max())) / top if top > 0 else 0.0,
+    }
+
+
+def _rms(times: Array, y: Array) -> Array:
+    T = float(times[-1] - times[0])
+    return np.sqrt(np.trapezoid(y * y, times, axis=0) / T)
+
+
+def retime_profiles(
+    base: PoseTrajectory, new_times: Array, *, poses: bool = True
+) -> tuple[JointProfiles, Array | None, Array | None]:
+    """Joint profiles and pose derivatives on a re-timed grid, by the chain rule in time.
+
+    The scheduled motion is ``x(t(t'))`` with the same samples; with ``s_n = d^n t'/dt^n``
+    (differentiated on the original grid) ``d/dt' = (1/s_1) d/dt``, so
+    ``v' = v/s1``, ``a' = a/s1^2 - v s2/s1^3``,
+    ``j' = j/s1^3 - 3 a s2/s1^4 - v s3/s1^4 + 3 v s2^2/s1^5``.
+    Returns ``(joints, pose velocities, pose accelerations)``; the pose terms are ``None``
+    unless ``poses``.
+    """
+    s1, s2, s3 = base.derivative(new_times)
+    if not (s1 > 0.0).all():
+        k = int(np.argmin(s1 > 0.0))
+        raise SchedulingError(
+            f"critical_points: the time map is not resolved by the grid at sample {k} "
+            "(dt'/dt <= 0 there: C_t changes faster than the sample spacing); widen B_i or "
+            "use more samples",
+            field="critical_points",
+            index=k,
+        )
+    i1 = (1.0 / s1)[:, None]
+    q2 = (s2 / s1)[:, None]
+    q3 = (s3 / s1)[:, None]
+    i2 = i1 * i1
+    J = base.joints
+    v, a, j = J.psi_dot, J.psi_ddot, J.psi_dddot
+    pd = v * i1
+    pdd = (a - v * q2) * i2
+    pddd = (j - 3.0 * a * q2 - v * (q3 - 3.0 * q2 * q2)) * (i2 * i1)
+    xv = xa = None
+    if poses:
+        xv = base.velocities * i1
+        xa = (base.accelerations - base.velocities * q2) * i2
+    return JointProfiles(J.psi, pd, pdd, pddd), xv, xa
+
+
+@dataclass(frozen=True)
+class ScheduleResult:
+    """Outcome of :func:`schedule`.
+
+    Attributes
+    ----------
+    times : ndarray (N,)
+        Scheduled time grid (s); ``times[-1] - times[0] == cycle_time``.
+    ct : ndarray (N-1,)
+        Per-step factor ``dt'_k / dt_k`` (the normalised ``C_t`` on the grid).
+    critical_points : list of (t_i/T, A_i, B_i/T)
+    original, scheduled : JointProfiles
+        Motor profiles before (uniformly re-timed to ``cycle_time``) and after scheduling.
+    peaks : dict
+        ``peaks[basis] = {"original": (4,), "scheduled": (4,), "reduction": float}`` for
+        ``"acceleration"`` (max |psi_ddot|), and ``"torque"`` when dynamics were evaluated;
+        ``reduction`` is the fraction by which the largest of the four peaks dropped.
+    rms : dict
+        RMS per motor of the same quantities: ``rms[k] = {"original": (4,), "scheduled": (4,)}``.
+    torque_original, torque_scheduled : ndarray (N, 4) or None
+        Motor torques (N m) when dynamics were evaluated.
+    limits : dict or None
+        Whether each trajectory keeps the torque and speed limits, and by how much not.
+    """
+
+    times: Array
+    ct: Array
+    critical_points: list[CriticalPoint]
+    cycle_time: float
+    basis: str
+    original: JointProfiles
+    scheduled: JointProfiles
+    peaks: dict[str, dict[str, Any]]
+    rms: dict[str, dict[str, Array]]
+    trajectory: PoseTrajectory
+    torque_original: Array | None = None
+    torque_scheduled: Array | None = None
+    limits: dict[str, Any] | None = None
+    status: str = "ok"
+    message: str = ""
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def original_times(self) -> Array:
+        """The unscheduled grid (N,), rebuilt from ``dt'_k = ct_k dt_k`` (s)."""
+        t = self.times
+        out = np.empty_like(t)
+        out[0] = t[0]
+        np.cumsum(np.diff(t) / self.ct, out=out[1:])
+        out[1:] += t[0]
+        return out
+
+    @property
+    def cycle_time_error(self) -> float:
+        """Relative error of the scheduled cycle time."""
+        return abs(float(self.times[-1] - self.times[0]) - self.cycle_time) / self.cycle_time
+
+
+def _limits(
+    params: PMCParameters, torques: dict[str, Array] | None, speeds: dict[str, Array]
+) -> dict[str, Any]:
+    out: dict[str, Any] = {"tau_max": params.tau_max, "omega_max": params.omega_max}
+    for name in ("original", "scheduled"):
+        entry: dict[str, Any] = {}
+        w = float(np.abs(speeds[name]).max())
+        entry["peak_speed"] = w
+        entry["speed_ok"] = w <= params.omega_max
+        entry["speed_exceedance"] = max(0.0, w / params.omega_max - 1.0)
+        if torques is not None:
+            tq = float(np.abs(torques[name]).max())
+            entry["peak_torque"] = tq
+            entry["torque_ok"] = tq <= params.tau_max
+            entry["torque_exceedance"] = max(0.0, tq / params.tau_max - 1.0)
+        entry["ok"] = entry["speed_ok"] and entry.get("torque_ok", True)
+        out[name] = entry
+    return out
+
+
+def assemble_result(
+    base: PoseTrajectory,
+    new_times: Array,
+    factor: Array,
+    points: list[CriticalPoint],
+    T: float,
+    basis: str,
+    P: PMCParameters,
+    wrench: ArrayLike | None,
+    tau0: Array | None,
+    scheduled: JointProfiles,
+    xv: Array | None,
+    xa: Array | None,
+    *,
+    trajectory: PoseTrajectory,
+    status: str = "ok",
+    message: str = "",
+    extra: dict[str, Any] | None = None,
+) -> ScheduleResult:
+    """The :class:`ScheduleResult` of a re-timing: peaks, RMS, torques and limits.
+
+    ``scheduled, xv, xa`` are :func:`retime_profiles` of ``base`` on ``new_times``; ``tau0``
+    the original torques (torque basis only). Shared by :func:`schedule` and the optimiser,
+    so every scheduler reports the same quantities the same way.
+    """
+    original = base.joints
+    peaks = {"acceleration": _peaks(original.psi_ddot, scheduled.psi_ddot)}
+    rms = {
+        "acceleration": {
+            "original": _rms(base.times, original.psi_ddot),
+            "scheduled": _rms(new_times, scheduled.psi_ddot),
+        }
+    }
+    tau1 = None
+    torques = None
+    if basis == "torque":
+        assert tau0 is not None and xv is not None and xa is not None
+        tau1 = inverse_dynamics(base.poses, xv, xa, P, wrench, check=False)
+        peaks["torque"] = _peaks(tau0, tau1)
+        rms["torque"] = {"original": _rms(base.times, tau0), "scheduled": _rms(new_times, tau1)}
+        torques = {"original": tau0, "scheduled": tau1}
+    limits = _limits(P, torques, {"original": original.psi_dot, "scheduled": scheduled.psi_dot})
+    return ScheduleResult(
+        times=new_times,
+        ct=factor,
+        critical_points=points,
+        cycle_time=T,
+        basis=basis,
+        original=original,
+        scheduled=scheduled,
+        peaks=peaks,
+        rms=rms,
+        trajectory=trajectory,
+        torque_original=tau0,
+        torque_scheduled=tau1,
+        limits=limits,
+        status=status,
+        message=message,
+        extra={} if extra is None else extra,
+    )

@@ -1,0 +1,52 @@
+"""Re-timings of a trajectory: uniformly to a cycle time, or by per-step factors."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..params import PMCParameters
+from ..trajectory import PoseTrajectory
+from .result import Basis, ScheduleResult, assemble_result, retime_profiles
+
+Array = NDArray[np.float64]
+
+
+def retimed_uniformly(trajectory: PoseTrajectory, P: PMCParameters, T: float) -> PoseTrajectory:
+    """The trajectory re-timed uniformly to ``T`` with robot ``P`` (as :func:`schedule`)."""
+    if P is trajectory.params and abs(T - trajectory.duration) <= 1e-15 * T:
+        return trajectory
+    t = trajectory.times
+    return trajectory.with_times(
+        t[0] + (t - t[0]) * (T / trajectory.duration), check=False, params=P
+    )
+
+
+def schedule_from_factors(
+    base: PoseTrajectory,
+    P: PMCParameters,
+    wrench: ArrayLike | None,
+    basis: Basis,
+    T: float,
+    factor: Array,
+    points: list[tuple[float, float, float]],
+    tau0: Array | None,
+    status: str,
+    message: str,
+    extra: dict[str, Any],
+) -> ScheduleResult:
+    """A :class:`ScheduleResult` for per-step factors ``factor``, built as :func:`schedule`."""
+    dt = np.diff(base.times)
+    factor = factor * (T / float(np.dot(factor, dt)))  # the cycle time on the grid exactly
+    new_times = np.empty_like(base.times)
+    new_times[0] = base.times[0]
+    np.cumsum(factor * dt, out=new_times[1:])
+    new_times[1:] += base.times[0]
+    new_times[-1] = base.times[0] + T
+    scheduled, xv, xa = retime_profiles(base, new_times, poses=basis == "torque")
+    return assemble_result(
+        base, new_times, factor, points, T, basis, P, wrench, tau0, scheduled, xv, xa,
+        trajectory=base.with_times(new_times), status=status, message=message, extra=extra,
+    )  # fmt: skip

@@ -1,0 +1,117 @@
+"""The lowest peak torque any re-timing of a path can have at a cycle time."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import brentq
+
+from ..params import PMCParameters
+from .evaluate import toppra_entry
+from .result import MethodResult
+from .solve import (
+    FRICTION_MAX_ITERATIONS,
+    FRICTION_RTOL,
+    Deadline,
+    Segment,
+    Solution,
+    solve_segments,
+)
+
+Array = NDArray[np.float64]
+
+__all__ = ["BOUND_DURATION_RTOL", "min_peak_bound"]
+
+
+#: The bound's time-optimal duration matches the cycle time to this relative tolerance.
+BOUND_DURATION_RTOL = 1e-7
+
+
+def min_peak_bound(
+    segs: list[Segment],
+    P: PMCParameters,
+    wrench: Any,
+    T: float,
+    w_lim: Array,
+    deadline: Deadline,
+    t0: float,
+) -> MethodResult:
+    """Smallest common torque limit whose time-optimal duration (segments summed) is ``T``.
+
+    Root of ``log(D(limit) / T)`` by Brent's method (bisection-safeguarded), ``D`` the sum of
+    the segments' TOPP-RA time-optimal durations, monotone in the limit. The friction offset
+    is frozen during one root search and updated from its solution until the bound moves
+    less than :data:`FRICTION_RTOL` (the outer fixed point).
+    """
+    static = max(float(np.abs(s.torque.c).max()) for s in segs)
+    start: list[Array | None] = [None] * len(segs)
+    last: list[list[Solution]] = []
+
+    def duration(limit: float) -> float:
+        for s in segs:
+            s.torque.set_limit(np.full(4, limit))
+        sols = solve_segments(
+            segs, P.b_motor, deadline, "min_peak_bound", start=start, fixed_friction=True
+        )
+        if isinstance(sols, str):
+            return np.inf
+        last[:] = [sols]
+        return float(sum(s.duration for s in sols))
+
+    def f(limit: float) -> float:
+        return float(np.log(min(duration(limit), 1e300) / T))
+
+    d_min = duration(1e6 * max(static, 1.0))  # the speed limits alone
+    if d_min > T:
+        return MethodResult(
+            status="duration_unreachable",
+            optimal_duration=d_min,
+            message=f"cycle_time {T:.6g} s is shorter than {d_min:.6g} s, the fastest "
+            "re-timing under the speed limits with unlimited torque",
+            compute_ms=1e3 * (time.perf_counter() - t0),
+        )
+    floor = static * (1.0 + 1e-9) + 1e-12
+    lo, hi = floor, 2.0 * static + 1.0
+    while f(hi) > 0:
+        lo, hi = hi, 2.0 * hi
+    value = prev = np.nan
+    sols: list[Solution] = []
+    for _ in range(FRICTION_MAX_ITERATIONS):
+        try:
+            value = brentq(f, lo, hi, xtol=1e-12, rtol=BOUND_DURATION_RTOL)
+        except ValueError as exc:  # lost bracket (solver noise at a feasibility edge)
+            return MethodResult(
+                status="failed",
+                compute_ms=1e3 * (time.perf_counter() - t0),
+                message=f"bound search lost its bracket [{lo:.6g}, {hi:.6g}] N m: {exc}",
+            )
+        duration(value)
+        sols = last[0]
+        if abs(value - prev) <= FRICTION_RTOL * value:
+            break
+        prev = value
+        start[:] = [s.sd for s in sols]
+        step = 4.0 * max(abs(value - lo), abs(hi - value)) if np.isnan(prev) else 0.0
+        width = max(1e-6 * value, 4.0 * abs(value - prev), min(step, 0.02 * value))
+        lo, hi = max(floor, value - width), value + width
+        while f(lo) <= 0 and lo > floor:
+            lo = max(floor, value - 4.0 * (value - lo))
+        while f(hi) > 0:
+            hi = value + 4.0 * (hi - value)
+    lim = np.full(4, value)
+    return toppra_entry(
+        segs,
+        sols,
+        P,
+        wrench,
+        lim,
+        w_lim,
+        t0,
+        "smallest common torque limit whose TOPP-RA time-optimal duration is the cycle time "
+        "(speed limits kept)",
+        value=float(value),
+        optimal_duration=float(T),
+    )

@@ -1,0 +1,106 @@
+"""Dense evaluation of a TOPP-RA output: torque, speed and jerk between the gridpoints."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..dynamics.inverse import inverse_dynamics
+from ..kinematics import joint_derivatives
+from ..params import PMCParameters
+from .result import MethodResult
+from .solve import Segment, Solution
+
+Array = NDArray[np.float64]
+
+__all__ = ["DENSE_PER_INTERVAL", "evaluate_toppra", "toppra_entry"]
+
+
+#: Dense evaluation instants per grid interval.
+DENSE_PER_INTERVAL = 8
+
+
+def evaluate_toppra(
+    segs: list[Segment],
+    sols: list[Solution],
+    P: PMCParameters,
+    wrench: Any,
+    torque_limit: Array,
+    speed_limit: Array,
+) -> dict[str, Any]:
+    """Dense and grid measures of a TOPP-RA solution (all segments in sequence)."""
+    n = DENSE_PER_INTERVAL
+    frac = np.arange(n) / n
+    dense_tau, grid_tau, speeds, jerks = [], [], [], []
+    for seg, sol in zip(segs, sols, strict=True):
+        grid, sd, u = seg.grid, sol.sd, sol.u
+        ds = np.diff(grid)
+        dt = 2.0 * ds / (sd[1:] + sd[:-1])
+        # instants t_i + frac * dt_i of every interval (constant sdd u_i), plus the end
+        tau_t = (frac[None, :] * dt[:, None]).ravel()
+        i = np.repeat(np.arange(len(ds)), n)
+        sd_t = sd[i] + u[i] * tau_t
+        s_t = grid[i] + sd[i] * tau_t + 0.5 * u[i] * tau_t**2
+        s_t = np.append(s_t, 1.0)
+        sd_t = np.append(sd_t, sd[-1])
+        u_t = np.append(u[i], u[-1])
+        X, X1, X2 = seg.path(s_t), seg.path(s_t, 1), seg.path(s_t, 2)
+        v = X1 * sd_t[:, None]
+        acc = X2 * (sd_t**2)[:, None] + X1 * u_t[:, None]
+        dense_tau.append(inverse_dynamics(X, v, acc, P, wrench, check=False))
+        _, pd, pdd, _ = joint_derivatives(X, v, acc, None, P, check=False)
+        speeds.append(np.abs(pd).max(axis=0))
+        t_abs = np.append(np.cumsum(np.concatenate(([0.0], dt)))[i] + tau_t, dt.sum())
+        jerks.append(np.abs(np.diff(pdd, axis=0) / np.diff(t_abs)[:, None]).max(axis=0))
+        # at the gridpoints where a constraint holds (s_N has no interval of its own)
+        tq = seg.torque
+        grid_tau.append(
+            tq.a[:-1] * u[:, None]
+            + tq.b[:-1] * (sd[:-1] ** 2)[:, None]
+            + tq.c[:-1]
+            + P.b_motor * seg.dpsi[:-1] * sd[:-1, None]
+        )
+    dense = np.max([np.abs(x).max(axis=0) for x in dense_tau], axis=0)
+    gridp = np.max([np.abs(x).max(axis=0) for x in grid_tau], axis=0)
+    speed = np.max(speeds, axis=0)
+    return {
+        "duration": float(sum(s.duration for s in sols)),
+        "peak_torque_dense": dense,
+        "peak_torque_grid": gridp,
+        "peak_speed": speed,
+        "peak_jerk": np.max(jerks, axis=0),
+        "limit_exceedance": float(np.max(dense / torque_limit) - 1.0),
+        "dense_over_grid": float(dense.max() / gridp.max() - 1.0),
+        "within_limits": bool((dense <= torque_limit).all() and (speed <= speed_limit).all()),
+    }
+
+
+def toppra_entry(
+    segs: list[Segment],
+    sols: list[Solution] | str,
+    P: PMCParameters,
+    wrench: Any,
+    torque_limit: Array,
+    speed_limit: Array,
+    t0: float,
+    message: str,
+    **kw: Any,
+) -> MethodResult:
+    if isinstance(sols, str):
+        return MethodResult(
+            status="failed", message=sols, compute_ms=1e3 * (time.perf_counter() - t0), **kw
+        )
+    ev = evaluate_toppra(segs, sols, P, wrench, torque_limit, speed_limit)
+    ev.update(kw)
+    ev["extra"] = {
+        **ev.get("extra", {}),
+        "segment_durations": [s.duration for s in sols],
+        "grid": [seg.grid for seg in segs],
+        "sd": [s.sd for s in sols],
+    }
+    return MethodResult(
+        status="ok", message=message, compute_ms=1e3 * (time.perf_counter() - t0), **ev
+    )
