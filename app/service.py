@@ -25,6 +25,7 @@ from pmc_core import (
     adept_cycle,
     schedule,
 )
+from pmc_core.io.json import schedule_json
 
 from .errors import ApiError
 from .schemas import ScheduleRequest, Units
@@ -131,59 +132,14 @@ def build_trajectory(req: ScheduleRequest, params: PMCParameters) -> PoseTraject
     return PoseTrajectory(tr.times, poses, params, cos_beta_max=req.cos_beta_max)
 
 
-def _peak_dict(stats: dict[str, Any], scale: float = 1.0) -> dict[str, Any]:
-    return {
-        "original": stats["original"] * scale,
-        "scheduled": stats["scheduled"] * scale,
-        "reduction": float(stats["reduction"]),
-    }
-
-
-def _limits_dict(limits: dict[str, Any], angle: float) -> dict[str, Any]:
-    out: dict[str, Any] = {"tau_max": limits["tau_max"], "omega_max": limits["omega_max"] / angle}
-    for name in ("original", "scheduled"):
-        entry = dict(limits[name])
-        entry["peak_speed"] = entry["peak_speed"] / angle
-        out[name] = entry
-    return out
-
-
 def result_body(result: ScheduleResult, req: ScheduleRequest, *, summary: bool) -> dict[str, Any]:
-    """The response of ``POST /v1/schedule`` from the library's result."""
-    a = 1.0 / ANGLE_TO_RAD[req.units.angle]  # rad -> answer unit
-    peaks: dict[str, Any] = {"acceleration": _peak_dict(result.peaks["acceleration"], a)}
-    if "torque" in result.peaks:
-        peaks["torque"] = _peak_dict(result.peaks["torque"])
-    body: dict[str, Any] = {
-        "cycle_time": result.cycle_time,
-        "basis": result.basis,
-        "critical_points": [{"t": t, "A": A, "B": B} for t, A, B in result.critical_points],
-        "peaks": peaks,
-        "limits": _limits_dict(result.limits or {}, 1.0 / a),
-        "status": result.status,
-        "message": result.message,
-        "units": req.units.model_dump(),
-    }
-    if "optimizer" in result.extra:
-        body["optimizer"] = result.extra["optimizer"]
-    if summary:
-        return body
-    J = result.scheduled
-    scale = (lambda x: x) if a == 1.0 else (lambda x: x * a)
-    rms: dict[str, Any] = {
-        "acceleration": {k: v * a for k, v in result.rms["acceleration"].items()}
-    }
-    if "torque" in result.rms:
-        rms["torque"] = result.rms["torque"]
-    body.update(
-        times=result.times,
-        ct=result.ct,
-        trajectory={"times": result.times, "poses": req.trajectory.poses},
-        joints={"psi": scale(J.psi), "psi_dot": scale(J.psi_dot), "psi_ddot": scale(J.psi_ddot)},
-        torque=result.torque_scheduled,
-        torque_original=result.torque_original,
-        rms=rms,
+    """The response of ``POST /v1/schedule``: the library's encoding in the request's units,
+    with the request's own poses echoed back."""
+    body = schedule_json(
+        result, summary=summary, length_unit=req.units.length, angle_unit=req.units.angle
     )
+    if not summary:
+        body["trajectory"]["poses"] = req.trajectory.poses
     return body
 
 

@@ -46,9 +46,9 @@ def main() -> None:
     print(f"{'method':<28}{'ms':>9}{'x auto':>9}{'status':>14}{'iter':>6}")
     for form, cap in (("spline", None), ("spline", 2.0), ("eq2", None), ("eq2", 2.0)):
         t, res = timed(lambda: optimal_schedule(tr, form=form, max_jerk_ratio=cap), 3)
-        info = res.extra["optimizer"]
+        info = res.optimizer
         print(f"{form + ' cap ' + str(cap):<28}{1e3 * t:>9.1f}{t / t_auto:>9.0f}"
-              f"{res.status:>14}{info['iterations']:>6}")  # fmt: skip
+              f"{res.status:>14}{info.iterations:>6}")  # fmt: skip
 
     print("\npeak torque / min_peak_bound (spline form), compute s in brackets")
     head = "".join(f"{'cap ' + str(c):>18}" for c in CAPS)
@@ -61,7 +61,7 @@ def main() -> None:
         row += f"{peak(schedule(tr), tr.poses) / bound:>9.3f}"
         for cap in CAPS:
             res = optimal_schedule(tr, max_jerk_ratio=cap)
-            s = res.extra["optimizer"]["compute_s"]
+            s = res.optimizer.compute_s
             flag = "" if res.status == "optimal" else "*"
             row += f"{peak(res, tr.poses) / bound:>9.3f}{flag:1}({s:4.2f})  "
         print(row)

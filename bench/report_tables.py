@@ -31,7 +31,7 @@ def section_schedule() -> None:
                 # torque peaks re-evaluated independently on the scheduled grid's own derivatives
                 tau0 = np.abs(motor_torques(tr)).max()
                 tau1 = np.abs(motor_torques(PoseTrajectory(r.times, tr.poses))).max()
-                acc = r.peaks["acceleration"]["reduction"]
+                acc = r.peaks["acceleration"].reduction
                 print(
                     f"{f:>5.0f} {basis:<13} {name:<7} {1 - tau1 / tau0:>10.1%} {acc:>10.1%} "
                     f"{tau0:>8.4f}->{tau1:<8.4f} {r.cycle_time_error:>14.1e}"

@@ -23,8 +23,8 @@ for basis, unit in (("acceleration", "rad/s^2"), ("torque", "N*m")):
     for t, A, B in result.critical_points:
         print(f"  t/T = {t:.3f}  A = {A:.3f}  B/T = {B:.3f}")
     print(
-        f"  peak {basis}: {peaks['original'].max():.4g} -> {peaks['scheduled'].max():.4g} {unit}, "
-        f"reduction {100 * peaks['reduction']:.2f} %"
+        f"  peak {basis}: {peaks.original.max():.4g} -> {peaks.scheduled.max():.4g} {unit}, "
+        f"reduction {100 * peaks.reduction:.2f} %"
     )
     # every pose is kept, only the time steps change: dt'_k = C_t(t_k) dt_k, sum dt' = T
     print(
@@ -33,14 +33,14 @@ for basis, unit in (("acceleration", "rad/s^2"), ("torque", "N*m")):
         f"C_t in [{result.ct.min():.3f}, {result.ct.max():.3f}]"
     )
     if result.limits is not None:  # the motor limits of the default robot, before and after
-        ok = result.limits["scheduled"]["ok"]
+        ok = result.limits.scheduled.ok
         print(f"  within the motor limits after scheduling: {ok}")
 
 # The paper's Table 1 points (found on the physical robot): on this model's default
 # parameters they are not where the peaks are, so they need not lower them.
 table1 = schedule(cycle, critical_points=TABLE1_POINTS, basis="torque")
 for basis in ("acceleration", "torque"):
-    red = table1.peaks[basis]["reduction"]
+    red = table1.peaks[basis].reduction
     print(
         f"\nTable 1 points, {basis}: reduction {100 * red:.2f} %"
         + (" (the peak rises)" if red < 0 else "")

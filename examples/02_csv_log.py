@@ -37,8 +37,8 @@ print(f"read back {len(back)} samples, T = {back.duration:g} s, max pose differe
 result = schedule(back, critical_points="auto", basis="torque")
 peaks = result.peaks["torque"]
 print(
-    f"peak torque: {peaks['original'].max():.4f} -> {peaks['scheduled'].max():.4f} N*m, "
-    f"reduction {100 * peaks['reduction']:.2f} %"
+    f"peak torque: {peaks.original.max():.4f} -> {peaks.scheduled.max():.4f} N*m, "
+    f"reduction {100 * peaks.reduction:.2f} %"
 )
 
 # The scheduled trajectory keeps every pose; only its time stamps differ. Write it in SI.

@@ -18,8 +18,8 @@ print(f"  {best.message}")
 for name, res in (("auto", auto), ("optimal", best)):
     pk = res.peaks["torque"]
     print(
-        f"  {name:8s} peak torque {pk['scheduled'].max():.4f} N*m, "
-        f"reduction {100 * pk['reduction']:.2f} %"
+        f"  {name:8s} peak torque {pk.scheduled.max():.4f} N*m, "
+        f"reduction {100 * pk.reduction:.2f} %"
     )
 print(f"  optimal cycle time kept: {best.times[-1] - best.times[0]:.12f} s")
 

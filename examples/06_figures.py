@@ -33,7 +33,7 @@ figures = {
     "fig4_ct.png": lambda p: plots.ct_figure(acc, path=p, **size),
     "fig5a_accelerations.png": lambda p: plots.acceleration_figure(acc, path=p, **size),
     "fig5b_torques_4hz.png": lambda p: plots.torque_figure(tq, path=p, **size),
-    "toppra_comparison.png": lambda p: plots.toppra_figure(cmp, cycle4, path=p, **size),
+    "toppra_comparison.png": lambda p: plots.toppra_figure(cmp, path=p, **size),
     "fig8_controller_sweep.png": lambda p: plots.sweep_figure(sweep, path=p, **size),
     "fig9_tracking_error.png": lambda p: plots.tracking_figure(
         {label: sweep.runs[(label, 4.0)] for label in sweep.labels}, path=p, **size

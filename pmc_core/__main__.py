@@ -16,8 +16,8 @@ def summary() -> str:
         r = schedule(tr, basis=basis)
         pk = r.peaks[basis]
         lines.append(
-            f"  basis {basis}: peak {pk['original'].max():.4g} -> {pk['scheduled'].max():.4g} "
-            f"({100 * pk['reduction']:.1f} % lower), cycle time {r.times[-1] - r.times[0]:.12g} s, "
+            f"  basis {basis}: peak {pk.original.max():.4g} -> {pk.scheduled.max():.4g} "
+            f"({100 * pk.reduction:.1f} % lower), cycle time {r.times[-1] - r.times[0]:.12g} s, "
             f"{len(r.critical_points)} critical points"
         )
     return "\n".join(lines)

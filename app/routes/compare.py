@@ -9,41 +9,22 @@ from fastapi import APIRouter
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
+from pmc_core.io.json import comparison_json
+
 from ..deps import SettingsDep
 from ..errors import ApiError
 from ..routing import FastJSONRoute
 from ..schemas import ErrorBody
 from ..schemas_compare import CompareToppraRequest, CompareToppraResponse
-from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encode
+from ..service import _check_size, _robot, build_trajectory, encode
 
 if TYPE_CHECKING:
     from pmc_core import PMCParameters, PoseTrajectory
-    from pmc_core.topp import MethodResult, ToppraComparison
+    from pmc_core.topp import ToppraComparison
 
 __all__ = ["compare_request", "router", "run_compare"]
 
 router = APIRouter(tags=["comparison"], route_class=FastJSONRoute)
-
-
-def _method(m: MethodResult, angle: float) -> dict[str, Any]:
-    out: dict[str, Any] = {
-        "status": m.status,
-        "message": m.message,
-        "duration": m.duration,
-        "peak_torque_dense": m.peak_torque_dense,
-        "peak_torque_grid": m.peak_torque_grid,
-        "peak_speed": None if m.peak_speed is None else m.peak_speed * angle,
-        "peak_jerk": None if m.peak_jerk is None else m.peak_jerk * angle,
-        "compute_ms": m.compute_ms,
-        "value": m.value,
-        "optimal_duration": m.optimal_duration,
-        "limit_exceedance": m.limit_exceedance,
-        "dense_over_grid": m.dense_over_grid,
-        "within_limits": m.within_limits,
-        "critical_points": m.extra.get("critical_points"),
-        "segment_durations": m.extra.get("segment_durations"),
-    }
-    return out
 
 
 def compare_request(
@@ -89,22 +70,7 @@ def compare_request(
 def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
     """The comparison of :func:`compare_request`, encoded as the JSON answer."""
     r, _, _ = compare_request(req, max_samples=max_samples)
-    angle = 1.0 / ANGLE_TO_RAD[req.units.angle]
-    return encode(
-        {
-            "cycle_time": r.cycle_time,
-            "torque_limit": r.torque_limit,
-            "velocity_limit": r.velocity_limit,
-            "gridpoints": r.gridpoints,
-            "segments": [list(s) for s in r.segments],
-            "ct_auto_over_bound": r.ct_auto_over_bound,
-            "friction": r.friction,
-            "discretization": r.discretization,
-            "compute_ms": r.compute_ms,
-            "methods": {k: _method(m, angle) for k, m in r.methods.items()},
-            "units": req.units.model_dump(),
-        }
-    )
+    return encode(comparison_json(r, length_unit=req.units.length, angle_unit=req.units.angle))
 
 
 @router.post(

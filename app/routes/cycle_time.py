@@ -2,34 +2,27 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from fastapi import APIRouter
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
+from pmc_core.io.json import cycle_time_json
+
 from ..deps import SettingsDep
 from ..routing import FastJSONRoute
 from ..schemas import ErrorBody
 from ..schemas_cycle_time import MinimumCycleTimeRequest, MinimumCycleTimeResponse
-from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encode
+from ..service import _check_size, _robot, build_trajectory, encode
 
 if TYPE_CHECKING:
-    from pmc_core.scheduling.cycle_time import CycleTimeEntry
+    pass
 
 __all__ = ["router", "run_minimum_cycle_time"]
 
 router = APIRouter(tags=["cycle time"], route_class=FastJSONRoute)
-
-
-def _entry(e: CycleTimeEntry, angle: float) -> dict[str, Any]:
-    return {
-        "status": e.status, "message": e.message, "cycle_time": e.cycle_time,
-        "frequency": e.frequency, "peak_torque": e.peak_torque,
-        "peak_speed": None if e.peak_speed is None else e.peak_speed * angle,
-        "binding": e.binding, "within_limits": e.within_limits, "compute_ms": e.compute_ms,
-    }  # fmt: skip
 
 
 def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) -> bytes:
@@ -45,12 +38,7 @@ def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) ->
         max_jerk_ratio=req.max_jerk_ratio, knots=req.knots, time_limit=req.time_limit,
         toppra=req.toppra,
     )  # fmt: skip
-    angle = 1.0 / ANGLE_TO_RAD[req.units.angle]
-    return encode({
-        "methods": {k: _entry(e, angle) for k, e in r.methods.items()},
-        "torque_limit": r.torque_limit, "velocity_limit": r.velocity_limit,
-        "compute_ms": r.compute_ms, "units": req.units.model_dump(),
-    })  # fmt: skip
+    return encode(cycle_time_json(r, length_unit=req.units.length, angle_unit=req.units.angle))
 
 
 @router.post(

@@ -173,10 +173,8 @@ def render_compare(
 ) -> bytes:
     """Compare as ``POST /v1/compare/toppra`` does, then draw torque per method."""
     plots = _plots()
-    r, trajectory, params = compare_request(req, max_samples=max_samples)
-    data: bytes = plots.toppra_figure(
-        r, trajectory, params=params, fmt=fmt, width=width, height=height
-    )
+    r, _, _ = compare_request(req, max_samples=max_samples)
+    data: bytes = plots.toppra_figure(r, fmt=fmt, width=width, height=height)
     return data
 
 

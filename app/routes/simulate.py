@@ -10,6 +10,7 @@ from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
 from pmc_core import PMCParameters, PoseTrajectory, adept_cycle
+from pmc_core.io.json import simulation_json
 
 from ..deps import SettingsDep
 from ..errors import ApiError
@@ -19,19 +20,6 @@ from ..schemas_simulate import MAX_SIMULATION_STEPS, SimulateRequest, SimulateRe
 from ..service import ANGLE_TO_RAD, LENGTH_TO_M, encode
 
 router = APIRouter(tags=["control"], route_class=FastJSONRoute)
-
-_SERIES = (
-    "time",
-    "desired_poses",
-    "actual_poses",
-    "desired_psi",
-    "actual_psi",
-    "torques",
-    "position_error_mm",
-    "orientation_error_mrad",
-    "normalized_error",
-    "observer_error",
-)
 
 
 def _motion(
@@ -106,19 +94,7 @@ def run_simulate(req: SimulateRequest, *, max_samples: int, summary: bool) -> by
         noise_std=req.noise.std,
         seed=req.noise.seed,
     )
-    body: dict[str, Any] = {"summary": res.summary()}
-    if not summary:
-        k = res.time.shape[0]
-        idx = np.unique(np.linspace(0, k - 1, min(k, req.max_points)).round().astype(int))
-        body["series"] = {
-            name: (
-                None
-                if getattr(res, name) is None
-                else np.ascontiguousarray(getattr(res, name)[idx])
-            )
-            for name in _SERIES
-        }
-    return encode(body)
+    return encode(simulation_json(res, summary=summary, max_points=req.max_points))
 
 
 @router.post(

@@ -10,7 +10,9 @@ from typing import Any
 
 import numpy as np
 
+from ..io import json as io_json
 from ..io.csv import to_csv
+from ..io.json import plain
 from ..scheduling.result import ScheduleResult
 from ..scheduling.schedule import schedule
 from ..trajectory import PoseTrajectory, adept_cycle
@@ -20,7 +22,6 @@ from .common import (
     CliError,
     Progress,
     draw,
-    plain,
     plots_module,
     pose_scale_of,
     robot_of,
@@ -43,29 +44,8 @@ __all__ = [
 
 
 def schedule_json(result: ScheduleResult) -> dict[str, Any]:
-    """The result as ``POST /v1/schedule`` answers it (SI units, radians)."""
-    body: dict[str, Any] = {
-        "cycle_time": result.cycle_time,
-        "basis": result.basis,
-        "critical_points": [{"t": t, "A": A, "B": B} for t, A, B in result.critical_points],
-        "peaks": result.peaks,
-        "limits": result.limits,
-        "status": result.status,
-        "message": result.message,
-        "units": {"length": "m", "angle": "rad"},
-        "times": result.times,
-        "ct": result.ct,
-        "trajectory": {"times": result.times, "poses": result.trajectory.poses},
-        "joints": {
-            "psi": result.scheduled.psi,
-            "psi_dot": result.scheduled.psi_dot,
-            "psi_ddot": result.scheduled.psi_ddot,
-        },
-        "torque": result.torque_scheduled,
-        "torque_original": result.torque_original,
-        "rms": result.rms,
-    }
-    return plain(body)
+    """The result as ``POST /v1/schedule`` answers it (SI units, radians), as plain JSON."""
+    return plain(io_json.schedule_json(result))
 
 
 def cmd_adept(args: argparse.Namespace) -> int:
@@ -139,11 +119,10 @@ def cmd_schedule(args: argparse.Namespace) -> int:
         ]
         lines += [f"  t/T = {t:.4f}  A = {A:.4f}  B/T = {B:.4f}" for t, A, B in res.critical_points]
         lines.append(
-            f"peak {key}: {pk['original'].max():.6g} -> {pk['scheduled'].max():.6g} "
-            f"{unit} ({100 * pk['reduction']:.2f} % lower)"
+            f"peak {key}: {pk.original.max():.6g} -> {pk.scheduled.max():.6g} "
+            f"{unit} ({100 * pk.reduction:.2f} % lower)"
         )
-        lim = (res.limits or {}).get("scheduled", {})
-        lines.append("limits: " + ("kept" if lim.get("ok", True) else "EXCEEDED"))
+        lines.append("limits: " + ("kept" if res.limits.scheduled.ok else "EXCEEDED"))
         if not args.quiet:
             print("\n".join(lines))
     return EXIT_OK
@@ -162,9 +141,9 @@ def cmd_compare(args: argparse.Namespace) -> int:
         kw["torque_limit"] = args.torque_limit
     cmp = compare_toppra(tr, critical_points=points, params=params, **kw)
     if args.output:
-        write_json(_comparison_json(cmp), args.output)
+        write_json(io_json.comparison_json(cmp), args.output)
     if args.plot:
-        draw(args, "toppra_figure", cmp, tr)
+        draw(args, "toppra_figure", cmp)
     if not args.quiet and args.output != "-":
         print(
             f"cycle time {cmp.cycle_time:.6g} s, torque limit "
@@ -184,44 +163,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _comparison_json(cmp: Any) -> dict[str, Any]:
-    from dataclasses import asdict
-
-    methods = {}
-    for name, m in cmp.methods.items():
-        d = asdict(m)
-        d.pop("extra", None)
-        methods[name] = d
-    return {
-        "cycle_time": cmp.cycle_time,
-        "torque_limit": cmp.torque_limit,
-        "velocity_limit": cmp.velocity_limit,
-        "gridpoints": cmp.gridpoints,
-        "ct_auto_over_bound": cmp.ct_auto_over_bound,
-        "methods": methods,
-    }
-
-
 _CONTROLLERS = {"pid": ("pid", False), "lqr": ("lqr", False), "lqr-vs": ("lqr", True)}
-
-
-def _simulation_json(r: Any) -> dict[str, Any]:
-    return {
-        "controller": r.controller,
-        "frequency": r.frequency,
-        "velocity_scheduling": r.velocity_scheduling,
-        "status": r.status,
-        "message": r.message,
-        "max_torque": r.max_torque,
-        "tau_max": r.tau_max,
-        "max_position_error_mm": float(np.max(r.position_error_mm)),
-        "max_orientation_error_mrad": float(np.max(r.orientation_error_mrad)),
-        "saturation_fraction": r.saturation_fraction,
-        "time": r.time,
-        "position_error_mm": r.position_error_mm,
-        "orientation_error_mrad": r.orientation_error_mrad,
-        "torques": r.torques,
-    }
 
 
 def _control() -> Any:
@@ -240,7 +182,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         args.frequency, controller, velocity_scheduling=vs or args.vs, samples=args.samples
     )
     if args.output:
-        write_json(_simulation_json(r), args.output)
+        write_json(io_json.simulation_json(r), args.output)
     if args.plot:
         label = "LQR+VS" if r.velocity_scheduling else r.controller.upper()
         draw(args, "tracking_figure", {label: r})

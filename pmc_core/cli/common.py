@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -15,8 +14,9 @@ from typing import Any, TextIO
 
 import numpy as np
 
+from ..io.json import plain
 from ..params import PMCParameters
-from ..units import ANGLE_TO_RAD, LENGTH_TO_M
+from ..units import pose_scale
 
 __all__ = [
     "EXIT_OK",
@@ -27,7 +27,6 @@ __all__ = [
     "units_of",
     "pose_scale_of",
     "robot_of",
-    "plain",
     "write_json",
     "say",
     "figure_format",
@@ -92,8 +91,7 @@ def units_of(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def pose_scale_of(units: dict[str, Any]) -> np.ndarray:
-    lf, af = LENGTH_TO_M[units["length"]], ANGLE_TO_RAD[units["angle"]]
-    return np.array([lf, lf, lf, af])
+    return pose_scale(units["length"], units["angle"])
 
 
 def robot_of(args: argparse.Namespace) -> PMCParameters | None:
@@ -107,20 +105,6 @@ def robot_of(args: argparse.Namespace) -> PMCParameters | None:
     if getattr(args, "payload", None) is not None:
         over["payload"] = args.payload
     return PMCParameters.from_dict(over) if over else None
-
-
-def plain(obj: Any) -> Any:
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, dict):
-        return {k: plain(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [plain(v) for v in obj]
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
 
 
 def write_json(data: Any, out: str | None) -> None:

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any, Literal
 
 import numpy as np
@@ -53,6 +54,8 @@ from .observer import default_observer_poles, design_observer
 from .pid import PIDGains, tune_pid
 
 __all__ = [
+    "CLOSED_LOOP_MESSAGES",
+    "ClosedLoopStatus",
     "CONTROLLERS",
     "adept_design_pose",
     "SimulationResult",
@@ -72,6 +75,22 @@ _SPLINE_DEGREE = 5
 def adept_design_pose() -> Array:
     """Mid pose of the default Adept cycle, ``adept_pose(0.5)`` (lifted), shape (4,)."""
     return np.asarray(adept_pose(np.array(0.5)), dtype=float)
+
+
+class ClosedLoopStatus(StrEnum):
+    """How a closed-loop run ended (:attr:`SimulationResult.status`)."""
+
+    OK = "ok"
+    LEFT_WORKSPACE = "left_workspace"
+    DIVERGED = "diverged"
+
+
+#: What each :class:`ClosedLoopStatus` means (the result's ``message`` adds the particulars).
+CLOSED_LOOP_MESSAGES: dict[ClosedLoopStatus, str] = {
+    ClosedLoopStatus.OK: "the whole motion was tracked",
+    ClosedLoopStatus.LEFT_WORKSPACE: "the plant left the workspace: the series stop there",
+    ClosedLoopStatus.DIVERGED: "the plant's state stopped being finite: the series stop there",
+}
 
 
 @dataclass(frozen=True)
@@ -98,8 +117,9 @@ class SimulationResult:
         Fraction of samples with at least one motor at ``tau_max``.
     observer_error : ndarray (K, 4) or None
         ``sigma_v^ - sigma_v`` (m/s) of the LQR's observer; ``None`` for PID.
-    status : str
-        ``"ok"``, ``"left_workspace"`` or ``"diverged"`` (the series stop there).
+    status : ClosedLoopStatus
+        ``ok``, ``left_workspace`` or ``diverged`` (the series stop there;
+        :data:`CLOSED_LOOP_MESSAGES`).
     message : str
     info : dict
         Design details (gains, poles, rates, options).
@@ -123,7 +143,7 @@ class SimulationResult:
     saturation_fraction: float
     observer_error: Array | None
     tau_max: float
-    status: str = "ok"
+    status: ClosedLoopStatus = ClosedLoopStatus.OK
     message: str = ""
     info: dict[str, Any] = field(default_factory=dict)
 
@@ -164,7 +184,7 @@ class SimulationResult:
             "max_observer_error": (
                 None if self.observer_error is None else float(np.abs(self.observer_error).max())
             ),
-            "status": self.status,
+            "status": str(self.status),
             "message": self.message,
         }
         return out
@@ -371,7 +391,7 @@ def simulate_closed_loop(
     EV = np.empty((K1, 4)) if controller == "lqr" else None
     h = dt / plant_substeps
     rk4 = dynamics.rk4_step
-    status, message = "ok", ""
+    status, message = ClosedLoopStatus.OK, ""
     last = K1
     if controller == "pid":
         hold = np.asarray(
@@ -423,11 +443,15 @@ def simulate_closed_loop(
                 x = np.asarray(x, float).reshape(4)
                 xdot = np.asarray(xdot, float).reshape(4)
                 if not (np.isfinite(x).all() and np.isfinite(xdot).all()):
-                    last, status = k + 1, "diverged"
+                    last, status = k + 1, ClosedLoopStatus.DIVERGED
                     message = f"plant state not finite at t = {t[k + 1]:.6g} s"
                     break
     except (PmcError, np.linalg.LinAlgError, FloatingPointError) as exc:
-        last, status, message = k + 1, "diverged", f"at t = {t[min(k, K1 - 1)]:.6g} s: {exc}"
+        last, status, message = (
+            k + 1,
+            ClosedLoopStatus.DIVERGED,
+            f"at t = {t[min(k, K1 - 1)]:.6g} s: {exc}",
+        )
 
     # -- post-processing (vectorised) -----------------------------------------------------
     try:
@@ -436,7 +460,7 @@ def simulate_closed_loop(
         bad = getattr(exc, "index", None)
         if bad is not None and bad < last:
             last = max(int(bad), 1)
-            status, message = "left_workspace", f"at t = {t[bad]:.6g} s: {exc}"
+            status, message = ClosedLoopStatus.LEFT_WORKSPACE, f"at t = {t[bad]:.6g} s: {exc}"
     sl = slice(0, last)
     Xs, XDs, PSIs = X[sl], XD[sl], PSI[sl]
     psid_true = np.einsum("nij,nj->ni", jacobian(Xs, plant, check=False), XDs)

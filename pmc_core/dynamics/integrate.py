@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -18,7 +19,25 @@ from .inverse import solve_pose_accelerations
 
 Array = NDArray[np.float64]
 
-__all__ = ["OpenLoopResult", "simulate", "rk4_step"]
+__all__ = ["OPEN_LOOP_MESSAGES", "OpenLoopResult", "OpenLoopStatus", "simulate", "rk4_step"]
+
+
+class OpenLoopStatus(StrEnum):
+    """How an open-loop integration ended (:attr:`OpenLoopResult.status`)."""
+
+    OK = "ok"
+    LEFT_WORKSPACE = "left_workspace"
+    FAILED = "failed"
+
+
+#: What each :class:`OpenLoopStatus` means (the result's ``message`` adds the particulars).
+OPEN_LOOP_MESSAGES: dict[OpenLoopStatus, str] = {
+    OpenLoopStatus.OK: "integrated to the end of the time span",
+    OpenLoopStatus.LEFT_WORKSPACE: "stopped where the pose left the workspace margin",
+    OpenLoopStatus.FAILED: "the integrator failed (scipy.integrate.solve_ivp's message)",
+}
+#: solve_ivp's integer status -> ours (0 end reached, 1 terminal event, -1 failure)
+_FROM_SOLVE_IVP = {0: OpenLoopStatus.OK, 1: OpenLoopStatus.LEFT_WORKSPACE}
 
 
 @dataclass(frozen=True)
@@ -30,21 +49,22 @@ class OpenLoopResult:
     t : ndarray (M,)
     poses, velocities : ndarray (M, 4)
         ``x`` and ``x_dot`` at ``t``.
-    status : int
-        As :func:`scipy.integrate.solve_ivp`: 0 reached the end, 1 a terminal event (the pose
-        left the workspace margin), -1 integration failed.
+    status : OpenLoopStatus
+        ``ok`` (the end of the span), ``left_workspace`` (the samples stop there) or
+        ``failed`` (:data:`OPEN_LOOP_MESSAGES`).
     message : str
     """
 
     t: Array
     poses: Array
     velocities: Array
-    status: int
+    status: OpenLoopStatus
     message: str
 
     @property
     def success(self) -> bool:
-        return self.status >= 0
+        """Whether the samples are a valid motion (up to where it stopped)."""
+        return self.status != OpenLoopStatus.FAILED
 
 
 def _workspace_margin(x: Array, P: PMCParameters, cos_beta_max: float) -> float:
@@ -86,8 +106,9 @@ def simulate(
     Returns
     -------
     OpenLoopResult
-        ``status = 1`` when the pose leaves the workspace (``|cos beta_i| > cos_beta_max`` or
-        the quadrant); the samples up to that time are returned.
+        ``status = "left_workspace"`` when the pose leaves the workspace
+        (``|cos beta_i| > cos_beta_max`` or the quadrant); the samples up to that time are
+        returned.
     """
     P = or_default(params)
     x0a = validate_poses(x0, P, cos_beta_max=cos_beta_max, field="x0")[0]
@@ -122,7 +143,7 @@ def simulate(
         t=sol.t,
         poses=sol.y[:4].T.copy(),
         velocities=sol.y[4:].T.copy(),
-        status=int(sol.status),
+        status=_FROM_SOLVE_IVP.get(int(sol.status), OpenLoopStatus.FAILED),
         message=str(msg),
     )
 

@@ -11,8 +11,20 @@ from .csv import (
     to_csv,
     write_csv,
 )
+from .json import (
+    comparison_json,
+    cycle_time_json,
+    plain,
+    schedule_json,
+    simulation_json,
+)
 
 __all__ = [
+    "comparison_json",
+    "cycle_time_json",
+    "plain",
+    "schedule_json",
+    "simulation_json",
     "CSV_HEADER",
     "CsvError",
     "csv_trajectory",

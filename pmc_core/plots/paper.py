@@ -77,7 +77,7 @@ def paper_figures(
         from ..topp import compare_toppra  # defers toppra (and its matplotlib import)
 
         tr = adept_cycle(4.0, samples)
-        toppra_figure(compare_toppra(tr), tr, path=p, **kw)
+        toppra_figure(compare_toppra(tr), path=p, **kw)
 
     jobs: dict[str, Any] = {
         "fig1_ct_construction": lambda p: ct_construction(path=p, **kw),

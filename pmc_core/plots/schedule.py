@@ -322,13 +322,13 @@ def acceleration_figure(
     if scheduled:
         title = (
             f"Motor accelerations before and after velocity scheduling, "
-            f"T = {result.cycle_time:.4g} s: peak {acc['original'].max():.4g} → "
-            f"{acc['scheduled'].max():.4g} rad/s² ({100 * acc['reduction']:.1f} % lower)"
+            f"T = {result.cycle_time:.4g} s: peak {acc.original.max():.4g} → "
+            f"{acc.scheduled.max():.4g} rad/s² ({100 * acc.reduction:.1f} % lower)"
         )
     else:
         title = (
             f"Motor accelerations at {1 / result.cycle_time:.3g} Hz "
-            f"(peak {acc['original'].max():.4g} rad/s²), {points_note(result.critical_points)}"
+            f"(peak {acc.original.max():.4g} rad/s²), {points_note(result.critical_points)}"
         )
     _profile_panels(
         result,
@@ -368,13 +368,13 @@ def torque_figure(
             field="basis",
         )
     ms = motor_columns(motors)
-    limit = tau_max if tau_max is not None else (result.limits or {}).get("tau_max")
+    limit = tau_max if tau_max is not None else result.limits.tau_max
     fig = new_figure(width, height, len({m // 2 for m in ms}), 1, sharex=True)
     tq = result.peaks["torque"]
     title = (
         f"Motor torques before and after velocity scheduling, T = {result.cycle_time:.4g} s: "
-        f"peak {tq['original'].max():.3g} → {tq['scheduled'].max():.3g} N·m "
-        f"({100 * tq['reduction']:.1f} % lower)"
+        f"peak {tq.original.max():.3g} → {tq.scheduled.max():.3g} N·m "
+        f"({100 * tq.reduction:.1f} % lower)"
     )
     _profile_panels(
         result,

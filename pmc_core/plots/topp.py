@@ -3,16 +3,13 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
-
-if TYPE_CHECKING:  # pragma: no cover
-    pass
 from numpy.typing import NDArray
 
-from ..dynamics import inverse_dynamics
-from ..scheduling import schedule
+if TYPE_CHECKING:  # pragma: no cover (pmc_core.topp loads toppra)
+    from ..topp import ToppraComparison
 from .render import (
     COLORS,
     DEFAULT_HEIGHT,
@@ -48,75 +45,20 @@ _METHOD_STYLES = {
 }
 
 
-def toppra_profiles(
-    comparison: Any,
-    trajectory: Any,
-    *,
-    params: Any = None,
-    per_interval: int = 8,
-) -> dict[str, tuple[Array, Array]]:
-    """Motor torque against time, ``(t (K,), tau (K, 4))``, of every method that succeeded.
-
-    C_t entries are re-scheduled with their critical points (the library's
-    :func:`~pmc_core.scheduling.schedule`); TOPP-RA entries are rebuilt from their
-    ``extra["grid"]`` and ``extra["sd"]`` on each rest-to-rest segment path, with a constant
-    ``sdd`` per grid interval (as toppra's ``ParametrizeConstAccel``) sampled ``per_interval``
-    times, and the full inverse dynamics; a method with ``extra["times"]`` and
-    ``extra["torque"]`` is taken as it is. A method without any of those is left out.
-    """
-
-    from ..topp import segment_path  # defers toppra
-
-    P = trajectory.params if params is None else params
-    out: dict[str, tuple[Array, Array]] = {}
-    for name, m in comparison.methods.items():
-        if m.status != "ok":
-            continue
-        extra = m.extra or {}
-        if "times" in extra and "torque" in extra:  # a method that kept its own profile
-            t = np.asarray(extra["times"], dtype=float)
-            out[name] = (t - t[0], np.asarray(extra["torque"], dtype=float))
-            continue
-        if extra.get("critical_points"):  # a C_t of eq. 2 (an optimised one has none)
-            r = schedule(
-                trajectory,
-                critical_points=[tuple(p) for p in extra["critical_points"]],
-                basis="torque",
-                params=P,
-                cycle_time=comparison.cycle_time,
-            )
-            assert r.torque_scheduled is not None
-            out[name] = (r.times - r.times[0], r.torque_scheduled)
-            continue
-        if "grid" not in extra or "sd" not in extra:
-            continue
-        frac = np.arange(per_interval) / per_interval
-        ts, taus, t_off = [], [], 0.0
-        for (i0, i1), grid, sd in zip(comparison.segments, extra["grid"], extra["sd"], strict=True):
-            path, _ = segment_path(trajectory, i0, i1)
-            grid, sd = np.asarray(grid, dtype=float), np.asarray(sd, dtype=float)
-            ds = np.diff(grid)
-            dt = 2.0 * ds / (sd[1:] + sd[:-1])
-            u = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)
-            k = np.repeat(np.arange(len(ds)), per_interval)
-            tau_t = np.tile(frac, len(ds)) * dt[k]
-            sd_t = sd[k] + u[k] * tau_t
-            s_t = grid[k] + sd[k] * tau_t + 0.5 * u[k] * tau_t**2
-            X, X1, X2 = path(s_t), path(s_t, 1), path(s_t, 2)
-            v = X1 * sd_t[:, None]
-            acc = X2 * (sd_t**2)[:, None] + X1 * u[k][:, None]
-            taus.append(inverse_dynamics(X, v, acc, P, None, check=False))
-            ts.append(t_off + np.concatenate(([0.0], np.cumsum(dt)))[k] + tau_t)
-            t_off += float(dt.sum())
-        out[name] = (np.concatenate(ts), np.concatenate(taus))
-    return out
+def toppra_profiles(comparison: ToppraComparison) -> dict[str, tuple[Array, Array]]:
+    """Motor torque against time, ``(t (K,), tau (K, 4))``, of every method that succeeded:
+    the :class:`~pmc_core.topp.result.Profile` each method was measured on (with the
+    request's robot and wrench), so the figure shows the very torques the peaks report."""
+    return {
+        name: (m.profile.times, m.profile.torque)
+        for name, m in comparison.methods.items()
+        if m.status == "ok" and m.profile is not None
+    }
 
 
 def toppra_figure(
-    comparison: Any,
-    trajectory: Any,
+    comparison: ToppraComparison,
     *,
-    params: Any = None,
     fmt: Format = "png",
     width: int = DEFAULT_WIDTH,
     height: int = DEFAULT_HEIGHT,
@@ -129,12 +71,11 @@ def toppra_figure(
 
     Parameters
     ----------
-    comparison : pmc_core.toppra_compare.ToppraComparison
-    trajectory : PoseTrajectory
-        The trajectory that was compared (the profiles are rebuilt on its path).
+    comparison : pmc_core.topp.ToppraComparison
+        Its methods carry the torque profiles drawn (:func:`toppra_profiles`).
     """
     f = prepare(fmt, width, height)
-    prof = toppra_profiles(comparison, trajectory, params=params)
+    prof = toppra_profiles(comparison)
     fig = new_figure(width, height, 2, 1, sharex=True)
     a, b = fig.axes
     bound = comparison.methods.get("min_peak_bound")

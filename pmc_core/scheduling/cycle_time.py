@@ -28,7 +28,8 @@ sample) and says whether it keeps the limits.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
+from enum import StrEnum
 from typing import Any
 
 import casadi as ca
@@ -54,7 +55,15 @@ from .timemap import TimeMap
 
 Array = NDArray[np.float64]
 
-__all__ = ["BISECTION_RTOL", "LIMIT_RTOL", "CycleTimeEntry", "MinimumCycleTime", "ct_cycle_times"]
+__all__ = [
+    "BISECTION_RTOL",
+    "LIMIT_RTOL",
+    "CycleTimeStatus",
+    "CYCLE_TIME_MESSAGES",
+    "CycleTimeEntry",
+    "MinimumCycleTime",
+    "ct_cycle_times",
+]
 
 
 #: Relative width at which the bisection of ``ct_auto`` stops.
@@ -63,16 +72,34 @@ BISECTION_RTOL = 1e-5
 LIMIT_RTOL = 1e-6
 
 
+class CycleTimeStatus(StrEnum):
+    """How the minimum cycle time of one method came out (:attr:`CycleTimeEntry.status`)."""
+
+    OK = "ok"
+    INFEASIBLE = "infeasible"
+    NOT_CONVERGED = "not_converged"
+    FAILED = "failed"
+
+
+#: What each :class:`CycleTimeStatus` means (the entry's ``message`` adds the particulars).
+CYCLE_TIME_MESSAGES: dict[CycleTimeStatus, str] = {
+    CycleTimeStatus.OK: "the shortest cycle time keeping the limits",
+    CycleTimeStatus.INFEASIBLE: "no cycle time keeps the limits: a static load exceeds them",
+    CycleTimeStatus.NOT_CONVERGED: "a feasible cycle time, not proven minimal",
+    CycleTimeStatus.FAILED: "the method gave no usable cycle time",
+}
+
+
 @dataclass(frozen=True)
 class CycleTimeEntry:
     """The minimum cycle time of one method.
 
     Attributes
     ----------
-    status : str
-        ``"ok"``, ``"infeasible"`` (no cycle time keeps the limits: the static load exceeds
-        the torque limit), ``"not_converged"`` (the result is feasible but not proven minimal)
-        or ``"failed"``.
+    status : CycleTimeStatus
+        ``ok``, ``infeasible`` (no cycle time keeps the limits: the static load exceeds
+        the torque limit), ``not_converged`` (the result is feasible but not proven minimal)
+        or ``failed`` (:data:`CYCLE_TIME_MESSAGES`).
     cycle_time : float or None
         Shortest cycle time found (s).
     peak_torque, peak_speed : ndarray (4,) or None
@@ -82,10 +109,21 @@ class CycleTimeEntry:
     within_limits : bool or None
     compute_ms : float
     message : str
-    extra : dict
+    critical_points : list of (t/T, A, B/T) or None
+        ``ct_auto``: the automatic points at the shortest cycle time.
+    times : ndarray (N,) or None
+        ``ct_optimal``: the grid of the shortest schedule (s).
+    coefficients : list of float or None
+        ``ct_optimal``: the spline coefficients of its C_t, scaled to average 1.
+    iterations : int or None
+        ``ct_optimal``: IPOPT's iterations.
+    gridpoints : int or None
+        ``toppra_time_optimal``: gridpoints used, summed over the segments.
+    limit_exceedance : float or None
+        ``toppra_time_optimal``: ``max(peak_dense / limit) - 1`` between the gridpoints.
     """
 
-    status: str
+    status: CycleTimeStatus
     cycle_time: float | None = None
     peak_torque: Array | None = None
     peak_speed: Array | None = None
@@ -93,7 +131,12 @@ class CycleTimeEntry:
     within_limits: bool | None = None
     compute_ms: float = 0.0
     message: str = ""
-    extra: dict[str, Any] = field(default_factory=dict)
+    critical_points: list[list[float]] | None = None
+    times: Array | None = None
+    coefficients: list[float] | None = None
+    iterations: int | None = None
+    gridpoints: int | None = None
+    limit_exceedance: float | None = None
 
     @property
     def frequency(self) -> float | None:
@@ -187,7 +230,7 @@ def _auto(
         grow += 1
         ok, best = run(hi)
     if not ok:
-        return CycleTimeEntry(status="failed", message="no feasible cycle time found")
+        return CycleTimeEntry(status=CycleTimeStatus.FAILED, message="no feasible cycle time found")
     lo = 0.5 * hi
     while run(lo)[0] and lo > 1e-6:
         hi, lo = lo, 0.5 * lo
@@ -202,10 +245,10 @@ def _auto(
         else:
             lo = mid
     return _entry_from(
-        best, tau_lim, w_lim, status="ok",
+        best, tau_lim, w_lim, status=CycleTimeStatus.OK,
         message=f"bisection on T with the automatic critical points ({evals} schedules)",
         compute_ms=1e3 * (time.perf_counter() - t0),
-        extra={"critical_points": [list(p) for p in best.critical_points]},
+        critical_points=[list(p) for p in best.critical_points],
     )  # fmt: skip
 
 
@@ -268,24 +311,25 @@ def _optimal(
     factor = Bm @ ws
     T_opt = float(factor @ dt)
     if not (np.isfinite(T_opt) and T_opt > 0 and (factor > 0).all()):
-        return CycleTimeEntry(status="failed", message=f"IPOPT {ret}: no usable solution")
+        return CycleTimeEntry(
+            status=CycleTimeStatus.FAILED, message=f"IPOPT {ret}: no usable solution"
+        )
     res = schedule_from_factors(
         retimed_uniformly(base, P, T_opt), P, wrench, "torque", T_opt, factor, [],
-        _tau_uniform(base, P, wrench, T_opt), "ok", "", {},
+        _tau_uniform(base, P, wrench, T_opt),
     )  # fmt: skip
-    status = "ok" if ret in IPOPT_SUCCESS else "not_converged"
+    status = CycleTimeStatus.OK if ret in IPOPT_SUCCESS else CycleTimeStatus.NOT_CONVERGED
     entry = _entry_from(
         res, tau_lim, w_lim, status=status,
         message=f"IPOPT {ret} after {st.get('iter_count')} iterations (spline C_t, {knots} "
         "coefficients)",
         compute_ms=1e3 * (time.perf_counter() - t0),
-        extra={"coefficients": (ws * (T0 / T_opt)).tolist(), "knots": knots,
-               "max_jerk_ratio": max_jerk_ratio, "iterations": int(st.get("iter_count", -1)),
-               "times": res.times},
+        coefficients=(ws * (T0 / T_opt)).tolist(), iterations=int(st.get("iter_count", -1)),
+        times=res.times,
     )  # fmt: skip
     if not entry.within_limits:
         msg = entry.message + "; the result breaks a limit"
-        entry = CycleTimeEntry(**{**entry.__dict__, "status": "failed", "message": msg})
+        entry = replace(entry, status=CycleTimeStatus.FAILED, message=msg)
     return entry
 
 
@@ -317,14 +361,14 @@ def ct_cycle_times(
     u, why = _unscheduled(base, abcf, tau_lim, w_lim)
     if u <= 0:
         for name in ("unscheduled", "ct_auto", "ct_optimal"):
-            methods[name] = CycleTimeEntry(status="infeasible", message=why)
+            methods[name] = CycleTimeEntry(status=CycleTimeStatus.INFEASIBLE, message=why)
     else:
         T_u = base.duration / u
         res = schedule_ct(
             trajectory, critical_points=[], basis="torque", params=P, cycle_time=T_u, wrench=wrench
         )
         methods["unscheduled"] = _entry_from(
-            res, tau_lim, w_lim, status="ok",
+            res, tau_lim, w_lim, status=CycleTimeStatus.OK,
             message="uniform time scaling, first crossing of a limit in closed form",
             compute_ms=1e3 * (time.perf_counter() - t0),
         )  # fmt: skip

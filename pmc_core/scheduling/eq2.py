@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -15,6 +14,7 @@ from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
 from .critical import auto_critical_points
 from .ct import CriticalPoint, check_points, scale_steps
+from .measures import Limits, PeakStats, RmsStats
 from .result import Basis, ScheduleResult, assemble_result, retime_profiles
 from .retime import retimed_uniformly
 
@@ -28,9 +28,9 @@ _STEP_RANGE = (1e-60, 1e60)
 
 
 def _check_finite(
-    peaks: dict[str, dict[str, Any]],
-    rms: dict[str, dict[str, Array]],
-    limits: dict[str, Any],
+    peaks: dict[str, PeakStats],
+    rms: dict[str, RmsStats],
+    limits: Limits,
     wrench: ArrayLike | None,
     *,
     times_field: str,
@@ -46,9 +46,9 @@ def _check_finite(
     """
 
     def finite(name: str, which: str) -> bool:
-        values = [peaks[name][which], rms[name][which]]
+        values = [getattr(peaks[name], which), getattr(rms[name], which)]
         if name == "acceleration":
-            values.append(limits[which]["peak_speed"])
+            values.append(getattr(limits, which).peak_speed)
         return all(bool(np.isfinite(v).all()) for v in values)
 
     if not finite("acceleration", "original") or (
@@ -146,7 +146,7 @@ def schedule_ct(
         trajectory=base.with_times(new_times, check=False),  # scale_steps checked the grid
     )
     _check_finite(
-        result.peaks, result.rms, result.limits or {}, wrench,
+        result.peaks, result.rms, result.limits, wrench,
         times_field=times_field, extreme=extreme,
     )  # fmt: skip
     return result

@@ -36,13 +36,15 @@ Two forms of ``C``:
 The result is a normal :class:`~pmc_core.scheduling.ScheduleResult` with ``status``:
 ``"optimal"`` (IPOPT converged), ``"improved"`` (stopped early, e.g. by the time limit, at a
 feasible point better than the automatic schedule) or ``"not_improved"`` (the automatic
-schedule is returned, the message says why); ``extra["optimizer"]`` holds the details.
+schedule is returned, the message says why); ``optimizer`` holds the details
+(:class:`~pmc_core.scheduling.measures.OptimizerInfo`).
 Deterministic: the same input gives the same result, unless the time limit cuts the solve.
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass, replace
 from typing import Any, Literal
 
 import casadi as ca
@@ -54,7 +56,9 @@ from ..defaults import CT_MIN, DEFAULT_KNOTS, DEFAULT_TIME_LIMIT
 from ..errors import SchedulingError
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
+from .ct import CriticalPoint
 from .eq2 import schedule_ct
+from .measures import OptimizerInfo, ScheduleStatus
 from .nlp import (
     IPOPT_SUCCESS,
     SPLINE_DEGREE,
@@ -173,7 +177,7 @@ def optimal_schedule(
     -------
     ScheduleResult
         ``status`` ``"optimal"``, ``"improved"`` or ``"not_improved"`` (then the automatic
-        schedule), ``extra["optimizer"]`` with the solver's report.
+        schedule), ``optimizer`` with the solver's report.
     """
     t_start = time.perf_counter()
     lo, hi = _check_options(form, knots, bumps, max_jerk_ratio, ct_bounds, time_limit)
@@ -185,9 +189,6 @@ def optimal_schedule(
     T = auto.cycle_time
     base = retimed_uniformly(trajectory, P, T)
     t = base.times
-    n = t.shape[0]
-    dt = np.diff(t)
-    a, b, c, f = retiming_coefficients(base, P, wrench, basis)
     J = base.joints
     y_auto = auto.torque_scheduled if basis == "torque" else auto.scheduled.psi_ddot
     assert y_auto is not None
@@ -198,55 +199,148 @@ def optimal_schedule(
     assert y_orig is not None
     ref = max(float(np.abs(y_orig).max()), 1e-12)
     tmap = TimeMap(t)
-
-    # ---- the parameterisation of C and the warm start
     if form == "spline":
-        Bm = spline_basis(t[:-1] - t[0], T, knots)
-        w0 = np.linalg.lstsq(Bm, auto.ct, rcond=None)[0]
-        w0 = np.clip(w0, lo, hi)
-        w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
-        x = ca.MX.sym("w", knots)
-        Bh = sparse.csr_matrix(Bm * dt[:, None])
-        s1, s2, s3 = (ca.mtimes(casadi_sparse(D @ Bh), x) for D in tmap.D)
-        g_extra = [ca.mtimes(ca.DM(dt @ Bm).T, x) - T]
-        g_lb, g_ub = [0.0], [0.0]
-        x0, lbx, ubx = w0, np.full(knots, lo), np.full(knots, hi)
+        problem = _spline_problem(t, T, knots, lo, hi, auto.ct, tmap)
     else:
-        p0 = _eq2_start(auto.critical_points, bumps)
-        nb = p0.size // 3
-        x = ca.MX.sym("p", 3 * nb)
-        tau = ca.DM((t[:-1] - t[0]) / T)
-        raw: Any = 1.0
-        for i in range(nb):
-            ti, Ai, Bi = x[3 * i], x[3 * i + 1], x[3 * i + 2]
-            raw = raw + Ai * ca.exp(-3.0 * ((tau - ti) / Bi) ** 2)
-        fac = raw * (T / ca.dot(raw, ca.DM(dt)))
-        h: Any = fac * ca.DM(dt)
-        s1, s2, s3 = (ca.mtimes(casadi_sparse(D), h) for D in tmap.D)
-        explicit = ct_bounds != (None, None)
-        g_extra = [fac] if explicit else []
-        g_lb, g_ub = ([lo] * (n - 1), [hi] * (n - 1)) if explicit else ([], [])
-        bounds = (_EQ2_BOUNDS[0], (_EQ2_BOUNDS[1][0] / nb, _EQ2_BOUNDS[1][1]), _EQ2_BOUNDS[2])
-        bl = np.array([b_[0] for b_ in bounds] * nb)
-        bu = np.array([b_[1] for b_ in bounds] * nb)
-        x0, lbx, ubx = np.clip(p0, bl, bu), bl, bu
-
+        problem = _eq2_problem(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, tmap)
     # ---- epigraph of the peak (module doc)
-    Z = ca.MX.sym("Z")
-    y = motor_torque_expr((a, b, c, f), s1, s2, ref)
-    g = [ca.vec(y**2) - Z]
-    lbg: list[Any] = [np.full(4 * n, -np.inf)]
-    ubg: list[Any] = [np.zeros(4 * n)]
+    y = motor_torque_expr(retiming_coefficients(base, P, wrench, basis), *problem.s[:2], ref)
     cap = max_jerk_ratio
-    if cap is not None and jerk0 > 0:
-        jk = motor_jerk_expr(J, jerk0, s1, s2, s3)
-        g.append(ca.vec(jk**2))
-        lbg.append(np.full(4 * n, -np.inf))
-        ubg.append(np.full(4 * n, cap * cap))
-    g += g_extra
-    lbg.append(np.array(g_lb))
-    ubg.append(np.array(g_ub))
-    nlp = {"x": ca.vertcat(x, Z), "f": Z, "g": ca.vertcat(*g)}
+    jerk = motor_jerk_expr(J, jerk0, *problem.s) if cap is not None and jerk0 > 0 else None
+    xs, ret, iterations, solve_s = _solve(problem, y, jerk, cap, time_limit, t_start)
+    model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
+    factor, points, form_info = _factor_of(problem, xs[:-1], t, T)
+    info = OptimizerInfo(
+        form=form, solver="ipopt", return_status=ret, iterations=iterations,
+        time_limit_s=float(time_limit), solve_s=solve_s, max_jerk_ratio=cap,
+        ct_bounds=(lo, None if not np.isfinite(hi) else hi), model_peak=model_peak,
+        auto_peak=peak_auto, auto_jerk_ratio=jerk_auto, basis=basis, compute_s=0.0,
+        **form_info,
+    )  # fmt: skip
+    cand, reason = _candidate(base, P, wrench, basis, T, factor, points, auto.torque_original)
+    if cand is not None:
+        y1 = cand.torque_scheduled if basis == "torque" else cand.scheduled.psi_ddot
+        assert y1 is not None
+        peak = float(np.abs(y1).max())
+        jr = float(np.abs(cand.scheduled.psi_dddot).max()) / jerk0 if jerk0 > 0 else 0.0
+        info = replace(info, peak=peak, jerk_ratio=jr)
+        auto_breaks_cap = cap is not None and jerk_auto > cap * (1.0 + JERK_RTOL)
+        if cap is not None and jr > cap * (1.0 + JERK_RTOL):
+            reason = f"its peak jerk is {jr:.4g} x the unscheduled one, above max_jerk_ratio"
+        elif ct_bounds != (None, None) and (
+            factor.min() < lo * (1.0 - 1e-6) or factor.max() > hi * (1.0 + 1e-6)
+        ):
+            reason = "its C_t leaves ct_bounds"
+        elif not (peak < peak_auto * (1.0 - IMPROVEMENT_RTOL) or auto_breaks_cap):
+            reason = f"its peak {peak:.6g} does not beat the automatic {peak_auto:.6g}"
+    info = replace(info, compute_s=time.perf_counter() - t_start)
+    if cand is not None and reason is None:
+        status = ScheduleStatus.OPTIMAL if ret in IPOPT_SUCCESS else ScheduleStatus.IMPROVED
+        msg = (
+            f"IPOPT {ret} after {iterations} iterations: peak "
+            f"{info.peak:.6g} vs automatic {peak_auto:.6g}"
+        )
+        return replace(cand, status=status, message=msg, optimizer=info)
+    msg = f"IPOPT {ret}; the automatic schedule is kept: {reason}"
+    if cap is not None and jerk_auto > cap * (1.0 + JERK_RTOL):
+        msg += f" (the automatic schedule's peak jerk is {jerk_auto:.4g} x, above the cap)"
+    return replace(auto, status=ScheduleStatus.NOT_IMPROVED, message=msg, optimizer=info)
+
+
+@dataclass(frozen=True)
+class _Problem:
+    """The decision variables of one form of C, the time map's derivatives ``s`` as casadi
+    expressions of them, the form's own constraints, bounds and warm start."""
+
+    form: str
+    x: Any
+    s: tuple[Any, Any, Any]
+    g: list[Any]
+    lbg: list[float]
+    ubg: list[float]
+    x0: Array
+    lbx: Array
+    ubx: Array
+    design: Array | None = None  # the spline's design matrix (N-1, knots)
+
+
+def _spline_problem(
+    t: Array, T: float, knots: int, lo: float, hi: float, auto_ct: Array, tmap: TimeMap
+) -> _Problem:
+    """The spline form, warm-started by the least-squares fit of the automatic C_t."""
+    dt = np.diff(t)
+    Bm = spline_basis(t[:-1] - t[0], T, knots)
+    w0 = np.linalg.lstsq(Bm, auto_ct, rcond=None)[0]
+    w0 = np.clip(w0, lo, hi)
+    w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
+    x = ca.MX.sym("w", knots)
+    Bh = sparse.csr_matrix(Bm * dt[:, None])
+    s1, s2, s3 = (ca.mtimes(casadi_sparse(D @ Bh), x) for D in tmap.D)
+    g = [ca.mtimes(ca.DM(dt @ Bm).T, x) - T]
+    return _Problem(
+        "spline", x, (s1, s2, s3), g, [0.0], [0.0], w0, np.full(knots, lo), np.full(knots, hi),
+        design=Bm,
+    )  # fmt: skip
+
+
+def _eq2_problem(
+    t: Array,
+    T: float,
+    auto_points: list[CriticalPoint],
+    bumps: int | None,
+    lo: float,
+    hi: float,
+    ct_bounds: tuple[float | None, float | None],
+    tmap: TimeMap,
+) -> _Problem:
+    """Eq. 2 with ``bumps`` critical points, normalised on the grid, warm-started by the
+    automatic points; C_t bounds per sample only when ``ct_bounds`` are explicit."""
+    n = t.shape[0]
+    dt = np.diff(t)
+    p0 = _eq2_start(auto_points, bumps)
+    nb = p0.size // 3
+    x = ca.MX.sym("p", 3 * nb)
+    tau = ca.DM((t[:-1] - t[0]) / T)
+    raw: Any = 1.0
+    for i in range(nb):
+        ti, Ai, Bi = x[3 * i], x[3 * i + 1], x[3 * i + 2]
+        raw = raw + Ai * ca.exp(-3.0 * ((tau - ti) / Bi) ** 2)
+    fac = raw * (T / ca.dot(raw, ca.DM(dt)))
+    h: Any = fac * ca.DM(dt)
+    s1, s2, s3 = (ca.mtimes(casadi_sparse(D), h) for D in tmap.D)
+    explicit = ct_bounds != (None, None)
+    g = [fac] if explicit else []
+    g_lb, g_ub = ([lo] * (n - 1), [hi] * (n - 1)) if explicit else ([], [])
+    bounds = (_EQ2_BOUNDS[0], (_EQ2_BOUNDS[1][0] / nb, _EQ2_BOUNDS[1][1]), _EQ2_BOUNDS[2])
+    bl = np.array([b_[0] for b_ in bounds] * nb)
+    bu = np.array([b_[1] for b_ in bounds] * nb)
+    return _Problem("eq2", x, (s1, s2, s3), g, g_lb, g_ub, np.clip(p0, bl, bu), bl, bu)
+
+
+def _solve(
+    problem: _Problem,
+    y: Any,
+    jerk: Any | None,
+    cap: float | None,
+    time_limit: float,
+    t_start: float,
+) -> tuple[Array, str, int, float]:
+    """IPOPT on ``min Z`` s.t. ``y^2 <= Z`` (and the jerk cap): ``(x, status, iterations,
+    solve seconds)``, ``x`` ending with ``Z``."""
+    n4 = y.shape[0] * y.shape[1]
+    Z = ca.MX.sym("Z")
+    g = [ca.vec(y**2) - Z]
+    lbg: list[Any] = [np.full(n4, -np.inf)]
+    ubg: list[Any] = [np.zeros(n4)]
+    if jerk is not None:
+        assert cap is not None
+        g.append(ca.vec(jerk**2))
+        lbg.append(np.full(n4, -np.inf))
+        ubg.append(np.full(n4, cap * cap))
+    g += problem.g
+    lbg.append(np.array(problem.lbg))
+    ubg.append(np.array(problem.ubg))
+    nlp = {"x": ca.vertcat(problem.x, Z), "f": Z, "g": ca.vertcat(*g)}
     remaining = max(time_limit - (time.perf_counter() - t_start), 1e-3)
     opts = {
         "print_time": False,
@@ -260,93 +354,62 @@ def optimal_schedule(
     }
     solver = ca.nlpsol("optimal_ct", "ipopt", nlp, opts)  # type: ignore[arg-type]
     # a feasible start for Z: the warm start's own peak (the cap may make it infeasible)
-    fz = ca.Function("fz", [x], [ca.mmax(y**2)])
-    z0 = float(fz(x0)) * 1.01
+    fz = ca.Function("fz", [problem.x], [ca.mmax(y**2)])
+    z0 = float(fz(problem.x0)) * 1.01
     t_solve = time.perf_counter()
     sol = solver(
-        x0=np.r_[x0, z0],
-        lbx=np.r_[lbx, 0.0],
-        ubx=np.r_[ubx, np.inf],
+        x0=np.r_[problem.x0, z0],
+        lbx=np.r_[problem.lbx, 0.0],
+        ubx=np.r_[problem.ubx, np.inf],
         lbg=np.concatenate(lbg),
         ubg=np.concatenate(ubg),
     )
     stats = solver.stats()
     solve_s = time.perf_counter() - t_solve
-    xs = np.asarray(sol["x"]).ravel()
-    model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
     ret = str(stats.get("return_status", "unknown"))
-    if form == "spline":
-        factor = Bm @ xs[:-1]
-        points: list[tuple[float, float, float]] = []
-        params_out: dict[str, Any] = {
-            "coefficients": xs[:-1].tolist(),
-            "knots": np.linspace(0.0, 1.0, knots - SPLINE_DEGREE + 1).tolist(),
-            "degree": SPLINE_DEGREE,
-        }
-    else:
-        pts = xs[:-1].reshape(-1, 3)
-        points = [(float(p[0]), float(p[1]), float(p[2])) for p in pts]
-        tr = (t[:-1] - t[0]) / T
-        raw_np = 1.0 + sum(A * np.exp(-3.0 * ((tr - ti) / Bi) ** 2) for ti, A, Bi in points)
-        factor = raw_np * (T / float(raw_np @ dt))
-        params_out = {"critical_points": [list(p) for p in points]}
-    info: dict[str, Any] = {
-        "form": form,
-        "solver": "ipopt",
-        "return_status": ret,
-        "iterations": int(stats.get("iter_count", -1)),
-        "time_limit_s": float(time_limit),
-        "solve_s": solve_s,
-        "max_jerk_ratio": cap,
-        "ct_bounds": [lo, None if not np.isfinite(hi) else hi],
-        "model_peak": model_peak,
-        "auto_peak": peak_auto,
-        "auto_jerk_ratio": jerk_auto,
-        "basis": basis,
-        **params_out,
-    }
-    tau0 = auto.torque_original
-    ok_factor = bool(np.isfinite(factor).all() and (factor > 0).all())
-    cand = None
-    if ok_factor:
-        cand = schedule_from_factors(
-            base, P, wrench, basis, T, factor, points, tau0, "optimal", "", {}
+    return np.asarray(sol["x"]).ravel(), ret, int(stats.get("iter_count", -1)), solve_s
+
+
+def _factor_of(
+    problem: _Problem, xs: Array, t: Array, T: float
+) -> tuple[Array, list[CriticalPoint], dict[str, Any]]:
+    """Per-step factors of the solution ``xs``, its critical points (eq. 2 form) and the
+    form's fields of :class:`OptimizerInfo`."""
+    dt = np.diff(t)
+    if problem.form == "spline":
+        assert problem.design is not None
+        knots = problem.design.shape[1]
+        return (
+            problem.design @ xs,
+            [],
+            {
+                "coefficients": xs.tolist(),
+                "knots": np.linspace(0.0, 1.0, knots - SPLINE_DEGREE + 1).tolist(),
+                "degree": SPLINE_DEGREE,
+            },
         )
-        y1 = cand.torque_scheduled if basis == "torque" else cand.scheduled.psi_ddot
-        assert y1 is not None
-        peak = float(np.abs(y1).max())
-        jr = float(np.abs(cand.scheduled.psi_dddot).max()) / jerk0 if jerk0 > 0 else 0.0
-        info.update(peak=peak, jerk_ratio=jr)
-        auto_breaks_cap = cap is not None and jerk_auto > cap * (1.0 + JERK_RTOL)
-        reason = None
-        if cap is not None and jr > cap * (1.0 + JERK_RTOL):
-            reason = f"its peak jerk is {jr:.4g} x the unscheduled one, above max_jerk_ratio"
-        elif ct_bounds != (None, None) and (
-            factor.min() < lo * (1.0 - 1e-6) or factor.max() > hi * (1.0 + 1e-6)
-        ):
-            reason = "its C_t leaves ct_bounds"
-        elif not (peak < peak_auto * (1.0 - IMPROVEMENT_RTOL) or auto_breaks_cap):
-            reason = f"its peak {peak:.6g} does not beat the automatic {peak_auto:.6g}"
-    else:
-        reason = "the optimiser returned a non-positive C_t"
-    info["compute_s"] = time.perf_counter() - t_start
-    if cand is not None and reason is None:
-        status = "optimal" if ret in IPOPT_SUCCESS else "improved"
-        msg = (
-            f"IPOPT {ret} after {info['iterations']} iterations: peak "
-            f"{info['peak']:.6g} vs automatic {peak_auto:.6g}"
-        )
-        return schedule_from_factors(
-            base, P, wrench, basis, T, factor, points, tau0, status, msg, {"optimizer": info}
-        )
-    msg = f"IPOPT {ret}; the automatic schedule is kept: {reason}"
-    if cap is not None and jerk_auto > cap * (1.0 + JERK_RTOL):
-        msg += f" (the automatic schedule's peak jerk is {jerk_auto:.4g} x, above the cap)"
-    return ScheduleResult(
-        **{
-            **{k: getattr(auto, k) for k in auto.__dataclass_fields__},
-            "status": "not_improved",
-            "message": msg,
-            "extra": {"optimizer": info},
-        }
-    )
+    pts = xs.reshape(-1, 3)
+    points = [(float(p[0]), float(p[1]), float(p[2])) for p in pts]
+    tr = (t[:-1] - t[0]) / T
+    raw_np = 1.0 + sum(A * np.exp(-3.0 * ((tr - ti) / Bi) ** 2) for ti, A, Bi in points)
+    factor = raw_np * (T / float(raw_np @ dt))
+    return factor, points, {"critical_points": [list(p) for p in points]}
+
+
+def _candidate(
+    base: PoseTrajectory,
+    P: PMCParameters,
+    wrench: ArrayLike | None,
+    basis: Basis,
+    T: float,
+    factor: Array,
+    points: list[CriticalPoint],
+    tau0: Array | None,
+) -> tuple[ScheduleResult | None, str | None]:
+    """The optimiser's schedule, or ``None`` and why it cannot be one."""
+    if not bool(np.isfinite(factor).all() and (factor > 0).all()):
+        return None, "the optimiser returned a non-positive C_t"
+    try:
+        return schedule_from_factors(base, P, wrench, basis, T, factor, points, tau0), None
+    except SchedulingError as exc:  # e.g. a C_t the grid cannot resolve: not the caller's
+        return None, f"its C_t cannot be applied on this grid ({exc.message})"

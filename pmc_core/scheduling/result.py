@@ -4,8 +4,8 @@ limit checks), built the same way by every scheduler (:func:`assemble_result`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any, Literal
+from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -15,6 +15,16 @@ from ..errors import SchedulingError
 from ..params import PMCParameters
 from ..trajectory import JointProfiles, PoseTrajectory
 from .ct import CriticalPoint
+from .measures import (
+    Limits,
+    OptimizerInfo,
+    PeakStats,
+    RmsStats,
+    ScheduleStatus,
+    limits_of,
+    peak_stats,
+    rms_stats,
+)
 
 Array = NDArray[np.float64]
 
@@ -24,21 +34,6 @@ __all__ = ["Basis", "BASES", "retime_profiles", "ScheduleResult", "assemble_resu
 Basis = Literal["torque", "acceleration"]
 #: The signals a schedule can lower.
 BASES: tuple[str, ...] = ("torque", "acceleration")
-
-
-def _peaks(original: Array, scheduled: Array) -> dict[str, Any]:
-    po, ps = np.abs(original).max(axis=0), np.abs(scheduled).max(axis=0)
-    top = float(po.max())
-    return {
-        "original": po,
-        "scheduled": ps,
-        "reduction": (top - float(ps.max())) / top if top > 0 else 0.0,
-    }
-
-
-def _rms(times: Array, y: Array) -> Array:
-    T = float(times[-1] - times[0])
-    return np.sqrt(np.trapezoid(y * y, times, axis=0) / T)
 
 
 def retime_profiles(
@@ -92,16 +87,21 @@ class ScheduleResult:
     critical_points : list of (t_i/T, A_i, B_i/T)
     original, scheduled : JointProfiles
         Motor profiles before (uniformly re-timed to ``cycle_time``) and after scheduling.
-    peaks : dict
-        ``peaks[basis] = {"original": (4,), "scheduled": (4,), "reduction": float}`` for
-        ``"acceleration"`` (max |psi_ddot|), and ``"torque"`` when dynamics were evaluated;
-        ``reduction`` is the fraction by which the largest of the four peaks dropped.
-    rms : dict
-        RMS per motor of the same quantities: ``rms[k] = {"original": (4,), "scheduled": (4,)}``.
+    peaks : dict of basis to PeakStats
+        ``"acceleration"`` (max |psi_ddot|), and ``"torque"`` when dynamics were evaluated.
+    rms : dict of basis to RmsStats
+        RMS per motor of the same quantities.
+    trajectory : PoseTrajectory
+        The scheduled motion: the same poses on :attr:`times`.
     torque_original, torque_scheduled : ndarray (N, 4) or None
         Motor torques (N m) when dynamics were evaluated.
-    limits : dict or None
-        Whether each trajectory keeps the torque and speed limits, and by how much not.
+    limits : Limits
+        Whether each motion keeps the torque and speed limits, and by how much not.
+    status : ScheduleStatus
+        ``ok`` for eq. 2's points; ``optimal``, ``improved`` or ``not_improved`` for
+        ``critical_points="optimal"`` (:data:`SCHEDULE_MESSAGES`); ``message`` says more.
+    optimizer : OptimizerInfo or None
+        The optimiser's report (``critical_points="optimal"`` only).
     """
 
     times: Array
@@ -111,15 +111,15 @@ class ScheduleResult:
     basis: str
     original: JointProfiles
     scheduled: JointProfiles
-    peaks: dict[str, dict[str, Any]]
-    rms: dict[str, dict[str, Array]]
+    peaks: dict[str, PeakStats]
+    rms: dict[str, RmsStats]
     trajectory: PoseTrajectory
+    limits: Limits
     torque_original: Array | None = None
     torque_scheduled: Array | None = None
-    limits: dict[str, Any] | None = None
-    status: str = "ok"
+    status: ScheduleStatus = ScheduleStatus.OK
     message: str = ""
-    extra: dict[str, Any] = field(default_factory=dict)
+    optimizer: OptimizerInfo | None = None
 
     @property
     def original_times(self) -> Array:
@@ -137,26 +137,6 @@ class ScheduleResult:
         return abs(float(self.times[-1] - self.times[0]) - self.cycle_time) / self.cycle_time
 
 
-def _limits(
-    params: PMCParameters, torques: dict[str, Array] | None, speeds: dict[str, Array]
-) -> dict[str, Any]:
-    out: dict[str, Any] = {"tau_max": params.tau_max, "omega_max": params.omega_max}
-    for name in ("original", "scheduled"):
-        entry: dict[str, Any] = {}
-        w = float(np.abs(speeds[name]).max())
-        entry["peak_speed"] = w
-        entry["speed_ok"] = w <= params.omega_max
-        entry["speed_exceedance"] = max(0.0, w / params.omega_max - 1.0)
-        if torques is not None:
-            tq = float(np.abs(torques[name]).max())
-            entry["peak_torque"] = tq
-            entry["torque_ok"] = tq <= params.tau_max
-            entry["torque_exceedance"] = max(0.0, tq / params.tau_max - 1.0)
-        entry["ok"] = entry["speed_ok"] and entry.get("torque_ok", True)
-        out[name] = entry
-    return out
-
-
 def assemble_result(
     base: PoseTrajectory,
     new_times: Array,
@@ -172,9 +152,9 @@ def assemble_result(
     xa: Array | None,
     *,
     trajectory: PoseTrajectory,
-    status: str = "ok",
+    status: ScheduleStatus = ScheduleStatus.OK,
     message: str = "",
-    extra: dict[str, Any] | None = None,
+    optimizer: OptimizerInfo | None = None,
 ) -> ScheduleResult:
     """The :class:`ScheduleResult` of a re-timing: peaks, RMS, torques and limits.
 
@@ -183,22 +163,17 @@ def assemble_result(
     so every scheduler reports the same quantities the same way.
     """
     original = base.joints
-    peaks = {"acceleration": _peaks(original.psi_ddot, scheduled.psi_ddot)}
-    rms = {
-        "acceleration": {
-            "original": _rms(base.times, original.psi_ddot),
-            "scheduled": _rms(new_times, scheduled.psi_ddot),
-        }
-    }
+    peaks = {"acceleration": peak_stats(original.psi_ddot, scheduled.psi_ddot)}
+    rms = {"acceleration": rms_stats(base.times, original.psi_ddot, new_times, scheduled.psi_ddot)}
     tau1 = None
     torques = None
     if basis == "torque":
         assert tau0 is not None and xv is not None and xa is not None
         tau1 = inverse_dynamics(base.poses, xv, xa, P, wrench, check=False)
-        peaks["torque"] = _peaks(tau0, tau1)
-        rms["torque"] = {"original": _rms(base.times, tau0), "scheduled": _rms(new_times, tau1)}
-        torques = {"original": tau0, "scheduled": tau1}
-    limits = _limits(P, torques, {"original": original.psi_dot, "scheduled": scheduled.psi_dot})
+        peaks["torque"] = peak_stats(tau0, tau1)
+        rms["torque"] = rms_stats(base.times, tau0, new_times, tau1)
+        torques = (tau0, tau1)
+    limits = limits_of(P, (original.psi_dot, scheduled.psi_dot), torques)
     return ScheduleResult(
         times=new_times,
         ct=factor,
@@ -215,5 +190,5 @@ def assemble_result(
         limits=limits,
         status=status,
         message=message,
-        extra={} if extra is None else extra,
+        optimizer=optimizer,
     )

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
+from .measures import OptimizerInfo, ScheduleStatus
 from .result import Basis, ScheduleResult, assemble_result, retime_profiles
 
 Array = NDArray[np.float64]
@@ -33,9 +32,9 @@ def schedule_from_factors(
     factor: Array,
     points: list[tuple[float, float, float]],
     tau0: Array | None,
-    status: str,
-    message: str,
-    extra: dict[str, Any],
+    status: ScheduleStatus = ScheduleStatus.OK,
+    message: str = "",
+    optimizer: OptimizerInfo | None = None,
 ) -> ScheduleResult:
     """A :class:`ScheduleResult` for per-step factors ``factor``, built as :func:`schedule`."""
     dt = np.diff(base.times)
@@ -48,5 +47,6 @@ def schedule_from_factors(
     scheduled, xv, xa = retime_profiles(base, new_times, poses=basis == "torque")
     return assemble_result(
         base, new_times, factor, points, T, basis, P, wrench, tau0, scheduled, xv, xa,
-        trajectory=base.with_times(new_times), status=status, message=message, extra=extra,
+        trajectory=base.with_times(new_times), status=status, message=message,
+        optimizer=optimizer,
     )  # fmt: skip

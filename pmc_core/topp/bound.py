@@ -11,7 +11,7 @@ from scipy.optimize import brentq
 
 from ..params import PMCParameters
 from .evaluate import toppra_entry
-from .result import MethodResult
+from .result import CompareStatus, MethodResult
 from .solve import (
     FRICTION_MAX_ITERATIONS,
     FRICTION_RTOL,
@@ -67,7 +67,7 @@ def min_peak_bound(
     d_min = duration(1e6 * max(static, 1.0))  # the speed limits alone
     if d_min > T:
         return MethodResult(
-            status="duration_unreachable",
+            status=CompareStatus.DURATION_UNREACHABLE,
             optimal_duration=d_min,
             message=f"cycle_time {T:.6g} s is shorter than {d_min:.6g} s, the fastest "
             "re-timing under the speed limits with unlimited torque",
@@ -84,7 +84,7 @@ def min_peak_bound(
             value = brentq(f, lo, hi, xtol=1e-12, rtol=BOUND_DURATION_RTOL)
         except ValueError as exc:  # lost bracket (solver noise at a feasibility edge)
             return MethodResult(
-                status="failed",
+                status=CompareStatus.FAILED,
                 compute_ms=1e3 * (time.perf_counter() - t0),
                 message=f"bound search lost its bracket [{lo:.6g}, {hi:.6g}] N m: {exc}",
             )

@@ -69,7 +69,7 @@ from ..scheduling.schedule import schedule
 from ..trajectory import PoseTrajectory
 from .bound import min_peak_bound
 from .evaluate import toppra_entry
-from .result import MethodResult, ToppraComparison
+from .result import CompareStatus, MethodResult, Profile, ToppraComparison
 from .solve import Deadline, Segment, Solution, build_segments, solve_segments, static_check
 
 Array = NDArray[np.float64]
@@ -96,9 +96,9 @@ def _ct_entry(
     kw: dict[str, Any],
 ) -> MethodResult:
     t0 = time.perf_counter()
-    extra = {} if kw["gain"] is None else {"gain": kw["gain"]}
+    options = {} if kw["gain"] is None else {"gain": kw["gain"]}
     if isinstance(points, str) and points == "optimal":
-        extra["max_jerk_ratio"] = kw.get("max_jerk_ratio")
+        options["max_jerk_ratio"] = kw.get("max_jerk_ratio")
     res = schedule(
         trajectory,
         critical_points=points,
@@ -106,7 +106,7 @@ def _ct_entry(
         params=P,
         cycle_time=T,
         wrench=kw["wrench"],
-        **extra,
+        **options,
     )
     tau = res.torque_scheduled
     if tau is None:  # the acceleration basis computes no torques
@@ -117,7 +117,7 @@ def _ct_entry(
     dense = np.abs(tau).max(axis=0)
     speed = np.abs(res.scheduled.psi_dot).max(axis=0)
     return MethodResult(
-        status="ok",
+        status=CompareStatus.OK,
         message=(
             f"optimal C_t ({res.status}: {res.message}), "
             if points == "optimal"
@@ -132,7 +132,8 @@ def _ct_entry(
         compute_ms=1e3 * (time.perf_counter() - t0),
         limit_exceedance=float(np.max(dense / torque_limit) - 1.0),
         within_limits=bool((dense <= torque_limit).all() and (speed <= speed_limit).all()),
-        extra={"critical_points": [list(p) for p in res.critical_points]},
+        critical_points=[list(p) for p in res.critical_points],
+        profile=Profile(res.times - res.times[0], tau),
     )
 
 
@@ -236,7 +237,7 @@ def compare_toppra(
     ct_peak = methods["ct_auto"].peak_torque_dense
     ratio = (
         float(ct_peak.max()) / bound.value
-        if bound.status == "ok" and bound.value and ct_peak is not None
+        if bound.status == CompareStatus.OK and bound.value and ct_peak is not None
         else None
     )
     return ToppraComparison(
@@ -298,7 +299,7 @@ def time_optimal(
     t0 = time.perf_counter()
     static = static_check(segs, tau_lim)
     if static is not None:
-        return MethodResult(status="infeasible", message=static), None
+        return MethodResult(status=CompareStatus.INFEASIBLE, message=static), None
     opt = solve_segments(segs, P.b_motor, deadline, "toppra_time_optimal")
     entry = toppra_entry(
         segs, opt, P, wrench, tau_lim, w_lim, t0,
@@ -323,13 +324,15 @@ def _fixed_duration(
     proportion to their time-optimal durations."""
     t0 = time.perf_counter()
     if opt is None:
-        return MethodResult(status="infeasible", message=fastest.message)
+        return MethodResult(status=CompareStatus.INFEASIBLE, message=fastest.message)
     if isinstance(opt, str):
-        return MethodResult(status="failed", message=f"time-optimal solve failed: {opt}")
+        return MethodResult(
+            status=CompareStatus.FAILED, message=f"time-optimal solve failed: {opt}"
+        )
     d_opt = float(sum(s.duration for s in opt))
     if d_opt > T:
         return MethodResult(
-            status="duration_unreachable",
+            status=CompareStatus.DURATION_UNREACHABLE,
             optimal_duration=d_opt,
             message=f"cycle_time {T:.6g} s is shorter than the time-optimal duration "
             f"{d_opt:.6g} s under these limits",

@@ -15,6 +15,7 @@ from ..errors import ParameterError, PmcError
 from ..params import PMCParameters, limit_vector
 from ..scheduling.cycle_time import (
     CycleTimeEntry,
+    CycleTimeStatus,
     MinimumCycleTime,
     ct_cycle_times,
 )
@@ -42,14 +43,13 @@ def _toppra(
         )  # fmt: skip
         m, _ = time_optimal(segs, P, wrench, tau_lim, w_lim, deadline)
     except PmcError as exc:
-        return CycleTimeEntry(status="failed", message=str(exc),
+        return CycleTimeEntry(status=CycleTimeStatus.FAILED, message=str(exc),
                               compute_ms=1e3 * (time.perf_counter() - t0))  # fmt: skip
     return CycleTimeEntry(
-        status=m.status, cycle_time=m.duration, peak_torque=m.peak_torque_dense,
+        status=CycleTimeStatus(m.status), cycle_time=m.duration, peak_torque=m.peak_torque_dense,
         peak_speed=m.peak_speed, within_limits=m.within_limits, message=m.message,
         compute_ms=1e3 * (time.perf_counter() - t0),
-        extra={"limit_exceedance": m.limit_exceedance,
-               "gridpoints": sum(len(s.grid) for s in segs)},
+        limit_exceedance=m.limit_exceedance, gridpoints=sum(len(s.grid) for s in segs),
     )  # fmt: skip
 
 

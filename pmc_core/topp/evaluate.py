@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 from ..dynamics.inverse import inverse_dynamics
 from ..kinematics import joint_derivatives
 from ..params import PMCParameters
-from .result import MethodResult
+from .result import CompareStatus, MethodResult, Profile
 from .solve import Segment, Solution
 
 Array = NDArray[np.float64]
@@ -31,10 +31,12 @@ def evaluate_toppra(
     torque_limit: Array,
     speed_limit: Array,
 ) -> dict[str, Any]:
-    """Dense and grid measures of a TOPP-RA solution (all segments in sequence)."""
+    """Dense and grid measures of a TOPP-RA solution (all segments in sequence), with the
+    dense torque profile they were measured on (:class:`Profile`)."""
     n = DENSE_PER_INTERVAL
     frac = np.arange(n) / n
-    dense_tau, grid_tau, speeds, jerks = [], [], [], []
+    dense_tau, grid_tau, speeds, jerks, times = [], [], [], [], []
+    t_off = 0.0
     for seg, sol in zip(segs, sols, strict=True):
         grid, sd, u = seg.grid, sol.sd, sol.u
         ds = np.diff(grid)
@@ -55,6 +57,8 @@ def evaluate_toppra(
         speeds.append(np.abs(pd).max(axis=0))
         t_abs = np.append(np.cumsum(np.concatenate(([0.0], dt)))[i] + tau_t, dt.sum())
         jerks.append(np.abs(np.diff(pdd, axis=0) / np.diff(t_abs)[:, None]).max(axis=0))
+        times.append(t_off + t_abs)
+        t_off += float(dt.sum())
         # at the gridpoints where a constraint holds (s_N has no interval of its own)
         tq = seg.torque
         grid_tau.append(
@@ -75,6 +79,7 @@ def evaluate_toppra(
         "limit_exceedance": float(np.max(dense / torque_limit) - 1.0),
         "dense_over_grid": float(dense.max() / gridp.max() - 1.0),
         "within_limits": bool((dense <= torque_limit).all() and (speed <= speed_limit).all()),
+        "profile": Profile(np.concatenate(times), np.concatenate(dense_tau)),
     }
 
 
@@ -89,18 +94,22 @@ def toppra_entry(
     message: str,
     **kw: Any,
 ) -> MethodResult:
+    """The :class:`MethodResult` of TOPP-RA solutions (a message: the solve failed)."""
     if isinstance(sols, str):
         return MethodResult(
-            status="failed", message=sols, compute_ms=1e3 * (time.perf_counter() - t0), **kw
+            status=CompareStatus.FAILED,
+            message=sols,
+            compute_ms=1e3 * (time.perf_counter() - t0),
+            **kw,
         )
     ev = evaluate_toppra(segs, sols, P, wrench, torque_limit, speed_limit)
     ev.update(kw)
-    ev["extra"] = {
-        **ev.get("extra", {}),
-        "segment_durations": [s.duration for s in sols],
-        "grid": [seg.grid for seg in segs],
-        "sd": [s.sd for s in sols],
-    }
     return MethodResult(
-        status="ok", message=message, compute_ms=1e3 * (time.perf_counter() - t0), **ev
+        status=CompareStatus.OK,
+        message=message,
+        compute_ms=1e3 * (time.perf_counter() - t0),
+        segment_durations=[s.duration for s in sols],
+        grid=[seg.grid for seg in segs],
+        sd=[s.sd for s in sols],
+        **ev,
     )

@@ -2,15 +2,47 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
 
-__all__ = ["MethodResult", "ToppraComparison"]
+__all__ = ["COMPARE_MESSAGES", "CompareStatus", "MethodResult", "Profile", "ToppraComparison"]
+
+
+class CompareStatus(StrEnum):
+    """How one re-timing of the comparison came out (:attr:`MethodResult.status`)."""
+
+    OK = "ok"
+    INFEASIBLE = "infeasible"
+    DURATION_UNREACHABLE = "duration_unreachable"
+    FAILED = "failed"
+
+
+#: What each :class:`CompareStatus` means (the method's ``message`` adds the particulars).
+COMPARE_MESSAGES: dict[CompareStatus, str] = {
+    CompareStatus.OK: "re-timed and measured",
+    CompareStatus.INFEASIBLE: "a static load (gravity, wrench) exceeds the torque limit",
+    CompareStatus.DURATION_UNREACHABLE: "the cycle time is shorter than the fastest re-timing",
+    CompareStatus.FAILED: "the solver gave no usable re-timing (see the message)",
+}
+
+
+@dataclass(frozen=True)
+class Profile:
+    """Motor torques against time of one re-timed motion, as measured.
+
+    ``times`` (K,) from the start of the motion (s) and ``torque`` (K, 4) (N m), with the
+    request's robot, wrench and friction: the samples of a C_t schedule, or the dense
+    instants of a TOPP-RA output (:data:`~pmc_core.topp.evaluate.DENSE_PER_INTERVAL` per grid
+    interval and the end).
+    """
+
+    times: Array
+    torque: Array
 
 
 @dataclass(frozen=True)
@@ -19,8 +51,8 @@ class MethodResult:
 
     Attributes
     ----------
-    status : str
-        ``"ok"``, ``"infeasible"``, ``"duration_unreachable"`` or ``"failed"``.
+    status : CompareStatus
+        ``ok``, ``infeasible``, ``duration_unreachable`` or ``failed`` (:data:`COMPARE_MESSAGES`).
     duration : float or None
         Duration of the re-timed motion (s).
     peak_torque_dense : ndarray (4,) or None
@@ -41,12 +73,17 @@ class MethodResult:
         ``max(peak_dense) / max(peak_grid) - 1``: what the gridpoints miss.
     within_limits : bool or None
         Dense torque and speed within the requested limits.
-    extra : dict
-        TOPP-RA entries: ``segment_durations``, and per segment its ``grid`` (s) and ``sd``
-        (path velocity at the gridpoints); C_t entries: ``critical_points``.
+    critical_points : list of (t/T, A, B/T) or None
+        C_t entries: the critical points of the schedule.
+    segment_durations : list of float or None
+        TOPP-RA entries: the duration of each rest-to-rest segment (s).
+    grid, sd : list of ndarray or None
+        TOPP-RA entries: per segment, the gridpoints in ``s`` and the path velocity there.
+    profile : Profile or None
+        The motor torques against time that the peaks were measured on.
     """
 
-    status: str
+    status: CompareStatus
     message: str = ""
     duration: float | None = None
     peak_torque_dense: Array | None = None
@@ -59,7 +96,11 @@ class MethodResult:
     limit_exceedance: float | None = None
     dense_over_grid: float | None = None
     within_limits: bool | None = None
-    extra: dict[str, Any] = field(default_factory=dict)
+    critical_points: list[list[float]] | None = None
+    segment_durations: list[float] | None = None
+    grid: list[Array] | None = None
+    sd: list[Array] | None = None
+    profile: Profile | None = None
 
 
 @dataclass(frozen=True)

@@ -44,26 +44,26 @@ def assert_matches_library(data: dict[str, Any], result: Any, angle: float = 1.0
     for basis, stats in result.peaks.items():
         scale = angle if basis == "acceleration" else 1.0
         np.testing.assert_allclose(
-            data["peaks"][basis]["original"], stats["original"] * scale, rtol=1e-15
+            data["peaks"][basis]["original"], stats.original * scale, rtol=1e-15
         )
         np.testing.assert_allclose(
-            data["peaks"][basis]["scheduled"], stats["scheduled"] * scale, rtol=1e-15
+            data["peaks"][basis]["scheduled"], stats.scheduled * scale, rtol=1e-15
         )
-        assert data["peaks"][basis]["reduction"] == stats["reduction"]
+        assert data["peaks"][basis]["reduction"] == stats.reduction
     if result.torque_scheduled is None:
         assert data["torque"] is None and data["peaks"].get("torque") is None
     else:
         np.testing.assert_array_equal(data["torque"], result.torque_scheduled)
         np.testing.assert_array_equal(data["torque_original"], result.torque_original)
     lim = result.limits
-    assert data["limits"]["tau_max"] == lim["tau_max"]
-    assert data["limits"]["omega_max"] == pytest.approx(lim["omega_max"] * angle, rel=1e-15)
+    assert data["limits"]["tau_max"] == lim.tau_max
+    assert data["limits"]["omega_max"] == pytest.approx(lim.omega_max * angle, rel=1e-15)
     for name in ("original", "scheduled"):
-        got, want = data["limits"][name], lim[name]
-        assert got["ok"] == want["ok"]
-        assert got["peak_speed"] == pytest.approx(want["peak_speed"] * angle, rel=1e-15)
+        got, want = data["limits"][name], getattr(lim, name)
+        assert got["ok"] == want.ok
+        assert got["peak_speed"] == pytest.approx(want.peak_speed * angle, rel=1e-15)
         for k in ("speed_ok", "speed_exceedance", "peak_torque", "torque_ok", "torque_exceedance"):
-            assert got.get(k) == want.get(k)
+            assert got.get(k) == getattr(want, k)
 
 
 @pytest.mark.parametrize("basis", ["torque", "acceleration"])
@@ -124,7 +124,7 @@ def test_units_mm_deg_in_and_out(client, body):
     np.testing.assert_allclose(data["joints"]["psi_dot"], ref.scheduled.psi_dot * deg, rtol=1e-14)
     np.testing.assert_allclose(
         data["peaks"]["acceleration"]["scheduled"],
-        ref.peaks["acceleration"]["scheduled"] * deg,
+        ref.peaks["acceleration"].scheduled * deg,
         rtol=1e-14,
     )
     assert data["limits"]["omega_max"] == pytest.approx(628.0 * deg)

@@ -65,13 +65,13 @@ def test_schedule_round_trip_equals_the_library(tmp_path, cycle_csv, basis):
     assert [(p["t"], p["A"], p["B"]) for p in got["critical_points"]] == ref.critical_points
     np.testing.assert_allclose(got["joints"]["psi_ddot"], ref.scheduled.psi_ddot, rtol=1e-12)
     for key in ref.peaks:
-        np.testing.assert_allclose(got["peaks"][key]["scheduled"], ref.peaks[key]["scheduled"])
-        assert got["peaks"][key]["reduction"] == pytest.approx(ref.peaks[key]["reduction"])
+        np.testing.assert_allclose(got["peaks"][key]["scheduled"], ref.peaks[key].scheduled)
+        assert got["peaks"][key]["reduction"] == pytest.approx(ref.peaks[key].reduction)
     if basis == "torque":
         np.testing.assert_allclose(got["torque"], ref.torque_scheduled, rtol=1e-12, atol=1e-15)
     else:
         assert got["torque"] is None
-    assert got["limits"]["scheduled"]["ok"] == ref.limits["scheduled"]["ok"]
+    assert got["limits"]["scheduled"]["ok"] == ref.limits.scheduled.ok
 
 
 def test_units_flags_read_mm_and_degrees(tmp_path):
@@ -286,8 +286,9 @@ def test_simulate_and_compare(tmp_path, capsys, cycle_csv):
         )
         == 0
     )
-    sim = json.loads(out.read_text())
-    assert sim["status"] == "ok" and len(sim["max_torque"]) == 4
+    sim = json.loads(out.read_text())  # the answer of POST /v1/simulate
+    assert sim["summary"]["status"] == "ok" and len(sim["summary"]["max_torque"]) == 4
+    assert len(sim["series"]["time"]) == sim["summary"]["samples"]
     assert "lqr at 4 Hz: ok" in capsys.readouterr().out
     pytest.importorskip("pmc_core.topp")
     assert main(["compare", str(cycle_csv), "--gridpoints", "200"]) == 0

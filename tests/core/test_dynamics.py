@@ -381,7 +381,7 @@ def test_free_motion_conserves_energy():
     x0 = np.array([0.25, 0.25, -0.45, 0.0])
     v0 = np.array([0.02, -0.02, 1.4, 0.1])
     res = simulate((0.0, 1.0), x0, v0, lambda t, x, xd: np.zeros(4), P)
-    assert res.status == 0, res.message
+    assert res.status == "ok", res.message
     assert res.t[-1] == 1.0
     K, V = energy(res.poses, res.velocities, P, check=False)
     E = K + V
@@ -395,7 +395,7 @@ def test_simulation_stops_at_the_workspace_boundary():
     res = simulate(
         (0.0, 2.0), np.array([0.25, 0.25, -0.45, 0.0]), np.zeros(4), lambda t, x, xd: np.zeros(4)
     )
-    assert res.status == 1 and "left the workspace" in res.message
+    assert res.status == "left_workspace" and "left the workspace" in res.message
     assert 0.1 < res.t[-1] < 2.0
 
 
@@ -429,7 +429,7 @@ def test_torque_scheduling_meets_the_issue_target():
     tr = adept_cycle(1.0)
     res = schedule(tr)  # basis="torque", critical_points="auto" are the defaults
     assert res.basis == "torque"
-    assert res.peaks["torque"]["reduction"] >= 0.08
+    assert res.peaks["torque"].reduction >= 0.08
     assert res.cycle_time_error <= 1e-12
     np.testing.assert_allclose(res.torque_original, motor_torques(tr), rtol=1e-14)
     # the scheduled torques are those of the re-timed trajectory (independent derivatives)
@@ -447,18 +447,18 @@ def test_limits_report_keeps_and_exceedance_against_independent_peaks():
     tight = DEFAULT.replace(tau_max=tau_peak / 2, omega_max=speed_peak / 4)
     res = schedule(PoseTrajectory(tr.times, tr.poses, tight))
     lim = res.limits
-    assert (lim["tau_max"], lim["omega_max"]) == (tight.tau_max, tight.omega_max)
-    o, s = lim["original"], lim["scheduled"]
-    assert o["torque_exceedance"] == pytest.approx(1.0, rel=1e-9)  # peak = 2 tau_max
-    assert o["speed_exceedance"] == pytest.approx(3.0, rel=1e-6)  # peak = 4 omega_max
-    assert not (o["ok"] or o["torque_ok"] or o["speed_ok"])
+    assert (lim.tau_max, lim.omega_max) == (tight.tau_max, tight.omega_max)
+    o, s = lim.original, lim.scheduled
+    assert o.torque_exceedance == pytest.approx(1.0, rel=1e-9)  # peak = 2 tau_max
+    assert o.speed_exceedance == pytest.approx(3.0, rel=1e-6)  # peak = 4 omega_max
+    assert not (o.ok or o.torque_ok or o.speed_ok)
     sched_peak = float(np.abs(motor_torques(res.trajectory)[10:-10]).max())
-    assert s["torque_exceedance"] == pytest.approx(sched_peak / tight.tau_max - 1, rel=2e-3)
-    assert s["torque_exceedance"] < o["torque_exceedance"]  # scheduling lowered the peak
+    assert s.torque_exceedance == pytest.approx(sched_peak / tight.tau_max - 1, rel=2e-3)
+    assert s.torque_exceedance < o.torque_exceedance  # scheduling lowered the peak
     loose = schedule(PoseTrajectory(tr.times, tr.poses, DEFAULT.replace(tau_max=2 * tau_peak)))
-    for entry in (loose.limits["original"], loose.limits["scheduled"]):
-        assert entry["ok"] and entry["torque_ok"] and entry["speed_ok"]
-        assert entry["torque_exceedance"] == entry["speed_exceedance"] == 0.0
+    for entry in (loose.limits.original, loose.limits.scheduled):
+        assert entry.ok and entry.torque_ok and entry.speed_ok
+        assert entry.torque_exceedance == entry.speed_exceedance == 0.0
 
 
 def test_simulation_stops_where_the_pose_leaves_the_quadrant():
@@ -471,6 +471,6 @@ def test_simulation_stops_where_the_pose_leaves_the_quadrant():
 
     with np.errstate(divide="ignore", invalid="ignore"):
         res = simulate((0.0, 0.5), x0, v0, hold)
-    assert res.status == 1 and "left the workspace" in res.message
+    assert res.status == "left_workspace" and "left the workspace" in res.message
     assert res.t[-1] == pytest.approx(0.1, abs=1e-6)
     assert res.poses[-1, 1] == pytest.approx(0.0, abs=1e-6)

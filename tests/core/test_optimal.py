@@ -84,10 +84,10 @@ def test_optimal_peak_against_the_bound_and_an_independent_evaluation(
     assert res.status in ("optimal", "improved"), res.message
     assert res.cycle_time_error < 1e-12
     assert res.trajectory.poses is cycle.poses or np.array_equal(res.trajectory.poses, cycle.poses)
-    peak = float(res.peaks["torque"]["scheduled"].max())
+    peak = float(res.peaks["torque"].scheduled.max())
     peak_ind, jerk_ind = independent(res, cycle.poses)
     assert peak == pytest.approx(peak_ind, rel=INDEPENDENT_RTOL)
-    assert res.extra["optimizer"]["model_peak"] == pytest.approx(peak_ind, rel=INDEPENDENT_RTOL)
+    assert res.optimizer.model_peak == pytest.approx(peak_ind, rel=INDEPENDENT_RTOL)
     assert peak_ind >= (1.0 - BOUND_SLACK) * bound  # no re-timing beats the physical bound
     assert peak_ind <= ratio * bound
     assert peak_ind < float(np.abs(schedule(cycle).torque_scheduled).max())
@@ -95,12 +95,12 @@ def test_optimal_peak_against_the_bound_and_an_independent_evaluation(
     if cap is not None:
         jerk0 = float(np.abs(cycle.joints.psi_dddot).max())
         assert jerk_ind <= cap * jerk0 * (1.0 + INDEPENDENT_RTOL)
-    info = res.extra["optimizer"]
-    assert info["compute_s"] <= info["time_limit_s"] + 1.0  # the budget bounds the solve
+    info = res.optimizer
+    assert info.compute_s <= info.time_limit_s + 1.0  # the budget bounds the solve
 
 
 def test_the_jerk_cap_costs_peak_torque(free, capped):
-    assert capped.peaks["torque"]["scheduled"].max() >= free.peaks["torque"]["scheduled"].max()
+    assert capped.peaks["torque"].scheduled.max() >= free.peaks["torque"].scheduled.max()
 
 
 def test_deterministic():
@@ -140,10 +140,7 @@ def test_eq2_form_is_reproduced_by_the_library_eq2():
     np.testing.assert_allclose(res.torque_scheduled, again.torque_scheduled, atol=1e-9)
     if res.status != "not_improved":
         assert len(res.critical_points) == 2
-        assert (
-            again.peaks["torque"]["scheduled"].max()
-            < schedule(tr).peaks["torque"]["scheduled"].max()
-        )
+        assert again.peaks["torque"].scheduled.max() < schedule(tr).peaks["torque"].scheduled.max()
 
 
 def test_acceleration_basis_lowers_the_independent_acceleration_peak():
@@ -154,7 +151,7 @@ def test_acceleration_basis_lowers_the_independent_acceleration_peak():
     auto = schedule(tr, basis="acceleration").scheduled.psi_ddot
     assert np.abs(rebuilt).max() < np.abs(auto).max()
     assert np.abs(rebuilt).max() == pytest.approx(
-        res.peaks["acceleration"]["scheduled"].max(), rel=INDEPENDENT_RTOL
+        res.peaks["acceleration"].scheduled.max(), rel=INDEPENDENT_RTOL
     )
 
 
@@ -215,7 +212,7 @@ def test_minimum_cycle_time_methods_are_ordered_and_feasible(cycle, minimum):
     t_opt = m["ct_optimal"].cycle_time
     assert t_topp * (1.0 - BOUND_SLACK) <= t_opt <= m["unscheduled"].cycle_time
     assert m["ct_auto"].cycle_time >= t_topp * (1.0 - BOUND_SLACK)
-    ok, tq, w = _keeps(m["ct_optimal"].extra["times"], cycle.poses, P.tau_max, P.omega_max)
+    ok, tq, w = _keeps(m["ct_optimal"].times, cycle.poses, P.tau_max, P.omega_max)
     assert ok, (tq, w)
     auto = schedule(cycle, cycle_time=m["ct_auto"].cycle_time)
     assert _keeps(auto.times, cycle.poses, P.tau_max, P.omega_max)[0]

@@ -12,7 +12,7 @@ import pytest
 pytest.importorskip("matplotlib")
 from PIL import Image  # noqa: E402
 
-from pmc_core import ParameterError, adept_cycle, plots, schedule  # noqa: E402
+from pmc_core import ParameterError, adept_cycle, motor_torques, plots, schedule  # noqa: E402
 
 
 def png_size(data: bytes) -> tuple[int, int]:
@@ -78,18 +78,64 @@ def test_control_figures(sweep):
     assert svg_size(plots.tracking_figure(runs, fmt="svg", width=1000, height=700)) == (1000, 700)
 
 
-def test_toppra_figure_and_profiles_match_the_comparison():
+def _rebuilt_toppra_torque(m, cmp, tr, wrench):
+    """Torques of a TOPP-RA entry rebuilt from its grid and sd alone: constant sdd per
+    interval on each segment's path, DENSE_PER_INTERVAL instants per interval and the end."""
+    from pmc_core.dynamics import inverse_dynamics
+    from pmc_core.topp import segment_path
+    from pmc_core.topp.evaluate import DENSE_PER_INTERVAL
+
+    frac = np.arange(DENSE_PER_INTERVAL) / DENSE_PER_INTERVAL
+    out = []
+    for (i0, i1), grid, sd in zip(cmp.segments, m.grid, m.sd, strict=True):
+        path, _ = segment_path(tr, i0, i1)
+        ds = np.diff(grid)
+        dt = 2.0 * ds / (sd[1:] + sd[:-1])
+        u = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)
+        k = np.repeat(np.arange(len(ds)), DENSE_PER_INTERVAL)
+        tau_t = np.tile(frac, len(ds)) * dt[k]
+        sd_t = np.append(sd[k] + u[k] * tau_t, sd[-1])
+        s_t = np.append(grid[k] + sd[k] * tau_t + 0.5 * u[k] * tau_t**2, 1.0)
+        u_t = np.append(u[k], u[-1])
+        X, X1, X2 = path(s_t), path(s_t, 1), path(s_t, 2)
+        v = X1 * sd_t[:, None]
+        acc = X2 * (sd_t**2)[:, None] + X1 * u_t[:, None]
+        out.append(inverse_dynamics(X, v, acc, tr.params, wrench, check=False))
+    return np.concatenate(out)
+
+
+def test_toppra_figure_draws_the_measured_torques_with_the_wrench():
+    """The figure's profiles are the torques the comparison measured, wrench included.
+
+    Before, the figure rebuilt them without the request's wrench: at 2 Hz with this wrench
+    it drew a min_peak_bound peak of 1.557 N m where the answer said 1.299."""
     tc = pytest.importorskip("pmc_core.topp")
-    tr = adept_cycle(4.0, 201)
-    cmp = tc.compare_toppra(tr, gridpoints=200)
-    prof = plots.toppra_profiles(cmp, tr)
-    assert {"ct_auto", "toppra_time_optimal", "toppra_fixed_duration"} <= set(prof)
+    wrench = [0.0, 0.0, 0.5, 0.0, 0.0, -30.0]
+    tr = adept_cycle(2.0, 201)
+    cmp = tc.compare_toppra(tr, gridpoints=200, wrench=wrench)
+    prof = plots.toppra_profiles(cmp)
+    assert {"ct_auto", "toppra_time_optimal", "toppra_fixed_duration", "min_peak_bound"} <= set(
+        prof
+    )
     for name, (t, tau) in prof.items():
         m = cmp.methods[name]
-        # the rebuilt profile has the peak the comparison measured by its own evaluation
-        assert np.abs(tau).max() == pytest.approx(float(m.peak_torque_dense.max()), rel=1e-9)
+        assert np.abs(tau).max() == pytest.approx(float(m.peak_torque_dense.max()), rel=1e-12)
         assert t[-1] == pytest.approx(m.duration, rel=5e-3)
-    assert png_size(plots.toppra_figure(cmp, tr, width=800, height=600)) == (800, 600)
+    # the C_t entry is the schedule's own torque (what POST /v1/schedule answers) ...
+    r = schedule(tr, wrench=wrench)
+    np.testing.assert_array_equal(prof["ct_auto"][1], r.torque_scheduled)
+    # ... which a second formulation (grid derivatives of the scheduled poses) confirms inside
+    direct = motor_torques(r.trajectory, wrench=wrench)[10:-10]
+    scale = float(np.abs(direct).max())
+    np.testing.assert_allclose(prof["ct_auto"][1][10:-10], direct, atol=2e-3 * scale)
+    # ... and every TOPP-RA entry is rebuilt from its grid and sd with the wrench
+    for name in ("toppra_time_optimal", "toppra_fixed_duration", "min_peak_bound"):
+        rebuilt = _rebuilt_toppra_torque(cmp.methods[name], cmp, tr, wrench)
+        np.testing.assert_allclose(prof[name][1], rebuilt, rtol=1e-10, atol=1e-10)
+    # the wrench matters: without it the bound's profile peaks elsewhere
+    free = _rebuilt_toppra_torque(cmp.methods["min_peak_bound"], cmp, tr, None)
+    assert abs(np.abs(free).max() - cmp.methods["min_peak_bound"].value) > 0.01
+    assert png_size(plots.toppra_figure(cmp, width=800, height=600)) == (800, 600)
 
 
 def test_ct_figure_plots_the_applied_factor(sched_acc):

@@ -84,7 +84,7 @@ def test_auto_points_on_the_adept_cycle_and_peak_reduction():
     # independent peak computation, from derivatives on the scheduled grid itself
     before = np.abs(tr.joints.psi_ddot).max()
     after = np.abs(PoseTrajectory(r.times, tr.poses).joints.psi_ddot).max()
-    assert r.peaks["acceleration"]["reduction"] == pytest.approx(1 - after / before, abs=2e-3)
+    assert r.peaks["acceleration"].reduction == pytest.approx(1 - after / before, abs=2e-3)
     assert 1 - after / before > 0.12  # measured 15 %
 
 
@@ -93,9 +93,9 @@ def test_table1_points_report_what_they_do():
     tr = adept_cycle()
     r = schedule(tr, critical_points=TABLE1_POINTS, basis="acceleration")
     before = np.abs(tr.joints.psi_ddot).max(axis=0)
-    np.testing.assert_allclose(r.peaks["acceleration"]["original"], before, rtol=1e-12)
+    np.testing.assert_allclose(r.peaks["acceleration"].original, before, rtol=1e-12)
     after = np.abs(PoseTrajectory(r.times, tr.poses).joints.psi_ddot).max()
-    assert r.peaks["acceleration"]["reduction"] == pytest.approx(1 - after / before.max(), abs=2e-3)
+    assert r.peaks["acceleration"].reduction == pytest.approx(1 - after / before.max(), abs=2e-3)
 
 
 def test_auto_rule_on_a_single_synthetic_peak():
@@ -114,7 +114,7 @@ def test_empty_points_is_identity_and_cycle_time_rescales():
     tr = adept_cycle(samples=401)
     r = schedule(tr, critical_points=[], basis="acceleration")
     np.testing.assert_allclose(r.times, tr.times, atol=1e-15)
-    assert r.peaks["acceleration"]["reduction"] == pytest.approx(0, abs=1e-12)
+    assert r.peaks["acceleration"].reduction == pytest.approx(0, abs=1e-12)
     r2 = schedule(tr, critical_points=[], basis="acceleration", cycle_time=0.5)
     assert r2.times[-1] == pytest.approx(0.5, rel=1e-12)
     np.testing.assert_allclose(r2.original.psi_ddot, 4 * tr.joints.psi_ddot, rtol=1e-9, atol=1e-6)
@@ -176,8 +176,8 @@ def test_rms_is_over_each_grid_and_per_cycle_time():
     ):
         ref0 = np.sqrt(simpson(before**2, x=t0, axis=0) / T)
         ref1 = np.sqrt(simpson(after**2, x=r.times, axis=0) / T)
-        np.testing.assert_allclose(r.rms[key]["original"], ref0, rtol=1e-4)
-        np.testing.assert_allclose(r.rms[key]["scheduled"], ref1, rtol=1e-4)
+        np.testing.assert_allclose(r.rms[key].original, ref0, rtol=1e-4)
+        np.testing.assert_allclose(r.rms[key].scheduled, ref1, rtol=1e-4)
         assert np.abs(ref1 / ref0 - 1).max() > 1e-3  # the scheduled grid really is another one
 
 

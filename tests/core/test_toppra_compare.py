@@ -66,7 +66,7 @@ def test_fixed_duration_lasts_the_cycle_time(result):
     from pmc_core.topp import PosePath  # noqa: F401  (type of the path)
 
     total = 0.0
-    for grid, sd in zip(m.extra["grid"], m.extra["sd"], strict=True):
+    for grid, sd in zip(m.grid, m.sd, strict=True):
         dummy = _LinePath()
         total += ParametrizeConstAccel(dummy, grid, sd).duration
     assert abs(total - 1.0) < 1e-4
@@ -108,7 +108,7 @@ def test_grid_torque_keeps_the_limit_and_dense_exceedance_is_measured(result):
 
 def test_dense_torque_matches_an_independent_evaluation(result, cycle):
     m = result.methods["toppra_time_optimal"]
-    grid, sd = m.extra["grid"][0], m.extra["sd"][0]
+    grid, sd = m.grid[0], m.sd[0]
     path, _ = segment_path(cycle, 0, 500)
     # midpoints of each interval in time under constant sdd
     u = 0.5 * np.diff(sd**2) / np.diff(grid)
@@ -182,7 +182,7 @@ def test_compute_limit_raises_a_timeout_error(cycle):
 
 def test_given_points_add_ct_given(cycle):
     r = compare_toppra(cycle, gridpoints=100, critical_points=[(0.15, 0.5, 0.15)])
-    assert r.methods["ct_given"].extra["critical_points"] == [[0.15, 0.5, 0.15]]
+    assert r.methods["ct_given"].critical_points == [[0.15, 0.5, 0.15]]
 
 
 @pytest.mark.parametrize(

@@ -32,10 +32,10 @@ def test_adept_cycle_through_the_real_server(server):
     np.testing.assert_array_equal(data["torque"], ref.torque_scheduled)
     np.testing.assert_array_equal(data["joints"]["psi_dot"], ref.scheduled.psi_dot)
     np.testing.assert_array_equal(
-        data["peaks"]["torque"]["scheduled"], ref.peaks["torque"]["scheduled"]
+        data["peaks"]["torque"]["scheduled"], ref.peaks["torque"].scheduled
     )
-    assert data["peaks"]["torque"]["reduction"] == ref.peaks["torque"]["reduction"]
-    assert data["limits"]["scheduled"]["ok"] == ref.limits["scheduled"]["ok"]
+    assert data["peaks"]["torque"]["reduction"] == ref.peaks["torque"].reduction
+    assert data["limits"]["scheduled"]["ok"] == ref.limits.scheduled.ok
 
 
 def test_healthz_answers_while_a_large_request_computes(server):

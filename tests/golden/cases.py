@@ -136,8 +136,8 @@ def library_answer(frequency: float, wrench: list[float] | None, basis: str, poi
     out["torque_scheduled"] = r.torque_scheduled
     for b in r.peaks:
         pk = r.peaks[b]
-        out[f"peaks.{b}"] = [pk["original"], pk["scheduled"], pk["reduction"]]
-        out[f"rms.{b}"] = [r.rms[b]["original"], r.rms[b]["scheduled"]]
+        out[f"peaks.{b}"] = [pk.original, pk.scheduled, pk.reduction]
+        out[f"rms.{b}"] = [r.rms[b].original, r.rms[b].scheduled]
     return orjson.loads(orjson.dumps(out, option=orjson.OPT_SERIALIZE_NUMPY))
 
 

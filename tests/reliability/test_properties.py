@@ -124,14 +124,14 @@ def test_no_nan_in_any_output_for_a_reachable_trajectory(c, basis, payload, gain
     params = PMCParameters.from_dict({"payload": payload})
     r = schedule(PoseTrajectory(tr.times, tr.poses, params), basis=basis, gain=gain)
     arrays = [r.times, r.ct, *r.original.as_dict().values(), *r.scheduled.as_dict().values()]
-    arrays += [v for peaks in r.peaks.values() for v in (peaks["original"], peaks["scheduled"])]
+    arrays += [v for peaks in r.peaks.values() for v in (peaks.original, peaks.scheduled)]
     arrays += [v for rms in r.rms.values() for v in rms.values()]
     if basis == "torque":
         arrays += [r.torque_original, r.torque_scheduled]
     for a in arrays:
         assert np.isfinite(np.asarray(a, dtype=float)).all()
     assert all(math.isfinite(x) for p in r.critical_points for x in p)
-    assert all(math.isfinite(p["reduction"]) for p in r.peaks.values())
+    assert all(math.isfinite(p.reduction) for p in r.peaks.values())
 
 
 @pytest.fixture(scope="module")

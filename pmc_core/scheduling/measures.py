@@ -1,0 +1,173 @@
+"""What a schedule is judged by: peaks, RMS and limit checks of the original and the scheduled
+motion, the optimiser's report, and the status of a schedule with its messages table."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..params import PMCParameters
+
+Array = NDArray[np.float64]
+
+__all__ = [
+    "ScheduleStatus",
+    "SCHEDULE_MESSAGES",
+    "PeakStats",
+    "RmsStats",
+    "LimitCheck",
+    "Limits",
+    "OptimizerInfo",
+    "peak_stats",
+    "rms_stats",
+    "limits_of",
+]
+
+
+class ScheduleStatus(StrEnum):
+    """How a schedule was obtained (:attr:`ScheduleResult.status`)."""
+
+    OK = "ok"
+    OPTIMAL = "optimal"
+    IMPROVED = "improved"
+    NOT_IMPROVED = "not_improved"
+
+
+#: What each :class:`ScheduleStatus` means (the result's ``message`` adds the particulars).
+SCHEDULE_MESSAGES: dict[ScheduleStatus, str] = {
+    ScheduleStatus.OK: "scheduled with eq. 2's critical points (automatic or given)",
+    ScheduleStatus.OPTIMAL: "the optimiser converged to the C_t of the lowest peak",
+    ScheduleStatus.IMPROVED: "the optimiser stopped early at a C_t better than the automatic one",
+    ScheduleStatus.NOT_IMPROVED: "the optimiser found nothing better: the automatic schedule",
+}
+
+
+@dataclass(frozen=True)
+class PeakStats:
+    """Peak ``|y|`` per motor (4,) of one signal before and after scheduling.
+
+    ``reduction`` is the fraction by which the largest of the four peaks dropped.
+    """
+
+    original: Array
+    scheduled: Array
+    reduction: float
+
+
+@dataclass(frozen=True)
+class RmsStats:
+    """RMS over the cycle per motor (4,) of one signal before and after scheduling."""
+
+    original: Array
+    scheduled: Array
+
+
+@dataclass(frozen=True)
+class LimitCheck:
+    """Whether one motion keeps the motor limits, and by how much not.
+
+    ``peak_speed`` (rad/s) and ``peak_torque`` (N m) are the largest over samples and motors;
+    an exceedance is ``max(0, peak / limit - 1)``. The torque entries are ``None`` when no
+    torques were evaluated (acceleration basis).
+    """
+
+    peak_speed: float
+    speed_ok: bool
+    speed_exceedance: float
+    peak_torque: float | None
+    torque_ok: bool | None
+    torque_exceedance: float | None
+    ok: bool
+
+
+@dataclass(frozen=True)
+class Limits:
+    """The robot's limits and the check of the original and of the scheduled motion."""
+
+    tau_max: float
+    omega_max: float
+    original: LimitCheck
+    scheduled: LimitCheck
+
+
+@dataclass(frozen=True)
+class OptimizerInfo:
+    """The optimiser's report of an ``optimal`` schedule (:mod:`pmc_core.scheduling.optimal`).
+
+    ``coefficients``, ``knots`` (uniform, in t/T) and ``degree`` describe the spline form;
+    ``critical_points`` the eq. 2 form; ``peak`` and ``jerk_ratio`` are measured on the
+    candidate's grid when the optimiser returned one (``None`` otherwise).
+    """
+
+    form: str
+    solver: str
+    return_status: str
+    iterations: int
+    time_limit_s: float
+    solve_s: float
+    max_jerk_ratio: float | None
+    ct_bounds: tuple[float, float | None]
+    model_peak: float
+    auto_peak: float
+    auto_jerk_ratio: float
+    basis: str
+    compute_s: float
+    coefficients: list[float] | None = None
+    knots: list[float] | None = None
+    degree: int | None = None
+    critical_points: list[list[float]] | None = None
+    peak: float | None = None
+    jerk_ratio: float | None = None
+
+
+def peak_stats(original: Array, scheduled: Array) -> PeakStats:
+    """:class:`PeakStats` of a signal (N, 4) before and after."""
+    po, ps = np.abs(original).max(axis=0), np.abs(scheduled).max(axis=0)
+    top = float(po.max())
+    return PeakStats(po, ps, (top - float(ps.max())) / top if top > 0 else 0.0)
+
+
+def _rms(times: Array, y: Array) -> Array:
+    T = float(times[-1] - times[0])
+    return np.sqrt(np.trapezoid(y * y, times, axis=0) / T)
+
+
+def rms_stats(times: Array, original: Array, new_times: Array, scheduled: Array) -> RmsStats:
+    """:class:`RmsStats` of a signal, each on its own grid (trapezoidal rule)."""
+    return RmsStats(_rms(times, original), _rms(new_times, scheduled))
+
+
+def _check(P: PMCParameters, speed: Array, torque: Array | None) -> LimitCheck:
+    w = float(np.abs(speed).max())
+    speed_ok = w <= P.omega_max
+    tq = torque_ok = excess = None
+    if torque is not None:
+        tq = float(np.abs(torque).max())
+        torque_ok = tq <= P.tau_max
+        excess = max(0.0, tq / P.tau_max - 1.0)
+    return LimitCheck(
+        peak_speed=w,
+        speed_ok=speed_ok,
+        speed_exceedance=max(0.0, w / P.omega_max - 1.0),
+        peak_torque=tq,
+        torque_ok=torque_ok,
+        torque_exceedance=excess,
+        ok=speed_ok and torque_ok is not False,
+    )
+
+
+def limits_of(
+    P: PMCParameters,
+    speeds: tuple[Array, Array],
+    torques: tuple[Array, Array] | None,
+) -> Limits:
+    """:class:`Limits` of the original and the scheduled motion (speeds, torques (N, 4))."""
+    return Limits(
+        tau_max=P.tau_max,
+        omega_max=P.omega_max,
+        original=_check(P, speeds[0], None if torques is None else torques[0]),
+        scheduled=_check(P, speeds[1], None if torques is None else torques[1]),
+    )
