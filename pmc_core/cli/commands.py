@@ -36,6 +36,7 @@ __all__ = [
     "cmd_adept",
     "cmd_schedule",
     "cmd_compare",
+    "CONTROLLERS",
     "cmd_simulate",
     "run_sweep",
     "cmd_sweep",
@@ -163,7 +164,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-_CONTROLLERS = {"pid": ("pid", False), "lqr": ("lqr", False), "lqr-vs": ("lqr", True)}
+CONTROLLERS = {"pid": ("pid", False), "lqr": ("lqr", False), "lqr-vs": ("lqr", True)}
 
 
 def _control() -> Any:
@@ -177,7 +178,7 @@ def _control() -> Any:
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     simulate, _ = _control()
-    controller, vs = _CONTROLLERS[args.controller]
+    controller, vs = CONTROLLERS[args.controller]
     r = simulate.simulate_adept(
         args.frequency, controller, velocity_scheduling=vs or args.vs, samples=args.samples
     )

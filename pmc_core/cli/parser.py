@@ -6,7 +6,7 @@ import argparse
 from typing import Any
 
 from .commands import (
-    _CONTROLLERS,
+    CONTROLLERS,
     cmd_adept,
     cmd_compare,
     cmd_figures,
@@ -113,7 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_compare)
 
     p = command("simulate", help="closed loop on the Adept cycle (PID, LQR, LQR+VS)")
-    p.add_argument("--controller", choices=tuple(_CONTROLLERS), default="lqr")
+    p.add_argument("--controller", choices=tuple(CONTROLLERS), default="lqr")
     p.add_argument("--frequency", type=float, default=1.0, help="cycle frequency (Hz)")
     p.add_argument("--vs", action="store_true", help="with velocity scheduling")
     p.add_argument("--samples", type=int, default=1001)

@@ -223,3 +223,16 @@ def test_minimum_cycle_time_below_the_static_load_is_infeasible(cycle):
     for name in ("unscheduled", "ct_auto", "ct_optimal"):
         assert res.methods[name].status == "infeasible"
         assert "static load" in res.methods[name].message
+
+
+def test_a_candidate_the_grid_cannot_resolve_is_not_improved_not_an_error():
+    """At N = 501 the optimiser's spline C_t at 1 Hz is not resolved by the grid at the first
+    sample: the automatic schedule comes back with the reason (it was a 422 blaming
+    critical_points, which the caller never gave)."""
+    tr = adept_cycle(1.0, 501)
+    res = optimal_schedule(tr)
+    auto = schedule(tr)
+    assert res.status == "not_improved"
+    assert "cannot be applied on this grid" in res.message
+    np.testing.assert_array_equal(res.times, auto.times)
+    assert res.optimizer is not None and res.optimizer.peak is None
