@@ -1,6 +1,6 @@
 """Inverse and forward kinematics of the PMC, Jacobians and workspace checks (eq. 3).
 
-Conventions (PMC_MODEL.md sections 1-2): a pose is ``x = [xc, yc, zc, phi]`` (m, m, m, rad);
+Conventions (docs/model.md section 1-2): a pose is ``x = [xc, yc, zc, phi]`` (m, m, m, rad);
 the motor angles are ``psi = [psi_1L, psi_1R, psi_2L, psi_2R]`` (rad); the C-drive outputs are
 ``d = [u1, theta1, u2, theta2]`` and ``psi = J_C d``.
 
@@ -54,7 +54,10 @@ def as_samples(values: ArrayLike, field: str, width: int = 4) -> tuple[Array, bo
 
 
 def drive_matrix(params: PMCParameters | None = None) -> Array:
-    """The C-drive Jacobian ``J_C`` of eq. 3b, ``psi = J_C d`` (G in both blocks, card sec. 2)."""
+    """The C-drive Jacobian ``J_C`` of eq. 3b, ``psi = J_C d``.
+
+    ``G`` in both blocks (docs/model.md section 2).
+    """
     P = or_default(params)
     a, b = TWO_PI / P.p, P.G
     return np.array([[a, b, 0, 0], [-a, b, 0, 0], [0, 0, a, b], [0, 0, -a, b]], dtype=float)
@@ -108,7 +111,7 @@ def validate_poses(
     poses : array_like, shape (N, 4) or (4,)
         ``[xc, yc, zc, phi]`` in m and rad.
     cos_beta_max : float
-        Singularity margin: ``|cos beta_i|`` must not exceed it (card section 2).
+        Singularity margin: ``|cos beta_i|`` must not exceed it (docs/model.md section 2).
 
     Returns
     -------
@@ -212,7 +215,7 @@ def inverse_kinematics(
     poses : array_like, shape (N, 4) or (4,)
         ``[xc, yc, zc, phi]`` in m, m, m, rad.
     params : PMCParameters, optional
-        Defaults to the card's parameter set.
+        Defaults to the default parameter set (docs/model.md section 4).
     check : bool
         Validate the workspace first (raise :class:`UnreachablePoseError`).
     cos_beta_max : float
@@ -228,7 +231,7 @@ def inverse_kinematics(
 
 
 def forward_kinematics(psi: ArrayLike, params: PMCParameters | None = None) -> Array:
-    """Closed-form forward kinematics (card section 2): motor angles (N, 4) -> poses (N, 4).
+    """Closed-form forward kinematics (docs/model.md section 2.5): psi (N, 4) -> poses (N, 4).
 
     ``d = J_C^-1 psi`` gives ``xc, yc, theta1, theta2``; each nut height follows from
     ``|P_i - E_i| = l`` on the branch that :func:`inverse_kinematics` uses (the nut below the
@@ -256,7 +259,8 @@ def forward_kinematics(psi: ArrayLike, params: PMCParameters | None = None) -> A
         root = np.sqrt(rad)
         h_lo, h_hi = ez - root, ez + root
         # keep the root whose IK elbow angle equals g (the IK branch); when both roots map to
-        # the same elbow (two assembly modes of the nut), the card's branch below the elbow
+        # the same elbow (two assembly modes of the nut), the branch below the elbow
+        # (docs/model.md section 2.4)
         g_lo, _, _ = _limb_geometry(w, h_lo, P)
         g_hi, _, _ = _limb_geometry(w, h_hi, P)
         err_lo = np.abs(np.angle(np.exp(1j * (g_lo - g))))

@@ -1,4 +1,4 @@
-"""Robot parameters: the default set of PMC_MODEL.md section 4."""
+"""Robot parameters: the default set of docs/model.md section 4."""
 
 from __future__ import annotations
 
@@ -64,7 +64,7 @@ _NON_NEGATIVE = frozenset({"payload", "b_motor", "g"})
 
 @dataclass(frozen=True)
 class PMCParameters:
-    """Geometry, inertia, friction and limits of the PMC (PMC_MODEL.md section 4).
+    """Geometry, inertia, friction and limits of the PMC (docs/model.md section 4).
 
     All values SI. Construct with keywords, e.g. ``PMCParameters(p=0.05, G=50.0)``;
     values are validated and a :class:`~pmc_core.errors.ParameterError` names the field.

@@ -1,5 +1,5 @@
 """Pose trajectories: validated samples, derivatives on non-uniform grids, joint profiles,
-and the reference Adept test cycle (PMC_MODEL.md section 5)."""
+and the reference Adept test cycle (docs/model.md section 5)."""
 
 from __future__ import annotations
 
@@ -195,7 +195,10 @@ def adept_pose(
     lift: float = 0.025,
     rotation: float = -np.pi,
 ) -> Array:
-    """Pose of the go leg at path parameter ``s`` in [0, 1] (card section 5), shape (N, 4)."""
+    """Pose of the go leg at path parameter ``s`` in [0, 1], shape (N, 4).
+
+    docs/model.md section 5.
+    """
     s = np.asarray(s, dtype=float)
     ux, uy = direction
     norm = float(np.hypot(ux, uy))
@@ -218,7 +221,7 @@ def adept_cycle(
     rotation: float = -np.pi,
     params: PMCParameters | None = None,
 ) -> PoseTrajectory:
-    """The reference Adept test cycle of PMC_MODEL.md section 5.
+    """The reference Adept test cycle of docs/model.md section 5.
 
     Go leg on ``[0, T/2]``: ``tau = 2t/T``, ``s = 35 tau^4 - 84 tau^5 + 70 tau^6 - 20 tau^7``,
     ``(xc, yc) = A + s (B - A)``, ``zc = A_z + lift (1 - (2s - 1)^8)``, ``phi = rotation * s``;

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from typing import Any
 
+from ..defaults import DEFAULT_GRIDPOINTS
 from .commands import (
     CONTROLLERS,
     cmd_adept,
@@ -15,7 +17,7 @@ from .commands import (
     cmd_sweep,
 )
 
-__all__ = ["add_units", "add_figure", "add_robot", "build_parser"]
+__all__ = ["COMMANDS", "add_figure", "add_robot", "add_units", "build_parser"]
 
 
 def add_units(p: argparse.ArgumentParser) -> None:
@@ -45,12 +47,100 @@ def add_robot(p: argparse.ArgumentParser) -> None:
         "--robot",
         action="append",
         metavar="NAME=VALUE",
-        help="override a robot parameter (model card names, SI), repeatable",
+        help="override a robot parameter (names of docs/model.md section 4, SI), repeatable",
     )
     p.add_argument("--payload", type=float, help="payload at C (kg)")
 
 
+Adder = Callable[..., argparse.ArgumentParser]
+
+
+def _adept(command: Adder) -> None:
+    p = command("adept", help="write the reference Adept cycle (CSV, or JSON by suffix)")
+    p.add_argument("--frequency", type=float, default=1.0, help="cycles per second (Hz)")
+    p.add_argument("--samples", type=int, default=1001, help="samples, both ends included")
+    p.add_argument("-o", "--output", help="file (.csv or .json); default: CSV on stdout")
+    add_units(p)
+    p.set_defaults(func=cmd_adept)
+
+
+def _schedule(command: Adder) -> None:
+    p = command("schedule", help="velocity scheduling with C_t (eq. 1-2)")
+    p.add_argument("input", help="trajectory: .csv (t,x,y,z,phi), .json, or - (CSV on stdin)")
+    p.add_argument(
+        "--points", help="'auto' (default), 'optimal', 'table1', 't,A,B;t,A,B' or a .json file"
+    )
+    p.add_argument("--basis", choices=("torque", "acceleration"), help="default torque")
+    p.add_argument("--cycle-time", type=float, help="T (s); default: the trajectory's duration")
+    p.add_argument("--gain", type=float, help="gain of the automatic rule (default: the library's)")
+    p.add_argument("-o", "--output", help="result JSON (- for stdout): POST /v1/schedule's answer")
+    p.add_argument(
+        "--plot-kind",
+        choices=("torque", "acceleration", "ct"),
+        help="figure of --plot (default torque, or acceleration without torques)",
+    )
+    add_units(p)
+    add_robot(p)
+    add_figure(p, "the torques (or --plot-kind) before and after")
+    p.set_defaults(func=cmd_schedule)
+
+
+def _compare(command: Adder) -> None:
+    p = command("compare", help="C_t against TOPP-RA and the peak-torque bound")
+    p.add_argument("input", help="trajectory: .csv, .json or -")
+    p.add_argument("--points", help="critical points for 'ct_given' (see schedule)")
+    p.add_argument("--gridpoints", type=int, default=DEFAULT_GRIDPOINTS, help="TOPP-RA gridpoints")
+    p.add_argument("--torque-limit", type=float, help="motor torque limit (N·m)")
+    p.add_argument("-o", "--output", help="result JSON (- for stdout): the HTTP answer's")
+    add_units(p)
+    add_robot(p)
+    add_figure(p, "torque against normalised time per method")
+    p.set_defaults(func=cmd_compare)
+
+
+def _simulate(command: Adder) -> None:
+    p = command("simulate", help="closed loop on the Adept cycle (PID, LQR, LQR+VS)")
+    p.add_argument("--controller", choices=tuple(CONTROLLERS), default="lqr")
+    p.add_argument("--frequency", type=float, default=1.0, help="cycle frequency (Hz)")
+    p.add_argument("--vs", action="store_true", help="with velocity scheduling")
+    p.add_argument("--samples", type=int, default=1001)
+    p.add_argument("-o", "--output", help="result JSON (- for stdout): the HTTP answer's")
+    add_figure(p, "the tracking error")
+    p.set_defaults(func=cmd_simulate)
+
+
+def _sweep(command: Adder) -> None:
+    p = command("sweep", help="PID / LQR / LQR+VS over frequencies (paper Fig. 8)")
+    p.add_argument("--frequencies", type=float, nargs="+", default=[1.0, 2.0, 3.0, 4.0])
+    p.add_argument("-o", "--output", help="rows as JSON (- for stdout)")
+    add_figure(p, "the max torque per scheme and frequency")
+    p.set_defaults(func=cmd_sweep)
+
+
+def _figures(command: Adder) -> None:
+    p = command("figures", help="every figure of the paper's sections 2-5")
+    p.add_argument("directory")
+    p.add_argument("--format", choices=("png", "svg"), default="png")
+    p.add_argument("--width", type=int, default=1200)
+    p.add_argument("--height", type=int, default=800)
+    p.add_argument("--samples", type=int, default=1001, help="samples of the Adept cycle")
+    p.add_argument(
+        "--frequencies",
+        type=float,
+        nargs="+",
+        default=[1.0, 2.0, 3.0, 4.0],
+        help="cycle frequencies of the controller sweep (Hz)",
+    )
+    p.set_defaults(func=cmd_figures)
+
+
+#: The subcommands, in the order ``pmc --help`` lists them.
+COMMANDS = (_adept, _schedule, _compare, _simulate, _sweep, _figures)
+
+
 def build_parser() -> argparse.ArgumentParser:
+    """The parser of ``pmc``: global ``-q``/``--debug`` (also after the command) and one
+    subparser per entry of :data:`COMMANDS`."""
     ap = argparse.ArgumentParser(
         prog="pmc",
         description="Velocity scheduling, dynamics and control of the PMC.",
@@ -75,70 +165,6 @@ def build_parser() -> argparse.ArgumentParser:
     def command(name: str, **kw: Any) -> argparse.ArgumentParser:
         return sub.add_parser(name, parents=[common], **kw)
 
-    p = command("adept", help="write the reference Adept cycle (CSV, or JSON by suffix)")
-    p.add_argument("--frequency", type=float, default=1.0, help="cycles per second (Hz)")
-    p.add_argument("--samples", type=int, default=1001, help="samples, both ends included")
-    p.add_argument("-o", "--output", help="file (.csv or .json); default: CSV on stdout")
-    add_units(p)
-    p.set_defaults(func=cmd_adept)
-
-    p = command("schedule", help="velocity scheduling with C_t (eq. 1-2)")
-    p.add_argument("input", help="trajectory: .csv (t,x,y,z,phi), .json, or - (CSV on stdin)")
-    p.add_argument(
-        "--points", help="'auto' (default), 'optimal', 'table1', 't,A,B;t,A,B' or a .json file"
-    )
-    p.add_argument("--basis", choices=("torque", "acceleration"), help="default torque")
-    p.add_argument("--cycle-time", type=float, help="T (s); default: the trajectory's duration")
-    p.add_argument("--gain", type=float, help="gain of the automatic rule (default: the library's)")
-    p.add_argument("-o", "--output", help="result JSON (- for stdout)")
-    p.add_argument(
-        "--plot-kind",
-        choices=("torque", "acceleration", "ct"),
-        help="figure of --plot (default torque, or acceleration without torques)",
-    )
-    add_units(p)
-    add_robot(p)
-    add_figure(p, "the torques (or --plot-kind) before and after")
-    p.set_defaults(func=cmd_schedule)
-
-    p = command("compare", help="C_t against TOPP-RA and the peak-torque bound")
-    p.add_argument("input", help="trajectory: .csv, .json or -")
-    p.add_argument("--points", help="critical points for 'ct_given' (see schedule)")
-    p.add_argument("--gridpoints", type=int, default=1000, help="TOPP-RA gridpoints")
-    p.add_argument("--torque-limit", type=float, help="motor torque limit (N·m)")
-    p.add_argument("-o", "--output", help="result JSON (- for stdout)")
-    add_units(p)
-    add_robot(p)
-    add_figure(p, "torque against normalised time per method")
-    p.set_defaults(func=cmd_compare)
-
-    p = command("simulate", help="closed loop on the Adept cycle (PID, LQR, LQR+VS)")
-    p.add_argument("--controller", choices=tuple(CONTROLLERS), default="lqr")
-    p.add_argument("--frequency", type=float, default=1.0, help="cycle frequency (Hz)")
-    p.add_argument("--vs", action="store_true", help="with velocity scheduling")
-    p.add_argument("--samples", type=int, default=1001)
-    p.add_argument("-o", "--output", help="result JSON (- for stdout)")
-    add_figure(p, "the tracking error")
-    p.set_defaults(func=cmd_simulate)
-
-    p = command("sweep", help="PID / LQR / LQR+VS over frequencies (paper Fig. 8)")
-    p.add_argument("--frequencies", type=float, nargs="+", default=[1.0, 2.0, 3.0, 4.0])
-    p.add_argument("-o", "--output", help="rows as JSON (- for stdout)")
-    add_figure(p, "the max torque per scheme and frequency")
-    p.set_defaults(func=cmd_sweep)
-
-    p = command("figures", help="every figure of the paper's sections 2-5")
-    p.add_argument("directory")
-    p.add_argument("--format", choices=("png", "svg"), default="png")
-    p.add_argument("--width", type=int, default=1200)
-    p.add_argument("--height", type=int, default=800)
-    p.add_argument("--samples", type=int, default=1001, help="samples of the Adept cycle")
-    p.add_argument(
-        "--frequencies",
-        type=float,
-        nargs="+",
-        default=[1.0, 2.0, 3.0, 4.0],
-        help="cycle frequencies of the controller sweep (Hz)",
-    )
-    p.set_defaults(func=cmd_figures)
+    for add in COMMANDS:
+        add(command)
     return ap

@@ -1,4 +1,4 @@
-"""Control of the PMC (paper section 5, card section 7).
+"""Control of the PMC (paper section 5, docs/model.md section 7).
 
 - :mod:`.normalized`: normalised states ``sigma`` (eq. 6-9), weighted-Frobenius condition number;
 - :mod:`.lqr`: per-C-drive LQR from the CARE with cross term (eq. 10-17);

@@ -1,4 +1,4 @@
-"""Per-C-drive LQR in normalised variables (paper eq. 10-17, card section 7).
+"""Per-C-drive LQR in normalised variables (paper eq. 10-17, docs/model.md section 7).
 
 Model of each C-drive (eq. 10): ``M* psi_ddot + D* psi_dot = tau`` on its two motors, with
 ``M*`` that drive's 2x2 block of the 11-body motor-space inertia ``I(psi)`` at one design pose
@@ -15,7 +15,7 @@ own LQR: the CARE is solved per drive on its 4 states and 2 inputs, and ``K`` (4
 block-structured. ``Q``, ``R`` and ``N`` therefore must not couple the two drives.
 
 Control law (eq. 17): ``tau = K (sigma_d - sigma) + tau_d`` with ``tau_d`` the inverse
-dynamics of the desired motion (section 3 of the card).
+dynamics of the desired motion (docs/model.md section 3).
 
 Default weights (in the homogeneous m/s units of ``sigma``): ``Q = diag(Q_P 1_4, Q_V 1_4)``,
 ``R = R_TAU 1_4``, ``N = 0`` (:data:`DEFAULT_Q_P`, :data:`DEFAULT_Q_V`, :data:`DEFAULT_R`).
@@ -66,7 +66,7 @@ DRIVE_INDICES: tuple[tuple[int, int], tuple[int, int]] = ((0, 1), (2, 3))
 def design_pose(trajectory_poses: ArrayLike) -> Array:
     """Default design pose of a general trajectory: its middle sample ``poses[N // 2]``.
 
-    For the Adept cycle the card prescribes the mid pose of the path, ``adept_pose(0.5)``
+    For the Adept cycle docs/model.md prescribes the mid pose of the path, ``adept_pose(0.5)``
     (``s = 0.5``, lifted), which the sweep and the service pass explicitly; the middle *time*
     sample of the Adept cycle is the far end B of the go leg.
     """
@@ -154,7 +154,7 @@ def _check_weights(
             if np.any(m[np.ix_(r_, c_)] != 0.0):
                 raise ParameterError(
                     f"{name}: entries coupling C-drive 1 and C-drive 2 must be zero "
-                    "(one LQR per drive, card section 7)",
+                    "(one LQR per drive, docs/model.md section 7)",
                     field=name,
                 )
     # the cost must be positive semidefinite: [[Q, N], [N^T, R]] >= 0

@@ -1,4 +1,4 @@
-"""Normalised, dimensionally homogeneous controller states (paper eq. 6-9, card section 7).
+"""Normalised, dimensionally homogeneous controller states (paper eq. 6-9, docs/model.md section 7).
 
 With the cycle frequency ``f`` (Hz), the C-drive pitch ``p`` and the gear ratio ``G``, the
 motor angles ``psi`` (rad) and rates ``psi_dot`` (rad/s) map to

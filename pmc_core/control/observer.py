@@ -1,4 +1,5 @@
-"""Minimum-order Luenberger observer of the velocity states (paper eq. 19-23, card section 7).
+"""Minimum-order Luenberger observer of the velocity states (paper eq. 19-23, docs/model.md
+section 7).
 
 Partition ``A = [[0, A12], [0, A22]]``, ``B = [[0], [B2]]`` (eq. 19; ``sigma_p`` is measured
 through ``psi``, ``sigma_v`` is not). With ``kappa = sigma_v - L sigma_p`` (eq. 20a),

@@ -55,7 +55,7 @@ def inverse_dynamics(
         Include ``gamma`` / ``delta``.
     coulomb : float
         Coulomb friction torque magnitude per motor (N m), smoothed as
-        ``coulomb * tanh(psi_dot / COULOMB_SPEED)``; default 0 (card: off).
+        ``coulomb * tanh(psi_dot / COULOMB_SPEED)``; default 0 (docs/model.md: off).
 
     Returns
     -------
@@ -64,7 +64,8 @@ def inverse_dynamics(
 
     References
     ----------
-    Paper eq. 4a-4c, 5 (NOC). The projected-acceleration evaluation is in the module doc.
+    Paper eq. 4a-4c and eq. 5 (NOC). The projected-acceleration evaluation is in
+    :mod:`pmc_core.dynamics.noc`.
     """
     P = or_default(params)
     x, xd, xdd, single = pose_state(poses, velocities, accelerations, P, check)

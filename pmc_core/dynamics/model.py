@@ -29,7 +29,7 @@ __all__ = [
 ]
 
 
-#: The 11 bodies in the order of the card (section 3) and of :func:`twist_shaping`.
+#: The 11 bodies in the order of docs/model.md section 3 and of :func:`twist_shaping`.
 BODY_NAMES: tuple[str, ...] = (
     "screw_1L",
     "screw_1R",
@@ -115,7 +115,7 @@ def _twist_rows(x: Array, P: PMCParameters) -> tuple[list[tuple[int, int, float]
 def inertia_dyads(params: PMCParameters | None = None) -> Array:
     """The 6x6 inertia dyads ``M_i = diag(I_i, m_i 1)`` of the 11 bodies, shape (11, 6, 6).
 
-    ``I_i`` is the axial inertia times the dyad of the body's fixed rotation axis (the card
+    ``I_i`` is the axial inertia times the dyad of the body's fixed rotation axis (the model
     gives only that moment; the others never enter, as ``omega_i`` stays on the axis).
     Screws carry no mass term (their centre of mass does not move).
     """

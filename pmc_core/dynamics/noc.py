@@ -1,4 +1,4 @@
-"""The fast path of the natural orthogonal complement (paper eq. 4a-4c, 5).
+"""The fast path of the natural orthogonal complement (paper eq. 4a-4c and eq. 5).
 
 Every body rotates about a fixed-direction axis (drive axis X or Y, or Z for the peppermill)
 and its inertia is given about that axis, so ``W_i M_i t_i = 0`` and each angular momentum is

@@ -4,10 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-if TYPE_CHECKING:  # pragma: no cover
-    pass
 from ..scheduling import schedule
 from ..scheduling.result import ScheduleResult
 from ..trajectory import adept_cycle

@@ -15,11 +15,12 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from ..errors import ParameterError
+from ..scheduling.ct import CriticalPoint
+
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
-from ..errors import ParameterError
-from ..scheduling.ct import CriticalPoint
 
 __all__ = [
     "FORMATS",

@@ -7,9 +7,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-
-if TYPE_CHECKING:  # pragma: no cover
-    from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 from ..errors import ParameterError
@@ -32,6 +29,10 @@ from .render import (
     style_axes,
     suptitle,
 )
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 Array = NDArray[np.float64]
 
@@ -115,34 +116,10 @@ def _profile_panels(
     suptitle(fig, title, f)
 
 
-def ct_construction(
-    cycle_time: float = 1.0,
-    critical_points: Sequence[CriticalPoint] = TABLE1_POINTS,
-    *,
-    fmt: Format = "png",
-    width: int = DEFAULT_WIDTH,
-    height: int = DEFAULT_HEIGHT,
-    path: str | Path | None = None,
-) -> bytes:
-    """Paper Fig. 1: (a) the scaling function of eq. 1, whose area exceeds ``T``; (b) eq. 2,
-    scaled so that the area above ``C_t = 1`` (slowed) equals the area below (sped up).
-
-    Parameters
-    ----------
-    cycle_time : float
-        ``T`` (s).
-    critical_points : sequence of (t_i/T, A_i, B_i/T)
-        Default: paper Table 1.
-    """
-    f = prepare(fmt, width, height)
-    pts = list(critical_points)
-    T = float(cycle_time)
-    t = np.linspace(0.0, T, 2001)
-    scale = T / (T + ct_integral(T, pts))
-    c2 = ct(t, T, pts)
-    c1 = c2 / scale
-    fig = new_figure(width, height, 2, 1, sharex=True)
-    a, b = fig.axes
+def _eq1_panel(
+    a: Axes, f: Mapping[str, float], t: Array, c1: Array, T: float, pts: list[CriticalPoint]
+) -> None:
+    """Fig. 1a: eq. 1 with its added time, each point's peak and scheduled region ``2 B_i``."""
     a.plot(t, c1, color=COLORS[0], lw=2, label="$C_t$, eq. 1")
     a.fill_between(
         t,
@@ -189,6 +166,37 @@ def ct_construction(
         "",
         "$C_t$ (–)",
     )
+
+
+def ct_construction(
+    cycle_time: float = 1.0,
+    critical_points: Sequence[CriticalPoint] = TABLE1_POINTS,
+    *,
+    fmt: Format = "png",
+    width: int = DEFAULT_WIDTH,
+    height: int = DEFAULT_HEIGHT,
+    path: str | Path | None = None,
+) -> bytes:
+    """Paper Fig. 1: (a) the scaling function of eq. 1, whose area exceeds ``T``; (b) eq. 2,
+    scaled so that the area above ``C_t = 1`` (slowed) equals the area below (sped up).
+
+    Parameters
+    ----------
+    cycle_time : float
+        ``T`` (s).
+    critical_points : sequence of (t_i/T, A_i, B_i/T)
+        Default: paper Table 1.
+    """
+    f = prepare(fmt, width, height)
+    pts = list(critical_points)
+    T = float(cycle_time)
+    t = np.linspace(0.0, T, 2001)
+    scale = T / (T + ct_integral(T, pts))
+    c2 = ct(t, T, pts)
+    c1 = c2 / scale
+    fig = new_figure(width, height, 2, 1, sharex=True)
+    a, b = fig.axes
+    _eq1_panel(a, f, t, c1, T, pts)
     above, below = np.maximum(c2 - 1, 0), np.maximum(1 - c2, 0)
     b.plot(t, c2, color=COLORS[0], lw=2, label=f"$C_t$, eq. 2 (eq. 1 × {scale:.4f})")
     b.fill_between(

@@ -8,8 +8,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-if TYPE_CHECKING:  # pragma: no cover (pmc_core.topp loads toppra)
-    from ..topp import ToppraComparison
 from .render import (
     COLORS,
     DEFAULT_HEIGHT,
@@ -21,6 +19,9 @@ from .render import (
     style_axes,
     suptitle,
 )
+
+if TYPE_CHECKING:  # pragma: no cover (pmc_core.topp loads toppra)
+    from ..topp import ToppraComparison
 
 Array = NDArray[np.float64]
 

@@ -130,7 +130,7 @@ def scale_steps(
     """Scheduled grid and per-step factor: ``dt'_k = c C(t_k) dt_k``, ``sum dt' = T``.
 
     ``times`` must already span ``cycle_time``; ``C`` is evaluated at the start of each step
-    and ``c`` normalises on this discrete grid (card section 6). Returns ``(times', ct)``
+    and ``c`` normalises on this discrete grid (docs/model.md section 6). Returns ``(times', ct)``
     with ``ct`` of shape (N-1,): ``dt'_k / dt_k``.
     """
     t0 = times[0]

@@ -1,9 +1,9 @@
 """The C_t that minimises the peak motor torque at a fixed cycle time .
 
 The scheduled motion keeps every pose sample and changes only the time steps,
-``dt'_k = C_k dt_k`` (card section 6). Take the path parameter ``s`` to be the *original* time
-``t``. A re-timing ``t'(t)`` with ``s1 = dt'/dt``, ``s2 = d^2t'/dt^2`` at each sample has
-``s_dot = 1/s1`` and ``s_ddot = -s2/s1^3``, so the scheduled torque at sample ``k`` is
+``dt'_k = C_k dt_k`` (docs/model.md section 6). Take the path parameter ``s`` to be the
+*original* time ``t``. A re-timing ``t'(t)`` with ``s1 = dt'/dt``, ``s2 = d^2t'/dt^2`` at each
+sample has ``s_dot = 1/s1`` and ``s_ddot = -s2/s1^3``, so the scheduled torque at sample ``k`` is
 
     tau_k = a_k (-s2_k / s1_k^3) + b_k / s1_k^2 + c_k + f_k / s1_k,
 
