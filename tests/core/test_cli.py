@@ -338,3 +338,16 @@ def test_figures_writes_every_paper_figure(tmp_path, capsys):
         with Image.open(out / f"{name}.png") as img:
             img.load()
             assert img.size == (600, 400)
+
+
+def test_python_m_pmc_core_prints_the_summary_and_starts_no_server():
+    """The library's entry point never starts the service (that is ``python -m app``)."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "pmc_core"], capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert lines[0] == "Adept cycle, 1 Hz, N = 1001"
+    ref = schedule(adept_cycle(), basis="torque").peaks["torque"]
+    assert f"({100 * ref.reduction:.1f} % lower)" in lines[1]
+    assert "python -m app" in proc.stdout
