@@ -6,6 +6,8 @@ default of the function it governs (named in its comment), so the library and th
 cannot disagree.
 """
 
+from typing import Final
+
 __all__ = [
     "COS_BETA_MAX",
     "MIN_SAMPLES",
@@ -19,7 +21,10 @@ __all__ = [
     "MIN_SEGMENT_INTERVALS",
     "MAX_GRIDPOINTS",
     "DEFAULT_COMPUTE_LIMIT",
+    "DEFAULT_DISCRETIZATION",
+    "DEFAULT_CONTROLLER",
     "DEFAULT_CONTROL_RATE",
+    "PLANT_SUBSTEPS",
     "PID_BANDWIDTH_HZ",
     "PID_BANDWIDTH_MAX_HZ",
     "OBSERVER_POLE_FACTOR",
@@ -72,11 +77,17 @@ MIN_SEGMENT_INTERVALS = 20
 MAX_GRIDPOINTS = 20000
 #: Default compute budget per comparison (s).
 DEFAULT_COMPUTE_LIMIT = 10.0
+#: Default discretisation scheme of toppra: constraints at the start of each grid interval.
+DEFAULT_DISCRETIZATION: Final = "collocation"
 
 # --- closed loop (pmc_core.control.closed_loop)
 
+#: Default controller: LQR with observer and feed-forward (eq. 17); ``"pid"`` the baseline.
+DEFAULT_CONTROLLER: Final = "lqr"
 #: Default controller sampling rate (Hz).
 DEFAULT_CONTROL_RATE = 2000.0
+#: Default plant RK4 steps per controller sample.
+PLANT_SUBSTEPS = 1
 
 # --- PID (pmc_core.control.pid)
 

@@ -41,7 +41,13 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import make_interp_spline
 
 from .. import dynamics
-from ..defaults import DEFAULT_CONTROL_RATE, OBSERVER_POLE_FACTOR, PID_BANDWIDTH_HZ
+from ..defaults import (
+    DEFAULT_CONTROL_RATE,
+    DEFAULT_CONTROLLER,
+    OBSERVER_POLE_FACTOR,
+    PID_BANDWIDTH_HZ,
+    PLANT_SUBSTEPS,
+)
 from ..errors import ParameterError, PmcError
 from ..kinematics import inverse_kinematics, jacobian, joint_derivatives, validate_poses
 from ..params import PMCParameters
@@ -185,7 +191,7 @@ def _desired(trajectory: PoseTrajectory, times: Array) -> tuple[Array, Array, Ar
 def simulate_closed_loop(
     trajectory: PoseTrajectory,
     *,
-    controller: Controller = "lqr",
+    controller: Controller = DEFAULT_CONTROLLER,
     params: PMCParameters | None = None,
     model_params: PMCParameters | None = None,
     unknown_payload: float = 0.0,
@@ -200,7 +206,7 @@ def simulate_closed_loop(
     observer_initial_error: ArrayLike | None = None,
     pid_bandwidth: float = PID_BANDWIDTH_HZ,
     control_rate: float = DEFAULT_CONTROL_RATE,
-    plant_substeps: int = 1,
+    plant_substeps: int = PLANT_SUBSTEPS,
     tau_max: float | None = None,
     encoder_counts: int | None = None,
     noise_std: float = 0.0,
@@ -477,7 +483,7 @@ def simulate_closed_loop(
 
 def simulate_adept(
     frequency: float = 1.0,
-    controller: Controller = "lqr",
+    controller: Controller = DEFAULT_CONTROLLER,
     *,
     velocity_scheduling: bool = False,
     samples: int = 1001,

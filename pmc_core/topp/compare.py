@@ -56,6 +56,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..defaults import (
     DEFAULT_COMPUTE_LIMIT,
+    DEFAULT_DISCRETIZATION,
     DEFAULT_GRIDPOINTS,
     MAX_GRIDPOINTS,
     MIN_SEGMENT_INTERVALS,
@@ -147,7 +148,7 @@ def compare_toppra(
     velocity_limit: ArrayLike | float | None = None,
     gridpoints: int = DEFAULT_GRIDPOINTS,
     compute_limit: float = DEFAULT_COMPUTE_LIMIT,
-    discretization: str = "collocation",
+    discretization: str = DEFAULT_DISCRETIZATION,
     basis: Basis = "torque",
     gain: float | None = None,
     max_jerk_ratio: float | None = None,
