@@ -1,6 +1,6 @@
 """``create_app()``: routers, middleware, error handlers, offline docs, stable operationIds.
 
-Run it with ``python -m pmc_core`` (see :mod:`app.server`) or
+Run it with ``python -m app`` (see :mod:`app.server`) or
 ``uvicorn --factory app.main:create_app``.
 """
 
@@ -18,11 +18,11 @@ from starlette.concurrency import run_in_threadpool
 from pmc_core import __version__ as core_version
 
 from . import __version__
-from .config import Settings, get_settings
-from .deps import ApiKeyMiddleware, require_api_key
-from .errors import install_error_handlers
-from .limits import BodyLimitMiddleware
-from .metrics import Metrics, MetricsMiddleware
+from .core.deps import require_api_key
+from .core.errors import install_error_handlers
+from .core.metrics import Metrics
+from .core.middleware import ApiKeyMiddleware, BodyLimitMiddleware, MetricsMiddleware
+from .core.settings import Settings, get_settings
 from .routes import (
     compare,
     cycle_time,

@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .config import Settings
+from .core.settings import Settings
 from .main import create_app
 
 __all__ = ["DEFAULT_PATH", "render", "spec"]

@@ -1,4 +1,4 @@
-"""``serve()``: start uvicorn from the settings (``make run``, ``python -m pmc_core``)."""
+"""``serve()``: start uvicorn from the settings (``make run``, ``python -m app``)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import sys
 
 import uvicorn
 
-from .config import Settings, get_settings
+from .core.settings import Settings, get_settings
 
 __all__ = ["serve", "uvicorn_options"]
 

@@ -26,7 +26,7 @@ from pmc_core import (
     schedule,
 )
 
-from .errors import ApiError
+from .core.errors import ApiError
 from .schemas import ScheduleRequest, Units
 
 __all__ = [

@@ -9,9 +9,9 @@ from fastapi import APIRouter
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
-from ..deps import SettingsDep
-from ..errors import ApiError
-from ..routing import FastJSONRoute
+from ..core.deps import SettingsDep
+from ..core.errors import ApiError
+from ..core.routing import FastJSONRoute
 from ..schemas import ErrorBody
 from ..schemas_compare import CompareToppraRequest, CompareToppraResponse
 from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encode

@@ -9,8 +9,8 @@ from fastapi import APIRouter
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
-from ..deps import SettingsDep
-from ..routing import FastJSONRoute
+from ..core.deps import SettingsDep
+from ..core.routing import FastJSONRoute
 from ..schemas import ErrorBody
 from ..schemas_cycle_time import MinimumCycleTimeRequest, MinimumCycleTimeResponse
 from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encode

@@ -17,13 +17,13 @@ from fastapi import APIRouter, Header, Query
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
-from ..deps import SettingsDep
-from ..errors import ApiError
+from ..core.deps import SettingsDep
+from ..core.errors import ApiError
+from ..core.routing import CSV_OPENAPI, CsvOrJSONRoute
 from ..schemas import ErrorBody, ScheduleRequest
 from ..schemas_compare import CompareToppraRequest
 from ..service import schedule_request
 from .compare import compare_request
-from .schedule import CSV_OPENAPI, CsvOrJSONRoute
 
 __all__ = ["choose_format", "router"]
 

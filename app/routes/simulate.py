@@ -11,9 +11,9 @@ from starlette.concurrency import run_in_threadpool
 
 from pmc_core import PMCParameters, PoseTrajectory, adept_cycle
 
-from ..deps import SettingsDep
-from ..errors import ApiError
-from ..routing import FastJSONRoute
+from ..core.deps import SettingsDep
+from ..core.errors import ApiError
+from ..core.routing import FastJSONRoute
 from ..schemas import ErrorBody
 from ..schemas_simulate import MAX_SIMULATION_STEPS, SimulateRequest, SimulateResponse
 from ..service import ANGLE_TO_RAD, LENGTH_TO_M, encode

@@ -8,7 +8,7 @@ from fastapi import APIRouter, Query
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
-from ..deps import SettingsDep
+from ..core.deps import SettingsDep
 from ..schemas import ADEPT_DEFAULTS, AdeptResponse, AngleUnit, ErrorBody, LengthUnit, Units
 from ..service import run_adept
 

@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from app.config import Settings
+from app.core.settings import Settings
 from app.main import create_app
 
 from .helpers import adept_body

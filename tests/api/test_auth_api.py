@@ -6,7 +6,7 @@ import hmac
 
 import pytest
 
-from app import deps
+from app.core import middleware
 
 from .helpers import adept_body, post_json
 
@@ -59,7 +59,7 @@ def test_comparison_is_constant_time(make_client, monkeypatch):
         calls.append((a, b))
         return real(a, b)
 
-    monkeypatch.setattr(deps.hmac, "compare_digest", spy)
+    monkeypatch.setattr(middleware.hmac, "compare_digest", spy)
     c = make_client(api_key="s3cret-key")
     assert c.get("/v1/robots/default", headers={"X-API-Key": "nope"}).status_code == 401
     assert calls == [(b"nope", b"s3cret-key")]

@@ -6,7 +6,7 @@ import inspect
 
 import numpy as np
 
-from app.config import Settings
+from app.core.settings import Settings
 from app.schemas import ADEPT_DEFAULTS, ScheduleRequest, Units
 from pmc_core import (
     COS_BETA_MAX,

@@ -339,7 +339,7 @@ def test_too_many_samples(make_client):
 
 
 def test_default_limits_allow_100k_samples_and_16_mb():
-    from app.config import Settings
+    from app.core.settings import Settings
 
     s = Settings()
     assert s.max_samples == 100_000 and s.max_body_bytes == 16 * 1024 * 1024

@@ -11,7 +11,7 @@ import warnings
 import pytest
 from hypothesis import HealthCheck, settings
 
-from app.config import Settings
+from app.core.settings import Settings
 from app.main import create_app
 
 schemathesis = pytest.importorskip("schemathesis")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 import warnings
 
-from app.config import Settings
+from app.core.settings import Settings
 from app.main import create_app
 from pmc_core import PARAMETER_UNITS, PMCParameters
 

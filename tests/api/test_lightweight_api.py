@@ -18,7 +18,7 @@ import subprocess
 import sys
 from typing import Any
 
-from app.deps import SettingsDep, app_settings, require_api_key
+from app.core.deps import SettingsDep, app_settings, require_api_key
 from app.libdefaults import _static_constants, _static_defaults, constants, signature_defaults
 from app.service import TRIM_SAMPLES, release_task
 
@@ -66,7 +66,7 @@ def test_non_literal_values_fall_back_to_the_import() -> None:
 
 _PROBE = """
 import json, sys
-from app.config import Settings
+from app.core.settings import Settings
 from app.main import create_app
 from app.service import warm_up
 app = create_app(Settings())
@@ -86,7 +86,7 @@ def test_building_and_warming_the_app_imports_no_heavy_module() -> None:
 
 
 def test_every_dependency_is_async() -> None:
-    # the route dependencies of app.deps (SettingsDep, the API-key check of /v1)
+    # the route dependencies of app.core.deps (SettingsDep, the API-key check of /v1)
     for func in (app_settings, require_api_key):
         assert inspect.iscoroutinefunction(func), func.__name__
     assert SettingsDep.__metadata__[0].dependency is app_settings

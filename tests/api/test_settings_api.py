@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from app import server
-from app.config import Settings, get_settings
+from app.core.settings import Settings, get_settings
 
 
 def test_settings_from_environment(monkeypatch):

@@ -154,7 +154,7 @@ def record() -> dict[str, Any]:
     """Every case answered by the code as it is now."""
     import warnings
 
-    from app.config import Settings
+    from app.core.settings import Settings
     from app.main import create_app
 
     with warnings.catch_warnings():

@@ -32,7 +32,7 @@ def golden() -> dict[str, Any]:
 
 @pytest.fixture(scope="module")
 def client() -> Iterator[TestClient]:
-    from app.config import Settings
+    from app.core.settings import Settings
     from app.main import create_app
 
     with TestClient(create_app(Settings())) as c:

@@ -14,7 +14,7 @@ from typing import Any
 import pytest
 from _server import REPO, Server, start_uvicorn
 
-from app.config import Settings
+from app.core.settings import Settings
 from app.main import create_app
 
 with warnings.catch_warnings():

@@ -17,7 +17,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from app.config import Settings
+from app.core.settings import Settings
 from app.main import create_app
 from pmc_core import (
     PmcError,

@@ -64,7 +64,7 @@ def test_without_a_key_configured_v1_is_open(make_client):
 
 def test_key_comparison_is_constant_time():
     """The check uses ``hmac.compare_digest`` (static: timing is not testable here)."""
-    src = (REPO / "app" / "deps.py").read_text()
+    src = (REPO / "app" / "core" / "middleware.py").read_text()
     assert "hmac.compare_digest" in src
     assert not re.search(r"==\s*expected|expected\s*==|key\s*==", src)
 

@@ -4,19 +4,19 @@
 ``pmc_http_request_duration_seconds{method, route}`` and ``pmc_http_requests_in_progress``.
 ``route`` is the route's path template (``/v1/schedule``), or ``unmatched`` for unknown
 paths so that scanners cannot blow up the label set. With several workers, each process
-keeps its own counters (the usual Prometheus multi-process caveat).
+keeps its own counters (the usual Prometheus multi-process caveat). The middleware that
+feeds them is :class:`app.core.middleware.MetricsMiddleware`.
 """
 
 from __future__ import annotations
 
 import threading
-import time
 from bisect import bisect_left
 from collections import defaultdict
 
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from starlette.types import Scope
 
-__all__ = ["BUCKETS", "Metrics", "MetricsMiddleware"]
+__all__ = ["BUCKETS", "Metrics", "route_label"]
 
 #: Upper bounds of the latency histogram (s).
 BUCKETS: tuple[float, ...] = (
@@ -108,33 +108,3 @@ def route_label(scope: Scope) -> str:
     if "app_root_path" in scope:  # set by a Mount
         return "static"
     return "unmatched"
-
-
-class MetricsMiddleware:
-    """Pure ASGI middleware that times every HTTP request into a :class:`Metrics`."""
-
-    def __init__(self, app: ASGIApp, metrics: Metrics) -> None:
-        self.app = app
-        self.metrics = metrics
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
-        status = 500
-        start = time.perf_counter()
-
-        async def send_wrapper(message: Message) -> None:
-            nonlocal status
-            if message["type"] == "http.response.start":
-                status = int(message["status"])
-            await send(message)
-
-        self.metrics.in_progress += 1
-        try:
-            await self.app(scope, receive, send_wrapper)
-        finally:
-            self.metrics.in_progress -= 1
-            self.metrics.observe(
-                scope.get("method", "GET"), route_label(scope), status, time.perf_counter() - start
-            )

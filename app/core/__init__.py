@@ -1,0 +1,2 @@
+"""What every route shares: settings, the error handlers, middleware, metrics, dependencies
+and the route classes."""
