@@ -34,7 +34,7 @@ from .routes import (
     simulate,
     trajectories,
 )
-from .schemas import ErrorBody
+from .schemas.common import ErrorBody
 from .service import warm_up
 
 __all__ = ["create_app"]

@@ -27,7 +27,8 @@ from pmc_core import (
 )
 
 from .core.errors import ApiError
-from .schemas import ScheduleRequest, Units
+from .schemas.common import Units
+from .schemas.schedule import ScheduleRequest
 
 __all__ = [
     "ANGLE_TO_RAD",

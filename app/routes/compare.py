@@ -12,8 +12,8 @@ from starlette.concurrency import run_in_threadpool
 from ..core.deps import SettingsDep
 from ..core.errors import ApiError
 from ..core.routing import FastJSONRoute
-from ..schemas import ErrorBody
-from ..schemas_compare import CompareToppraRequest, CompareToppraResponse
+from ..schemas.common import ErrorBody
+from ..schemas.compare import CompareToppraRequest, CompareToppraResponse
 from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encode
 
 if TYPE_CHECKING:

@@ -11,8 +11,8 @@ from starlette.concurrency import run_in_threadpool
 
 from ..core.deps import SettingsDep
 from ..core.routing import FastJSONRoute
-from ..schemas import ErrorBody
-from ..schemas_cycle_time import MinimumCycleTimeRequest, MinimumCycleTimeResponse
+from ..schemas.common import ErrorBody
+from ..schemas.cycle_time import MinimumCycleTimeRequest, MinimumCycleTimeResponse
 from ..service import ANGLE_TO_RAD, _check_size, _robot, build_trajectory, encode
 
 if TYPE_CHECKING:

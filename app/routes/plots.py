@@ -1,7 +1,7 @@
 """``POST /v1/schedule/plot`` and ``POST /v1/compare/toppra/plot``: the figures of a request.
 
-The body is the JSON endpoint's own (:class:`~app.schemas.ScheduleRequest`,
-:class:`~app.schemas_compare.CompareToppraRequest`, or ``text/csv`` as ``POST /v1/schedule``
+The body is the JSON endpoint's own (:class:`~app.schemas.schedule.ScheduleRequest`,
+:class:`~app.schemas.compare.CompareToppraRequest`, or ``text/csv`` as ``POST /v1/schedule``
 takes it), converted by the same helpers; the answer
 is ``image/png`` or ``image/svg+xml``, chosen by ``format=`` or else by ``Accept``, of
 ``width`` x ``height`` pixels. Figures are in SI units and radians whatever the request's
@@ -20,8 +20,9 @@ from starlette.concurrency import run_in_threadpool
 from ..core.deps import SettingsDep
 from ..core.errors import ApiError
 from ..core.routing import CSV_OPENAPI, CsvOrJSONRoute
-from ..schemas import ErrorBody, ScheduleRequest
-from ..schemas_compare import CompareToppraRequest
+from ..schemas.common import ErrorBody
+from ..schemas.compare import CompareToppraRequest
+from ..schemas.schedule import ScheduleRequest
 from ..service import schedule_request
 from .compare import compare_request
 

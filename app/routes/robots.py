@@ -6,7 +6,7 @@ from fastapi import APIRouter
 
 from pmc_core import PMCParameters
 
-from ..schemas import RobotParameters
+from ..schemas.robots import RobotParameters
 
 router = APIRouter(prefix="/robots", tags=["robots"])
 

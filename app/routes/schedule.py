@@ -10,9 +10,9 @@ from starlette.concurrency import run_in_threadpool
 
 from ..core.deps import SettingsDep
 from ..core.routing import CSV_OPENAPI, CsvOrJSONRoute
-from ..schemas import (
+from ..schemas.common import ErrorBody
+from ..schemas.schedule import (
     SCHEDULE_EXAMPLES,
-    ErrorBody,
     ScheduleRequest,
     ScheduleResponse,
     ScheduleSummary,

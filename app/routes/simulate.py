@@ -14,11 +14,14 @@ from pmc_core import PMCParameters, PoseTrajectory, adept_cycle
 from ..core.deps import SettingsDep
 from ..core.errors import ApiError
 from ..core.routing import FastJSONRoute
-from ..schemas import ErrorBody
-from ..schemas_simulate import MAX_SIMULATION_STEPS, SimulateRequest, SimulateResponse
+from ..schemas.common import ErrorBody
+from ..schemas.simulate import SimulateRequest, SimulateResponse
 from ..service import ANGLE_TO_RAD, LENGTH_TO_M, encode
 
 router = APIRouter(tags=["control"], route_class=FastJSONRoute)
+
+#: Most controller samples (duration x control_rate) one request may simulate (~1 ms each).
+MAX_SIMULATION_STEPS = 20_000
 
 _SERIES = (
     "time",

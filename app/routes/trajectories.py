@@ -9,7 +9,8 @@ from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
 from ..core.deps import SettingsDep
-from ..schemas import ADEPT_DEFAULTS, AdeptResponse, AngleUnit, ErrorBody, LengthUnit, Units
+from ..schemas.common import AngleUnit, ErrorBody, LengthUnit, Units
+from ..schemas.trajectories import ADEPT_DEFAULTS, AdeptResponse
 from ..service import run_adept
 
 router = APIRouter(prefix="/trajectories", tags=["trajectories"])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from typing import Any
 
 import orjson
@@ -30,3 +31,12 @@ def post_json(client: Any, url: str, content: Any, **kw: Any) -> Any:
         headers={"content-type": "application/json", **kw.pop("headers", {})},
         **kw,
     )
+
+
+def library_defaults(func: Any) -> dict[str, Any]:
+    """``{argument: default}`` of a library function, by :func:`inspect.signature`."""
+    return {
+        n: p.default
+        for n, p in inspect.signature(func).parameters.items()
+        if p.default is not inspect.Parameter.empty
+    }

@@ -1,13 +1,24 @@
-"""Every default of the API equals the library's: same trajectory, same answer."""
+"""Every default of the API equals the library's: same trajectory, same answer.
+
+The request models read them from :mod:`pmc_core.defaults` (and the light functions'
+signatures) without importing the heavy modules; these tests import those modules and
+compare with :func:`inspect.signature` of the functions the services call.
+"""
 
 from __future__ import annotations
 
-import inspect
+from typing import Any
 
 import numpy as np
+from pydantic import BaseModel
 
 from app.core.settings import Settings
-from app.schemas import ADEPT_DEFAULTS, ScheduleRequest, Units
+from app.schemas.common import Units
+from app.schemas.compare import CompareToppraRequest
+from app.schemas.cycle_time import MinimumCycleTimeRequest
+from app.schemas.schedule import ScheduleRequest
+from app.schemas.simulate import AdeptSpec, MismatchSpec, NoiseSpec, SimulateRequest
+from app.schemas.trajectories import ADEPT_DEFAULTS
 from pmc_core import (
     COS_BETA_MAX,
     PMCParameters,
@@ -16,15 +27,8 @@ from pmc_core import (
     schedule,
 )
 
+from .helpers import library_defaults as _library_defaults
 from .helpers import post_json
-
-
-def _library_defaults(func):
-    return {
-        n: p.default
-        for n, p in inspect.signature(func).parameters.items()
-        if p.default is not inspect.Parameter.empty
-    }
 
 
 def test_schedule_request_defaults_equal_library_signature():
@@ -41,6 +45,64 @@ def test_schedule_request_defaults_equal_library_signature():
     assert req.cos_beta_max == COS_BETA_MAX
     assert req.robot == {} and req.payload is None  # -> PMCParameters() unchanged
     assert req.units == Units(length="m", angle="rad")  # the library's SI units
+
+
+def _api_defaults(model: type[BaseModel], names: dict[str, str]) -> dict[str, Any]:
+    """Defaults of ``model``'s fields, keyed by the library argument each one is passed as."""
+    return {
+        lib: model.model_fields[api].get_default(call_default_factory=True)
+        for api, lib in names.items()
+    }
+
+
+def _assert_same(api: dict[str, Any], lib: dict[str, Any]) -> None:
+    expected = {name: lib[name] for name in api}
+    assert api == expected
+    assert {k: type(v) for k, v in api.items()} == {k: type(v) for k, v in expected.items()}
+
+
+def test_simulate_request_defaults_equal_library_signature():
+    from pmc_core.control import simulate_closed_loop
+
+    lib = _library_defaults(simulate_closed_loop)
+    same = (
+        "controller", "velocity_scheduling", "frequency", "pose", "Q", "R", "N",
+        "observer_poles", "observer_factor", "observer_initial_error", "pid_bandwidth",
+        "control_rate", "plant_substeps", "tau_max",
+    )  # fmt: skip
+    _assert_same(_api_defaults(SimulateRequest, {n: n for n in same}), lib)
+    noise = {"std": "noise_std", "encoder_counts": "encoder_counts", "seed": "seed"}
+    _assert_same(_api_defaults(NoiseSpec, noise), lib)
+    _assert_same(_api_defaults(MismatchSpec, {"payload": "unknown_payload"}), lib)
+    adept = _api_defaults(AdeptSpec, {"frequency": "frequency", "samples": "samples"})
+    _assert_same(adept, _library_defaults(adept_cycle))
+
+
+def test_cycle_time_request_defaults_equal_library_signature():
+    from pmc_core.topp.cycle_time import minimum_cycle_time
+
+    names = (
+        "wrench", "torque_limit", "velocity_limit", "max_jerk_ratio", "knots", "time_limit",
+        "toppra",
+    )  # fmt: skip
+    api = _api_defaults(MinimumCycleTimeRequest, {n: n for n in names})
+    _assert_same(api, _library_defaults(minimum_cycle_time))
+    cos = _api_defaults(MinimumCycleTimeRequest, {"cos_beta_max": "cos_beta_max"})
+    _assert_same(cos, _library_defaults(PoseTrajectory.__init__))
+
+
+def test_compare_request_defaults_and_bounds_equal_the_library():
+    import pmc_core.topp as topp
+
+    names = (
+        "critical_points", "wrench", "cycle_time", "torque_limit", "velocity_limit",
+        "gridpoints", "compute_limit", "discretization", "basis", "gain", "max_jerk_ratio",
+    )  # fmt: skip
+    api = _api_defaults(CompareToppraRequest, {n: n for n in names})
+    _assert_same(api, _library_defaults(topp.compare_toppra))
+    grid = CompareToppraRequest.model_json_schema()["properties"]["gridpoints"]
+    assert grid["minimum"] == 2 * topp.MIN_SEGMENT_INTERVALS
+    assert grid["maximum"] == topp.MAX_GRIDPOINTS
 
 
 def test_openapi_shows_the_library_defaults(client):

@@ -1,10 +1,10 @@
 """An idle worker stays light and a request takes no needless thread hop.
 
-- the request models' defaults, read from the library's source (:mod:`app.libdefaults`),
-  equal what :func:`inspect.signature` and the imported modules give;
 - building the app (and its spec) and warming it up imports none of toppra, matplotlib,
-  casadi or pmc_core.control (~65 MB per worker otherwise); the first request that needs
-  one imports it;
+  casadi, scipy.signal, pmc_core.topp, pmc_core.control or pmc_core.scheduling.optimal
+  (~65 MB per worker otherwise); the first request that needs one imports it. The request
+  models read their defaults from :mod:`pmc_core.defaults` (``test_defaults_api.py`` checks
+  that they equal the functions' signatures);
 - every dependency of the routes is ``async`` (FastAPI runs a plain ``def`` dependency in
   the thread pool: one more hop per request), and a small schedule request carries no
   background task (the heap trim is only for large ones).
@@ -16,53 +16,9 @@ import inspect
 import json
 import subprocess
 import sys
-from typing import Any
 
 from app.core.deps import SettingsDep, app_settings, require_api_key
-from app.libdefaults import _static_constants, _static_defaults, constants, signature_defaults
 from app.service import TRIM_SAMPLES, release_task
-
-
-def _signature(func: Any) -> dict[str, Any]:
-    return {
-        n: p.default
-        for n, p in inspect.signature(func).parameters.items()
-        if p.default is not inspect.Parameter.empty
-    }
-
-
-def test_static_defaults_equal_the_imported_ones() -> None:
-    import pmc_core.topp as tc
-    from pmc_core import schedule
-    from pmc_core.control import simulate_closed_loop
-    from pmc_core.topp.cycle_time import minimum_cycle_time
-
-    cases = [
-        ("pmc_core.control.closed_loop", "simulate_closed_loop", simulate_closed_loop),
-        ("pmc_core.topp.cycle_time", "minimum_cycle_time", minimum_cycle_time),
-        ("pmc_core.scheduling.schedule", "schedule", schedule),
-    ]
-    for module, name, func in cases:
-        static = _static_defaults(module, name)  # the source path itself, no fallback
-        assert static == _signature(func), name
-        assert signature_defaults(module, name) == static
-    names = (
-        "DEFAULT_COMPUTE_LIMIT",
-        "DEFAULT_GRIDPOINTS",
-        "MAX_GRIDPOINTS",
-        "MIN_SEGMENT_INTERVALS",
-    )
-    expected = {n: getattr(tc, n) for n in names}
-    assert _static_constants("pmc_core.defaults", names) == expected
-    assert constants("pmc_core.defaults", *names) == expected
-
-
-def test_non_literal_values_fall_back_to_the_import() -> None:
-    # adept_cycle's default start pose is an expression (0.3 / np.sqrt(2.0)): imported instead
-    from pmc_core import adept_cycle
-
-    assert signature_defaults("pmc_core.trajectory", "adept_cycle") == _signature(adept_cycle)
-
 
 _PROBE = """
 import json, sys

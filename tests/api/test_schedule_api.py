@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from app.schemas import ScheduleResponse, ScheduleSummary
+from app.schemas.schedule import ScheduleResponse, ScheduleSummary
 from pmc_core import TABLE1_POINTS, PMCParameters, PoseTrajectory, adept_cycle, schedule
 
 from .helpers import adept_body, post_json

@@ -1,25 +1,30 @@
 """Request and response models of ``POST /v1/simulate`` (closed-loop control, issue 6).
 
-Defaults are read from the library (:func:`pmc_core.control.simulate_closed_loop` and
-:func:`pmc_core.adept_cycle`) so the two cannot disagree. Answers are in SI units (m, rad,
+Defaults are those of :func:`pmc_core.control.simulate_closed_loop` (named in
+:mod:`pmc_core.defaults`: importing the function itself loads scipy.signal) and of
+:func:`pmc_core.adept_cycle`, so the two cannot disagree. Answers are in SI units (m, rad,
 N m, m/s for the normalised states); ``units`` applies to the request's ``trajectory`` only.
 """
 
 from __future__ import annotations
 
-import inspect
-from typing import Annotated, Any, Literal
+from typing import Annotated, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
+from pydantic import AfterValidator, BaseModel, Field, model_validator
 
-from pmc_core import adept_cycle
+from pmc_core.defaults import (
+    DEFAULT_CONTROL_RATE,
+    DEFAULT_CONTROLLER,
+    MIN_SAMPLES,
+    OBSERVER_POLE_FACTOR,
+    PID_BANDWIDTH_HZ,
+    PLANT_SUBSTEPS,
+)
 
-from .libdefaults import signature_defaults
-from .schemas import Trajectory, Units, Vec4
+from .common import RequestModel, Trajectory, Units, Vec4
+from .trajectories import ADEPT_DEFAULTS
 
 __all__ = [
-    "MAX_SIMULATION_STEPS",
-    "SIMULATE_DEFAULTS",
     "AdeptSpec",
     "MismatchSpec",
     "NoiseSpec",
@@ -28,24 +33,6 @@ __all__ = [
     "SimulateSeries",
     "SimulateSummary",
 ]
-
-
-def _defaults(func: Any) -> dict[str, Any]:
-    return {
-        n: p.default
-        for n, p in inspect.signature(func).parameters.items()
-        if p.default is not inspect.Parameter.empty
-    }
-
-
-#: Defaults of :func:`pmc_core.control.simulate_closed_loop`.
-#: Read from the source: importing pmc_core.control loads scipy.signal.
-SIMULATE_DEFAULTS: dict[str, Any] = signature_defaults(
-    "pmc_core.control.closed_loop", "simulate_closed_loop"
-)
-_ADEPT = _defaults(adept_cycle)
-#: Most controller samples (duration x control_rate) one request may simulate (~1 ms each).
-MAX_SIMULATION_STEPS = 20_000
 
 
 def _rectangular(rows: list[list[float]]) -> list[list[float]]:
@@ -59,49 +46,44 @@ Matrix = Annotated[list[list[float]], AfterValidator(_rectangular)]
 Vec8 = Annotated[list[float], Field(min_length=8, max_length=8)]
 
 
-class _Model(BaseModel):
-    # strict: the spec says number / boolean, so `false` is no 0.0 and `0` no False
-    model_config = ConfigDict(extra="forbid", strict=True)
-
-
-class AdeptSpec(_Model):
+class AdeptSpec(RequestModel):
     """The reference Adept test cycle (card section 5) as the desired motion."""
 
     frequency: float = Field(
-        _ADEPT["frequency"],
+        ADEPT_DEFAULTS["frequency"],
         gt=0.0,
         le=20.0,
         description="cycle frequency f (Hz), T = 1/f; also the f of the normalised states",
     )
     samples: int = Field(
-        _ADEPT["samples"],
-        ge=5,
+        ADEPT_DEFAULTS["samples"],
+        ge=MIN_SAMPLES,
         le=100_000,
         description="samples of the generated cycle (interpolated at the controller rate)",
     )
 
 
-class NoiseSpec(_Model):
+class NoiseSpec(RequestModel):
     """Measurement model of the motor angles."""
 
     std: float = Field(
-        SIMULATE_DEFAULTS["noise_std"],
+        0.0,
         ge=0.0,
         description="standard deviation of Gaussian angle noise (rad)",
     )
     encoder_counts: int | None = Field(
-        SIMULATE_DEFAULTS["encoder_counts"],
+        None,
         ge=1,
         description="encoder counts per motor revolution (quantisation); none by default",
     )
-    seed: int = Field(SIMULATE_DEFAULTS["seed"], ge=0, description="seed of the noise")
+    seed: int = Field(0, ge=0, description="seed of the noise")
 
 
-class MismatchSpec(_Model):
+class MismatchSpec(RequestModel):
     """What the controller does not know about the plant."""
 
     payload: float = Field(
-        SIMULATE_DEFAULTS["unknown_payload"],
+        0.0,
         ge=0.0,
         le=100.0,
         description="payload at C (kg) carried by the plant and unknown "
@@ -109,7 +91,7 @@ class MismatchSpec(_Model):
     )
 
 
-class SimulateRequest(_Model):
+class SimulateRequest(RequestModel):
     """Body of ``POST /v1/simulate``: the desired motion (``trajectory`` or ``adept``) and
     the controller. LQR defaults: Q = diag(1e6 x4, 1e2 x4) on [sigma_p; sigma_v] ((m/s)^-2),
     R = 1 x4 ((N m)^-2), N = 0; observer poles 3x the dominant closed-loop pole magnitudes."""
@@ -120,63 +102,63 @@ class SimulateRequest(_Model):
     adept: AdeptSpec | None = Field(None, description="the Adept cycle at a frequency")
     units: Units = Field(default_factory=Units, description="units of trajectory.poses")
     controller: Literal["pid", "lqr"] = Field(
-        SIMULATE_DEFAULTS["controller"],
+        DEFAULT_CONTROLLER,
         description="LQR + observer + feed-forward (eq. 17), or the PID baseline",
     )
     velocity_scheduling: bool = Field(
-        SIMULATE_DEFAULTS["velocity_scheduling"],
+        False,
         description="track the C_t-scheduled trajectory (automatic critical points on the torque)",
     )
     frequency: float | None = Field(
-        SIMULATE_DEFAULTS["frequency"],
+        None,
         gt=0.0,
         description="f of the normalised states (Hz); default "
         "adept.frequency, or 1 / duration of the trajectory",
     )
     pose: Vec4 | None = Field(
-        SIMULATE_DEFAULTS["pose"],
+        None,
         description="design pose of M* (m, "
         "rad); default adept_pose(0.5) for adept, else the middle sample",
     )
     Q: Matrix | None = Field(
-        SIMULATE_DEFAULTS["Q"],
+        None,
         description="8x8 LQR state weight on [sigma_p; sigma_v]; must not couple the two C-drives",
     )
-    R: Matrix | None = Field(SIMULATE_DEFAULTS["R"], description="4x4 LQR torque weight")
-    N: Matrix | None = Field(SIMULATE_DEFAULTS["N"], description="8x4 LQR cross term")
+    R: Matrix | None = Field(None, description="4x4 LQR torque weight")
+    N: Matrix | None = Field(None, description="8x4 LQR cross term")
     observer_poles: Vec4 | None = Field(
-        SIMULATE_DEFAULTS["observer_poles"],
+        None,
         description="observer poles (1/s, real, < 0), two per C-drive",
     )
     observer_factor: float = Field(
-        SIMULATE_DEFAULTS["observer_factor"],
+        OBSERVER_POLE_FACTOR,
         gt=0.0,
         description="default observer poles: this multiple of the "
         "dominant closed-loop pole magnitudes",
     )
     observer_initial_error: Vec4 | None = Field(
-        SIMULATE_DEFAULTS["observer_initial_error"],
+        None,
         description="initial error of the sigma_v estimate (m/s)",
     )
     pid_bandwidth: float = Field(
-        SIMULATE_DEFAULTS["pid_bandwidth"],
+        PID_BANDWIDTH_HZ,
         gt=0.0,
         description="PID design bandwidth (Hz), triple pole",
     )
     control_rate: float = Field(
-        SIMULATE_DEFAULTS["control_rate"],
+        DEFAULT_CONTROL_RATE,
         gt=0.0,
         le=100_000.0,
         description="controller sampling rate (Hz), zero-order hold",
     )
     plant_substeps: int = Field(
-        SIMULATE_DEFAULTS["plant_substeps"],
+        PLANT_SUBSTEPS,
         ge=1,
         le=20,
         description="plant RK4 steps per controller sample",
     )
     tau_max: float | None = Field(
-        SIMULATE_DEFAULTS["tau_max"],
+        None,
         gt=0.0,
         description="torque saturation (N m); default robot.tau_max",
     )

@@ -2,47 +2,30 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Literal
 
-from pydantic import BaseModel, BeforeValidator, Field
+from pydantic import BaseModel, Field
 
-from .libdefaults import constants
-from .schemas import ScheduleRequest, Units
-
-# read from pmc_core.topp's source: importing it loads toppra and matplotlib
-_TOPPRA = constants(
-    "pmc_core.topp",
-    "DEFAULT_COMPUTE_LIMIT",
-    "DEFAULT_GRIDPOINTS",
-    "MAX_GRIDPOINTS",
-    "MIN_SEGMENT_INTERVALS",
+from pmc_core.defaults import (
+    DEFAULT_COMPUTE_LIMIT,
+    DEFAULT_DISCRETIZATION,
+    DEFAULT_GRIDPOINTS,
+    MAX_GRIDPOINTS,
+    MIN_SEGMENT_INTERVALS,
 )
-DEFAULT_COMPUTE_LIMIT: float = _TOPPRA["DEFAULT_COMPUTE_LIMIT"]
-DEFAULT_GRIDPOINTS: int = _TOPPRA["DEFAULT_GRIDPOINTS"]
-MAX_GRIDPOINTS: int = _TOPPRA["MAX_GRIDPOINTS"]
-MIN_SEGMENT_INTERVALS: int = _TOPPRA["MIN_SEGMENT_INTERVALS"]
 
-__all__ = ["CompareMethod", "CompareToppraRequest", "CompareToppraResponse", "MAX_COMPUTE_LIMIT"]
+from .common import MotorLimits, Units
+from .schedule import ScheduleRequest
+
+__all__ = [
+    "MAX_COMPUTE_LIMIT",
+    "CompareMethod",
+    "CompareToppraRequest",
+    "CompareToppraResponse",
+]
 
 #: Largest compute budget a request may ask for (s).
 MAX_COMPUTE_LIMIT = 60.0
-
-
-def _broadcast(value: object) -> object:
-    """One number stands for the same limit on the four motors."""
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
-        return [value] * 4
-    return value
-
-
-_Limit = Annotated[float, Field(gt=0.0)]
-#: Four positive limits; one number is accepted for all four. The length bound sits on the
-#: list itself: on the union it made pydantic raise TypeError (a 500) for an explicit null.
-#: No scalar member: scalars are broadcast first, and a union tag would leak into the field.
-MotorLimits = Annotated[
-    Annotated[list[_Limit], Field(min_length=4, max_length=4)] | None,
-    BeforeValidator(_broadcast),
-]
 
 
 class CompareToppraRequest(ScheduleRequest):
@@ -66,7 +49,7 @@ class CompareToppraRequest(ScheduleRequest):
         "segments in proportion to their motor-space path length",
     )
     discretization: Literal["collocation", "interpolation"] = Field(
-        "collocation",
+        DEFAULT_DISCRETIZATION,
         description="toppra's scheme: constraints at the start of each grid "
         "interval (a relaxation: the bound is a lower bound) or at both ends",
     )

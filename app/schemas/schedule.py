@@ -1,124 +1,52 @@
-"""Request and response models of the service, with units and bounds in ``Field(...)``.
+"""Models of ``POST /v1/schedule`` (and of its plot twin's body).
 
-Defaults are read from the library's own signatures (:func:`pmc_core.schedule`,
-:func:`pmc_core.adept_cycle`, :class:`pmc_core.PoseTrajectory`), so the API and the library
-cannot disagree on them; ``tests/api/test_defaults.py`` checks it.
+Defaults are read from the library's own signatures (:func:`pmc_core.schedule` and
+:class:`pmc_core.PoseTrajectory`), so the API and the library cannot disagree on them.
 """
 
 from __future__ import annotations
 
-import inspect
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, Field
 
-from pmc_core import PoseTrajectory, adept_cycle, schedule
-from pmc_core.defaults import MIN_SAMPLES
+from pmc_core import PoseTrajectory, schedule
+
+from .common import (
+    EXAMPLE_TRAJECTORY,
+    Basis,
+    CriticalPoint,
+    RequestModel,
+    Trajectory,
+    Units,
+    Vec4,
+    Vec6,
+    signature_defaults,
+)
 
 __all__ = [
-    "ADEPT_DEFAULTS",
     "SCHEDULE_DEFAULTS",
-    "AdeptResponse",
-    "CriticalPoint",
-    "ErrorBody",
-    "Health",
-    "Joints",
-    "Limits",
-    "Peaks",
-    "RobotParameters",
     "SCHEDULE_EXAMPLES",
+    "Joints",
+    "LimitCheck",
+    "Limits",
+    "PeakStats",
+    "Peaks",
+    "Rms",
+    "RmsStats",
     "ScheduleRequest",
     "ScheduleResponse",
     "ScheduleSummary",
-    "Trajectory",
-    "Units",
 ]
 
-
-def _defaults(func: Any) -> dict[str, Any]:
-    return {
-        name: p.default
-        for name, p in inspect.signature(func).parameters.items()
-        if p.default is not inspect.Parameter.empty
-    }
-
-
 #: Library defaults the API takes over (``schedule`` and ``PoseTrajectory``).
-SCHEDULE_DEFAULTS: dict[str, Any] = {**_defaults(PoseTrajectory.__init__), **_defaults(schedule)}
-#: Defaults of :func:`pmc_core.adept_cycle`.
-ADEPT_DEFAULTS: dict[str, Any] = _defaults(adept_cycle)
-
-LengthUnit = Literal["m", "mm"]
-AngleUnit = Literal["rad", "deg"]
-Basis = Literal["torque", "acceleration"]
-Vec4 = Annotated[list[float], Field(min_length=4, max_length=4)]
-Vec6 = Annotated[list[float], Field(min_length=6, max_length=6)]
-
-
-class _Model(BaseModel):
-    # strict: the spec says number / boolean, so `false` is no 0.0 and `0` no False
-    model_config = ConfigDict(extra="forbid", strict=True)
-
-
-class Units(_Model):
-    """Units of poses (input and output) and of motor angles and their rates (output)."""
-
-    length: LengthUnit = Field("m", description="unit of xc, yc, zc")
-    angle: AngleUnit = Field(
-        "rad",
-        description="unit of phi and of every motor angle in the answer (psi, its rates, "
-        "acceleration peaks, speed limits: rad, rad/s, rad/s^2 or deg, deg/s, deg/s^2)",
-    )
-
-
-#: A valid small trajectory (the Adept cycle, N = 11) for the docs' "Try it out".
-EXAMPLE_TRAJECTORY: dict[str, Any] = {
-    "times": [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0],
-    "poses": [
-        [0.15, 0.362132, -0.45, 0.0],
-        [0.157073, 0.355059, -0.439393, -0.104753],
-        [0.211474, 0.300658, -0.425024, -0.910408],
-        [0.300658, 0.211474, -0.425024, -2.231184],
-        [0.355059, 0.157073, -0.439393, -3.036839],
-        [0.362132, 0.15, -0.45, -3.141593],
-        [0.355059, 0.157073, -0.439393, -3.036839],
-        [0.300658, 0.211474, -0.425024, -2.231184],
-        [0.211474, 0.300658, -0.425024, -0.910408],
-        [0.157073, 0.355059, -0.439393, -0.104753],
-        [0.15, 0.362132, -0.45, 0.0],
-    ],
+SCHEDULE_DEFAULTS: dict[str, Any] = {
+    **signature_defaults(PoseTrajectory.__init__),
+    **signature_defaults(schedule),
 }
 
 
-class Trajectory(_Model):
-    """A sampled pose trajectory of the peppermill."""
-
-    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE_TRAJECTORY]})
-
-    # minItems is declared for clients and fuzzers; the check itself is the library's, whose
-    # message names the field and the count ("times: at least 5 samples are needed, got 4")
-    times: list[float] = Field(
-        ...,
-        description="strictly increasing sample times (s), N >= 5",
-        json_schema_extra={"minItems": MIN_SAMPLES},
-    )
-    poses: list[Vec4] = Field(
-        ...,
-        description="N poses [xc, yc, zc, phi] in the request's units (default m, rad); "
-        "workspace xc > 0, yc > 0, zc < 0",
-        json_schema_extra={"minItems": MIN_SAMPLES},
-    )
-
-
-class CriticalPoint(_Model):
-    """One bump of the time-step scaling function C_t (eq. 1-2, paper Table 1)."""
-
-    t: float = Field(..., ge=0.0, le=1.0, description="critical time t_i as a fraction of T")
-    A: float = Field(..., gt=-1.0, description="amplitude A_i (> -1: C_t stays positive)")
-    B: float = Field(..., gt=0.0, description="width B_i as a fraction of T")
-
-
-class ScheduleRequest(_Model):
+class ScheduleRequest(RequestModel):
     """Body of ``POST /v1/schedule``: a trajectory and the scheduling options."""
 
     trajectory: Trajectory
@@ -282,42 +210,3 @@ class ScheduleResponse(ScheduleSummary):
         None, description="motor torques before scheduling (N*m); only with basis 'torque'"
     )
     rms: Rms
-
-
-class AdeptResponse(BaseModel):
-    """The reference Adept cycle, usable as is as a ``/v1/schedule`` body."""
-
-    trajectory: Trajectory
-    units: Units
-
-
-class RobotParameter(BaseModel):
-    value: float = Field(..., description="default value, in `unit`")
-    unit: str = Field(..., description="SI unit", examples=["kg"])
-    description: str = Field(..., description="what the parameter is (model card)")
-
-
-class RobotParameters(BaseModel):
-    name: str = Field(..., examples=["default"], description="name of the parameter set")
-    parameters: dict[str, RobotParameter] = Field(
-        ..., description="by the model card's names; overridable under `robot` in a body"
-    )
-
-
-class Health(BaseModel):
-    status: str = Field(..., description="ok | ready | not_ready", examples=["ok"])
-    checks: dict[str, str] = Field(
-        default_factory=dict, description="readiness: warm-up result per basis ('ok' or why not)"
-    )
-
-
-class ErrorBody(BaseModel):
-    """The one error body of the service."""
-
-    code: str = Field(..., description="machine-readable error code", examples=["unreachable_pose"])
-    message: str = Field(..., description="human-readable message")
-    detail: dict[str, Any] = Field(
-        default_factory=dict,
-        description="field (request path, e.g. trajectory.poses), index (first offending "
-        "sample), limb (1 or 2), reason, and other specifics",
-    )

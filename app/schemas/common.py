@@ -1,0 +1,151 @@
+"""What the request and response models share: the one base model of request bodies, units,
+the trajectory, critical points, motor limits, the error body and the health answer.
+
+Defaults come from the library: from :mod:`pmc_core.defaults` (light, stdlib only), or, for
+the light functions the app imports anyway (:func:`pmc_core.schedule`,
+:func:`pmc_core.adept_cycle`, :class:`pmc_core.PoseTrajectory`), from their signatures
+(:func:`signature_defaults`), so the API and the library cannot disagree on them;
+``tests/api/test_defaults_api.py`` checks it.
+"""
+
+from __future__ import annotations
+
+import inspect
+from typing import Annotated, Any
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+
+from pmc_core.defaults import MIN_SAMPLES
+from pmc_core.scheduling import Basis
+from pmc_core.units import AngleUnit, LengthUnit
+
+__all__ = [
+    "EXAMPLE_TRAJECTORY",
+    "AngleUnit",
+    "Basis",
+    "CriticalPoint",
+    "ErrorBody",
+    "Health",
+    "LengthUnit",
+    "MotorLimits",
+    "RequestModel",
+    "Trajectory",
+    "Units",
+    "Vec4",
+    "Vec6",
+    "broadcast_limit",
+    "signature_defaults",
+]
+
+Vec4 = Annotated[list[float], Field(min_length=4, max_length=4)]
+Vec6 = Annotated[list[float], Field(min_length=6, max_length=6)]
+
+
+def signature_defaults(func: Any) -> dict[str, Any]:
+    """``{argument: default}`` of ``func``'s signature (arguments that have one)."""
+    return {
+        name: p.default
+        for name, p in inspect.signature(func).parameters.items()
+        if p.default is not inspect.Parameter.empty
+    }
+
+
+class RequestModel(BaseModel):
+    """Base of every request body: unknown fields are errors, and types are strict."""
+
+    # strict: the spec says number / boolean, so `false` is no 0.0 and `0` no False
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+
+def broadcast_limit(value: object) -> object:
+    """One number stands for the same limit on the four motors."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return [value] * 4
+    return value
+
+
+_Limit = Annotated[float, Field(gt=0.0)]
+#: Four positive limits; one number is accepted for all four. The length bound sits on the
+#: list itself: on the union it made pydantic raise TypeError (a 500) for an explicit null.
+#: No scalar member: scalars are broadcast first, and a union tag would leak into the field.
+MotorLimits = Annotated[
+    Annotated[list[_Limit], Field(min_length=4, max_length=4)] | None,
+    BeforeValidator(broadcast_limit),
+]
+
+
+class Units(RequestModel):
+    """Units of poses (input and output) and of motor angles and their rates (output)."""
+
+    length: LengthUnit = Field("m", description="unit of xc, yc, zc")
+    angle: AngleUnit = Field(
+        "rad",
+        description="unit of phi and of every motor angle in the answer (psi, its rates, "
+        "acceleration peaks, speed limits: rad, rad/s, rad/s^2 or deg, deg/s, deg/s^2)",
+    )
+
+
+#: A valid small trajectory (the Adept cycle, N = 11) for the docs' "Try it out".
+EXAMPLE_TRAJECTORY: dict[str, Any] = {
+    "times": [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0],
+    "poses": [
+        [0.15, 0.362132, -0.45, 0.0],
+        [0.157073, 0.355059, -0.439393, -0.104753],
+        [0.211474, 0.300658, -0.425024, -0.910408],
+        [0.300658, 0.211474, -0.425024, -2.231184],
+        [0.355059, 0.157073, -0.439393, -3.036839],
+        [0.362132, 0.15, -0.45, -3.141593],
+        [0.355059, 0.157073, -0.439393, -3.036839],
+        [0.300658, 0.211474, -0.425024, -2.231184],
+        [0.211474, 0.300658, -0.425024, -0.910408],
+        [0.157073, 0.355059, -0.439393, -0.104753],
+        [0.15, 0.362132, -0.45, 0.0],
+    ],
+}
+
+
+class Trajectory(RequestModel):
+    """A sampled pose trajectory of the peppermill."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE_TRAJECTORY]})
+
+    # minItems is declared for clients and fuzzers; the check itself is the library's, whose
+    # message names the field and the count ("times: at least 5 samples are needed, got 4")
+    times: list[float] = Field(
+        ...,
+        description="strictly increasing sample times (s), N >= 5",
+        json_schema_extra={"minItems": MIN_SAMPLES},
+    )
+    poses: list[Vec4] = Field(
+        ...,
+        description="N poses [xc, yc, zc, phi] in the request's units (default m, rad); "
+        "workspace xc > 0, yc > 0, zc < 0",
+        json_schema_extra={"minItems": MIN_SAMPLES},
+    )
+
+
+class CriticalPoint(RequestModel):
+    """One bump of the time-step scaling function C_t (eq. 1-2, paper Table 1)."""
+
+    t: float = Field(..., ge=0.0, le=1.0, description="critical time t_i as a fraction of T")
+    A: float = Field(..., gt=-1.0, description="amplitude A_i (> -1: C_t stays positive)")
+    B: float = Field(..., gt=0.0, description="width B_i as a fraction of T")
+
+
+class Health(BaseModel):
+    status: str = Field(..., description="ok | ready | not_ready", examples=["ok"])
+    checks: dict[str, str] = Field(
+        default_factory=dict, description="readiness: warm-up result per basis ('ok' or why not)"
+    )
+
+
+class ErrorBody(BaseModel):
+    """The one error body of the service."""
+
+    code: str = Field(..., description="machine-readable error code", examples=["unreachable_pose"])
+    message: str = Field(..., description="human-readable message")
+    detail: dict[str, Any] = Field(
+        default_factory=dict,
+        description="field (request path, e.g. trajectory.poses), index (first offending "
+        "sample), limb (1 or 2), reason, and other specifics",
+    )
