@@ -35,7 +35,7 @@ from .routes import (
     trajectories,
 )
 from .schemas.common import ErrorBody
-from .service import warm_up
+from .services.health import warm_up
 
 __all__ = ["create_app"]
 

@@ -6,6 +6,9 @@ from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse, PlainTextResponse
 
 from ..schemas.common import Health
+from ..services.health import readiness
+
+__all__ = ["router"]
 
 router = APIRouter(tags=["health"])
 
@@ -25,12 +28,8 @@ async def get_health() -> dict[str, object]:
 )
 async def get_readiness(request: Request) -> JSONResponse:
     """200 once the library has scheduled a small cycle on every basis at startup."""
-    checks: dict[str, str] = getattr(request.app.state, "checks", {})
-    ready = bool(checks) and all(v == "ok" for v in checks.values())
-    return JSONResponse(
-        {"status": "ready" if ready else "not_ready", "checks": checks},
-        status_code=200 if ready else 503,
-    )
+    body, status = readiness(getattr(request.app.state, "checks", {}))
+    return JSONResponse(body, status_code=status)
 
 
 @router.get(

@@ -2,11 +2,10 @@
 
 The body is the JSON endpoint's own (:class:`~app.schemas.schedule.ScheduleRequest`,
 :class:`~app.schemas.compare.CompareToppraRequest`, or ``text/csv`` as ``POST /v1/schedule``
-takes it), converted by the same helpers; the answer
-is ``image/png`` or ``image/svg+xml``, chosen by ``format=`` or else by ``Accept``, of
-``width`` x ``height`` pixels. Figures are in SI units and radians whatever the request's
-``units`` (the axes say so). Drawing is :mod:`pmc_core.plots`; matplotlib is the optional
-``plots`` extra: without it these routes answer 501.
+takes it); the answer is ``image/png`` or ``image/svg+xml``, chosen by ``format=`` or else by
+``Accept``, of ``width`` x ``height`` pixels. Figures are in SI units and radians whatever the
+request's ``units`` (the axes say so). Scheduling, comparing and drawing are
+:mod:`app.services.plots`.
 """
 
 from __future__ import annotations
@@ -18,21 +17,18 @@ from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
 from ..core.deps import SettingsDep
-from ..core.errors import ApiError
 from ..core.routing import CSV_OPENAPI, CsvOrJSONRoute
 from ..schemas.common import ErrorBody
 from ..schemas.compare import CompareToppraRequest
 from ..schemas.schedule import ScheduleRequest
-from ..service import schedule_request
-from .compare import compare_request
+from ..services.plots import MEDIA, choose_format, render_compare, render_schedule
 
-__all__ = ["choose_format", "router"]
+__all__ = ["router"]
 
 # bodies as the JSON endpoints take them, or text/csv as POST /v1/schedule does
 router = APIRouter(tags=["plots"], route_class=CsvOrJSONRoute)
 
 Format = Literal["png", "svg"]
-_MEDIA = {"png": "image/png", "svg": "image/svg+xml"}
 _IMAGE_RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "content": {"image/png": {}, "image/svg+xml": {}},
@@ -52,82 +48,8 @@ HeightQuery = Annotated[int, Query(ge=200, le=3000, description="image height (p
 AcceptHeader = Annotated[str | None, Header(include_in_schema=False)]
 
 
-def choose_format(fmt: str | None, accept: str | None) -> str:
-    """``format=`` if given, else the ``Accept`` media type of highest q among PNG and SVG
-    (``image/*``, ``*/*`` and no header mean PNG); 406 when it names neither."""
-    if fmt is not None:
-        return fmt
-    if not accept:
-        return "png"
-    best: tuple[float, int, str] | None = None
-    for part in accept.split(","):
-        media, *opts = (x.strip() for x in part.split(";"))
-        q = 1.0
-        for o in opts:
-            if o.startswith("q="):
-                try:
-                    q = float(o[2:])
-                except ValueError:
-                    q = 0.0
-        kind = {"image/png": "png", "image/svg+xml": "svg", "image/*": "png", "*/*": "png"}.get(
-            media.lower()
-        )
-        if kind is None or q <= 0:
-            continue
-        # highest q wins; on a tie an explicit type beats a wildcard, then the first listed
-        rank = (q, 0 if "*" in media else 1)
-        if best is None or rank > best[:2]:
-            best = (rank[0], rank[1], kind)
-    if best is None:
-        raise ApiError(
-            406,
-            "not_acceptable",
-            f"Accept {accept[:80]!r}: this route answers image/png or image/svg+xml",
-            {"field": "Accept", "available": list(_MEDIA.values())},
-        )
-    return best[2]
-
-
-def _plots() -> Any:
-    try:
-        import matplotlib  # noqa: F401
-
-        from pmc_core import plots
-    except ImportError as exc:
-        raise ApiError(
-            501, "plots_unavailable", f"figures need matplotlib (extra 'plots'): {exc}"
-        ) from exc
-    return plots
-
-
 def _image(data: bytes, fmt: str) -> Response:
-    return Response(data, media_type=_MEDIA[fmt], headers={"Cache-Control": "no-store"})
-
-
-def render_schedule(
-    req: ScheduleRequest,
-    *,
-    kind: str | None,
-    fmt: str,
-    width: int,
-    height: int,
-    max_samples: int,
-) -> bytes:
-    """Schedule as ``POST /v1/schedule`` does, then draw ``kind``."""
-    plots = _plots()
-    result = schedule_request(req, max_samples=max_samples)
-    kind = kind or ("torque" if result.torque_original is not None else "acceleration")
-    if kind == "torque" and result.torque_original is None:
-        raise ApiError(
-            422, "invalid_option", "kind: 'torque' needs basis 'torque'", {"field": "kind"}
-        )
-    draw = {
-        "torque": plots.torque_figure,
-        "acceleration": plots.acceleration_figure,
-        "ct": plots.ct_figure,
-    }[kind]
-    data: bytes = draw(result, fmt=fmt, width=width, height=height)
-    return data
+    return Response(data, media_type=MEDIA[fmt], headers={"Cache-Control": "no-store"})
 
 
 @router.post(
@@ -167,18 +89,6 @@ async def plot_schedule(
         max_samples=settings.max_samples,
     )
     return _image(data, fmt)
-
-
-def render_compare(
-    req: CompareToppraRequest, *, fmt: str, width: int, height: int, max_samples: int
-) -> bytes:
-    """Compare as ``POST /v1/compare/toppra`` does, then draw torque per method."""
-    plots = _plots()
-    r, trajectory, params = compare_request(req, max_samples=max_samples)
-    data: bytes = plots.toppra_figure(
-        r, trajectory, params=params, fmt=fmt, width=width, height=height
-    )
-    return data
 
 
 @router.post(

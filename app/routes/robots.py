@@ -8,6 +8,8 @@ from pmc_core import PMCParameters
 
 from ..schemas.robots import RobotParameters
 
+__all__ = ["router"]
+
 router = APIRouter(prefix="/robots", tags=["robots"])
 
 

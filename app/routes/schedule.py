@@ -17,7 +17,8 @@ from ..schemas.schedule import (
     ScheduleResponse,
     ScheduleSummary,
 )
-from ..service import release_task, run_schedule
+from ..services.common import release_task
+from ..services.schedule import run_schedule
 
 router = APIRouter(tags=["scheduling"], route_class=CsvOrJSONRoute)
 

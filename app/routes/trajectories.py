@@ -11,7 +11,9 @@ from starlette.concurrency import run_in_threadpool
 from ..core.deps import SettingsDep
 from ..schemas.common import AngleUnit, ErrorBody, LengthUnit, Units
 from ..schemas.trajectories import ADEPT_DEFAULTS, AdeptResponse
-from ..service import run_adept
+from ..services.trajectories import run_adept
+
+__all__ = ["router"]
 
 router = APIRouter(prefix="/trajectories", tags=["trajectories"])
 

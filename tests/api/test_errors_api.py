@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from app import service
+from app.services import schedule as schedule_service
 from pmc_core import adept_cycle
 
 from .helpers import adept_body, post_json
@@ -388,7 +388,7 @@ def test_unexpected_error_is_a_bare_500(make_client, small, monkeypatch, caplog)
     def broken(*args: Any, **kwargs: Any) -> Any:
         raise RuntimeError("secret detail at /work/main/pmc_core/scheduling.py line 42")
 
-    monkeypatch.setattr(service, "schedule", broken)
+    monkeypatch.setattr(schedule_service, "schedule", broken)
     c = make_client(raise_server_exceptions=False)
     r = post_json(c, "/v1/schedule", small)
     data = check_error(r, 500, "internal_error")
@@ -400,7 +400,7 @@ def test_library_value_error_outside_pmc_errors_is_500_not_leaked(make_client, s
     def broken(*args: Any, **kwargs: Any) -> Any:
         raise ValueError("operands could not be broadcast together with shapes (3,) (4,)")
 
-    monkeypatch.setattr(service, "schedule", broken)
+    monkeypatch.setattr(schedule_service, "schedule", broken)
     r = post_json(make_client(raise_server_exceptions=False), "/v1/schedule", small)
     check_error(r, 500, "internal_error")
     assert "broadcast" not in r.text

@@ -18,13 +18,13 @@ import subprocess
 import sys
 
 from app.core.deps import SettingsDep, app_settings, require_api_key
-from app.service import TRIM_SAMPLES, release_task
+from app.services.common import TRIM_SAMPLES, release_task
 
 _PROBE = """
 import json, sys
 from app.core.settings import Settings
 from app.main import create_app
-from app.service import warm_up
+from app.services.health import warm_up
 app = create_app(Settings())
 app.openapi()
 warm_up()

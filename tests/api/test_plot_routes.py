@@ -11,7 +11,7 @@ import pytest
 pytest.importorskip("matplotlib")
 from PIL import Image  # noqa: E402
 
-from app.routes.plots import choose_format  # noqa: E402
+from app.services.plots import choose_format  # noqa: E402
 
 from .helpers import adept_body  # noqa: E402
 

@@ -205,11 +205,11 @@ def test_adept_body_round_trip(client):
 
 def test_large_requests_give_memory_back(client, monkeypatch):
     """After a large request the heap is trimmed (glibc), once the answer is sent."""
-    from app import service
+    from app.services import common
 
     calls = []
-    monkeypatch.setattr(service, "TRIM_SAMPLES", 50)
-    monkeypatch.setattr(service, "_malloc_trim", lambda pad: calls.append(pad) or 1)
+    monkeypatch.setattr(common, "TRIM_SAMPLES", 50)
+    monkeypatch.setattr(common, "_malloc_trim", lambda pad: calls.append(pad) or 1)
     assert post_json(client, "/v1/schedule", adept_body(samples=49)).status_code == 200
     assert calls == []
     assert post_json(client, "/v1/schedule", adept_body(samples=51)).status_code == 200
@@ -217,7 +217,7 @@ def test_large_requests_give_memory_back(client, monkeypatch):
 
 
 def test_malloc_trim_is_callable_here():
-    from app import service
+    from app.services import common
 
-    trim = service._load_malloc_trim()
+    trim = common._load_malloc_trim()
     assert trim is None or trim(0) in (0, 1)

@@ -1,0 +1,139 @@
+"""What every service shares: the robot and the trajectory of a request, the sample limit,
+JSON encoding and giving a large request's memory back.
+
+No numerics of its own: poses are scaled into SI/radians on the way in
+(:func:`pmc_core.units.pose_scale`); everything else is the library's.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+import orjson
+from numpy.typing import NDArray
+from starlette.background import BackgroundTask
+
+from pmc_core import ParameterError, PMCParameters, PoseTrajectory
+from pmc_core.defaults import COS_BETA_MAX
+from pmc_core.units import pose_scale
+
+from ..core.errors import ApiError
+from ..schemas.common import CriticalPoint, Trajectory, Units
+
+__all__ = [
+    "TRIM_SAMPLES",
+    "build_trajectory",
+    "check_samples",
+    "encode",
+    "library_points",
+    "optional_array",
+    "release_memory",
+    "release_task",
+    "request_robot",
+]
+
+_ORJSON_OPTS = orjson.OPT_SERIALIZE_NUMPY
+
+#: After a request with at least this many samples, freed memory goes back to the OS.
+TRIM_SAMPLES = 20_000
+
+
+def _load_malloc_trim() -> Callable[[int], int] | None:
+    try:  # glibc only; elsewhere a no-op
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        trim: Callable[[int], int] = libc.malloc_trim
+    except (OSError, AttributeError):
+        return None
+    return trim
+
+
+_malloc_trim = _load_malloc_trim()
+
+
+def release_memory(samples: int) -> None:
+    """Give the heap of a large request back to the OS (glibc keeps freed memory in
+    per-thread arenas; the worker threads would otherwise hold ~100 MB after N = 1e5)."""
+    if _malloc_trim is not None and samples >= TRIM_SAMPLES:
+        _malloc_trim(0)
+
+
+def release_task(samples: int) -> BackgroundTask | None:
+    """:func:`release_memory` as a response's background task, only for large requests: a
+    background task is one more thread-pool hop, ~0.1 ms on every small request otherwise."""
+    if _malloc_trim is None or samples < TRIM_SAMPLES:
+        return None
+    return BackgroundTask(release_memory, samples)
+
+
+def _default(obj: Any) -> Any:
+    if isinstance(obj, np.ndarray):  # non-contiguous or non-float64 arrays
+        return np.ascontiguousarray(obj, dtype=float)
+    if isinstance(obj, np.generic):
+        return obj.item()
+    raise TypeError(f"cannot encode {type(obj).__name__}")
+
+
+def encode(content: Any) -> bytes:
+    """JSON bytes; numpy arrays are written by orjson directly (no ``tolist``)."""
+    return orjson.dumps(content, default=_default, option=_ORJSON_OPTS)
+
+
+def request_robot(robot: dict[str, float], payload: float | None = None) -> PMCParameters:
+    """The robot of a request: the default parameters with the body's ``robot`` overrides and
+    its top-level ``payload`` (which wins over ``robot.payload``).
+
+    A bad value is a :class:`~pmc_core.ParameterError` naming ``robot.<name>`` (``payload``
+    when the top-level payload is at fault).
+    """
+    overrides: dict[str, Any] = dict(robot)
+    if payload is not None:
+        overrides["payload"] = payload
+    try:
+        return PMCParameters.from_dict(overrides) if overrides else PMCParameters()
+    except ParameterError as exc:
+        name = exc.field or ""
+        if name == "payload" and payload is not None:
+            raise
+        raise ApiError(422, exc.code, f"robot.{exc.message}", {"field": f"robot.{name}"}) from exc
+
+
+def check_samples(n_times: int, n_poses: int, max_samples: int) -> None:
+    """413 ``too_many_samples`` when a request's trajectory has more than ``max_samples``."""
+    n = max(n_times, n_poses)
+    if n > max_samples:
+        field = "trajectory.times" if n_times >= n_poses else "trajectory.poses"
+        raise ApiError(
+            413,
+            "too_many_samples",
+            f"{field}: {n} samples, more than this service's limit of {max_samples}",
+            {"field": field, "samples": n, "max_samples": max_samples},
+        )
+
+
+def build_trajectory(
+    trajectory: Trajectory,
+    units: Units,
+    params: PMCParameters,
+    cos_beta_max: float = COS_BETA_MAX,
+) -> PoseTrajectory:
+    """The request's trajectory in SI units, validated by the library."""
+    poses = np.asarray(trajectory.poses, dtype=float).reshape(-1, 4)  # rows of 4 (schema)
+    if units.length != "m" or units.angle != "rad":
+        poses = poses * pose_scale(units.length, units.angle)
+    return PoseTrajectory(trajectory.times, poses, params, cos_beta_max=cos_beta_max)
+
+
+def library_points(points: str | Sequence[CriticalPoint]) -> Any:
+    """Critical points as the library takes them: ``"auto"``/``"optimal"`` or ``(t, A, B)``."""
+    if isinstance(points, str):
+        return points
+    return [(p.t, p.A, p.B) for p in points]
+
+
+def optional_array(value: Any) -> NDArray[np.float64] | None:
+    """``value`` as a float array, or ``None`` (the library's default) for ``None``."""
+    return None if value is None else np.asarray(value, dtype=float)

@@ -1,0 +1,105 @@
+"""``POST /v1/compare/toppra`` (and its figure): request -> :func:`pmc_core.compare_toppra`
+-> answer. toppra (and its matplotlib) load on the first comparison, not in every idle
+worker."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from pmc_core.units import ANGLE_TO_RAD
+
+from ..core.errors import ApiError
+from ..schemas.compare import CompareToppraRequest
+from .common import (
+    build_trajectory,
+    check_samples,
+    encode,
+    library_points,
+    optional_array,
+    request_robot,
+)
+
+if TYPE_CHECKING:
+    from pmc_core import PMCParameters, PoseTrajectory
+    from pmc_core.topp import MethodResult, ToppraComparison
+
+__all__ = ["compare_request", "encode_comparison", "run_compare"]
+
+
+def compare_request(
+    req: CompareToppraRequest, *, max_samples: int
+) -> tuple[ToppraComparison, PoseTrajectory, PMCParameters]:
+    """Validate and compare with the library's defaults for everything not given.
+
+    Shared by ``/v1/compare/toppra`` and its ``/plot`` twin, so both answer the same
+    comparison for the same body. Returns the comparison, the trajectory and the robot.
+    """
+    from pmc_core.topp import ComputeLimitError, compare_toppra  # toppra loads here
+
+    check_samples(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
+    params = request_robot(req.robot, req.payload)
+    trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
+    try:
+        r = compare_toppra(
+            trajectory,
+            critical_points=library_points(req.critical_points),
+            params=params,
+            wrench=optional_array(req.wrench),
+            cycle_time=req.cycle_time,
+            torque_limit=req.torque_limit,
+            velocity_limit=req.velocity_limit,
+            gridpoints=req.gridpoints,
+            compute_limit=req.compute_limit,
+            discretization=req.discretization,
+            basis=req.basis,
+            gain=req.gain,
+            max_jerk_ratio=req.max_jerk_ratio,
+        )
+    except ComputeLimitError as exc:
+        raise ApiError(504, exc.code, exc.message, exc.to_detail()) from exc
+    return r, trajectory, params
+
+
+def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
+    """The comparison of :func:`compare_request`, encoded as the JSON answer."""
+    r, _, _ = compare_request(req, max_samples=max_samples)
+    return encode(encode_comparison(r, req))
+
+
+def _method(m: MethodResult, angle: float) -> dict[str, Any]:
+    out: dict[str, Any] = {
+        "status": m.status,
+        "message": m.message,
+        "duration": m.duration,
+        "peak_torque_dense": m.peak_torque_dense,
+        "peak_torque_grid": m.peak_torque_grid,
+        "peak_speed": None if m.peak_speed is None else m.peak_speed * angle,
+        "peak_jerk": None if m.peak_jerk is None else m.peak_jerk * angle,
+        "compute_ms": m.compute_ms,
+        "value": m.value,
+        "optimal_duration": m.optimal_duration,
+        "limit_exceedance": m.limit_exceedance,
+        "dense_over_grid": m.dense_over_grid,
+        "within_limits": m.within_limits,
+        "critical_points": m.extra.get("critical_points"),
+        "segment_durations": m.extra.get("segment_durations"),
+    }
+    return out
+
+
+def encode_comparison(r: ToppraComparison, req: CompareToppraRequest) -> dict[str, Any]:
+    """The response of ``POST /v1/compare/toppra`` from the library's comparison."""
+    angle = 1.0 / ANGLE_TO_RAD[req.units.angle]
+    return {
+        "cycle_time": r.cycle_time,
+        "torque_limit": r.torque_limit,
+        "velocity_limit": r.velocity_limit,
+        "gridpoints": r.gridpoints,
+        "segments": [list(s) for s in r.segments],
+        "ct_auto_over_bound": r.ct_auto_over_bound,
+        "friction": r.friction,
+        "discretization": r.discretization,
+        "compute_ms": r.compute_ms,
+        "methods": {k: _method(m, angle) for k, m in r.methods.items()},
+        "units": req.units.model_dump(),
+    }

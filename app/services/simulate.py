@@ -1,0 +1,131 @@
+"""``POST /v1/simulate``: request -> :func:`pmc_core.control.simulate_closed_loop` -> answer.
+scipy.signal loads on the first simulation, not in every idle worker."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from pmc_core import PMCParameters, PoseTrajectory, adept_cycle
+from pmc_core.units import ANGLE_TO_RAD, LENGTH_TO_M
+
+from ..core.errors import ApiError
+from ..schemas.simulate import SimulateRequest
+from .common import encode
+
+if TYPE_CHECKING:
+    from pmc_core.control import SimulationResult
+
+__all__ = ["MAX_SIMULATION_STEPS", "encode_simulation", "run_simulate"]
+
+#: Most controller samples (duration x control_rate) one request may simulate (~1 ms each).
+MAX_SIMULATION_STEPS = 20_000
+
+_SERIES = (
+    "time",
+    "desired_poses",
+    "actual_poses",
+    "desired_psi",
+    "actual_psi",
+    "torques",
+    "position_error_mm",
+    "orientation_error_mrad",
+    "normalized_error",
+    "observer_error",
+)
+
+
+def _motion(
+    req: SimulateRequest, plant: PMCParameters, max_samples: int
+) -> tuple[PoseTrajectory, float | None, Any]:
+    if req.adept is not None:
+        if req.adept.samples > max_samples:
+            raise ApiError(
+                413,
+                "too_many_samples",
+                f"adept.samples: {req.adept.samples} is more than this service's "
+                f"limit of {max_samples}",
+                {"field": "adept.samples"},
+            )
+        from pmc_core.control import adept_design_pose
+
+        tr = adept_cycle(req.adept.frequency, req.adept.samples, params=plant)
+        return tr, req.adept.frequency, adept_design_pose()
+    assert req.trajectory is not None
+    n = max(len(req.trajectory.times), len(req.trajectory.poses))
+    if n > max_samples:
+        raise ApiError(
+            413,
+            "too_many_samples",
+            f"trajectory: {n} samples, more than this service's limit of {max_samples}",
+            {"field": "trajectory.times"},
+        )
+    poses = np.asarray(req.trajectory.poses, dtype=float).reshape(-1, 4)
+    lf, af = LENGTH_TO_M[req.units.length], ANGLE_TO_RAD[req.units.angle]
+    poses = poses * np.array([lf, lf, lf, af])
+    return PoseTrajectory(req.trajectory.times, poses, plant), None, None
+
+
+def run_simulate(req: SimulateRequest, *, max_samples: int, summary: bool) -> bytes:
+    """Build the motion, run :func:`pmc_core.control.simulate_closed_loop`, encode."""
+    from pmc_core.control import simulate_closed_loop  # scipy.signal loads on first use
+
+    plant = PMCParameters.from_dict(req.robot) if req.robot else PMCParameters()
+    traj, f_adept, pose = _motion(req, plant, max_samples)
+    steps = traj.duration * req.control_rate
+    if steps > MAX_SIMULATION_STEPS:
+        raise ApiError(
+            422,
+            "too_many_steps",
+            f"control_rate: {req.control_rate:g} Hz over {traj.duration:g} s is {steps:.0f} "
+            f"controller samples, more than this service's limit of {MAX_SIMULATION_STEPS}",
+            {"field": "control_rate", "steps": int(steps), "max_steps": MAX_SIMULATION_STEPS},
+        )
+
+    def arr(m: Any) -> Any:
+        return None if m is None else np.asarray(m, dtype=float)
+
+    res = simulate_closed_loop(
+        traj,
+        controller=req.controller,
+        params=plant,
+        unknown_payload=req.mismatch.payload,
+        velocity_scheduling=req.velocity_scheduling,
+        frequency=req.frequency if req.frequency is not None else f_adept,
+        pose=arr(req.pose) if req.pose is not None else pose,
+        Q=arr(req.Q),
+        R=arr(req.R),
+        N=arr(req.N),
+        observer_poles=arr(req.observer_poles),
+        observer_factor=req.observer_factor,
+        observer_initial_error=arr(req.observer_initial_error),
+        pid_bandwidth=req.pid_bandwidth,
+        control_rate=req.control_rate,
+        plant_substeps=req.plant_substeps,
+        tau_max=req.tau_max,
+        encoder_counts=req.noise.encoder_counts,
+        noise_std=req.noise.std,
+        seed=req.noise.seed,
+    )
+    return encode(encode_simulation(res, req, summary=summary))
+
+
+def encode_simulation(
+    res: SimulationResult, req: SimulateRequest, *, summary: bool
+) -> dict[str, Any]:
+    """The response of ``POST /v1/simulate`` from the library's result: the summary and,
+    unless ``summary``, the time series decimated to ``req.max_points`` samples."""
+    body: dict[str, Any] = {"summary": res.summary()}
+    if not summary:
+        k = res.time.shape[0]
+        idx = np.unique(np.linspace(0, k - 1, min(k, req.max_points)).round().astype(int))
+        body["series"] = {
+            name: (
+                None
+                if getattr(res, name) is None
+                else np.ascontiguousarray(getattr(res, name)[idx])
+            )
+            for name in _SERIES
+        }
+    return body
