@@ -23,7 +23,10 @@ router = APIRouter(prefix="/trajectories", tags=["trajectories"])
     operation_id="get_adept_cycle",
     summary="The reference Adept test cycle",
     response_model=AdeptResponse,
-    responses={422: {"model": ErrorBody, "description": "invalid frequency or samples"}},
+    responses={
+        413: {"model": ErrorBody, "description": "samples over the limit"},
+        422: {"model": ErrorBody, "description": "invalid frequency or samples"},
+    },
 )
 async def get_adept_cycle(
     settings: SettingsDep,

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -34,6 +34,7 @@ __all__ = [
     "release_memory",
     "release_task",
     "request_robot",
+    "trajectory_samples",
 ]
 
 _ORJSON_OPTS = orjson.OPT_SERIALIZE_NUMPY
@@ -101,17 +102,24 @@ def request_robot(robot: dict[str, float], payload: float | None = None) -> PMCP
         raise ApiError(422, exc.code, f"robot.{exc.message}", {"field": f"robot.{name}"}) from exc
 
 
-def check_samples(n_times: int, n_poses: int, max_samples: int) -> None:
-    """413 ``too_many_samples`` when a request's trajectory has more than ``max_samples``."""
-    n = max(n_times, n_poses)
+def check_samples(counts: Mapping[str, int], max_samples: int) -> None:
+    """The service's one sample limit: 413 ``too_many_samples`` when a request asks for more
+    than ``max_samples`` samples. ``counts`` maps request fields to their sample counts
+    (:func:`trajectory_samples`, or ``{"samples": n}`` for a generated cycle); the error names
+    the field with the most (the first of equal ones)."""
+    field, n = max(counts.items(), key=lambda item: item[1])
     if n > max_samples:
-        field = "trajectory.times" if n_times >= n_poses else "trajectory.poses"
         raise ApiError(
             413,
             "too_many_samples",
             f"{field}: {n} samples, more than this service's limit of {max_samples}",
             {"field": field, "samples": n, "max_samples": max_samples},
         )
+
+
+def trajectory_samples(trajectory: Trajectory, field: str = "trajectory") -> dict[str, int]:
+    """Sample counts of a request's trajectory for :func:`check_samples`, by request field."""
+    return {f"{field}.times": len(trajectory.times), f"{field}.poses": len(trajectory.poses)}
 
 
 def build_trajectory(

@@ -17,6 +17,7 @@ from .common import (
     library_points,
     optional_array,
     request_robot,
+    trajectory_samples,
 )
 
 if TYPE_CHECKING:
@@ -36,7 +37,7 @@ def compare_request(
     """
     from pmc_core.topp import ComputeLimitError, compare_toppra  # toppra loads here
 
-    check_samples(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
+    check_samples(trajectory_samples(req.trajectory), max_samples)
     params = request_robot(req.robot, req.payload)
     trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
     try:

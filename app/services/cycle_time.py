@@ -8,7 +8,14 @@ from typing import TYPE_CHECKING, Any
 from pmc_core.units import ANGLE_TO_RAD
 
 from ..schemas.cycle_time import MinimumCycleTimeRequest
-from .common import build_trajectory, check_samples, encode, optional_array, request_robot
+from .common import (
+    build_trajectory,
+    check_samples,
+    encode,
+    optional_array,
+    request_robot,
+    trajectory_samples,
+)
 
 if TYPE_CHECKING:
     from pmc_core.scheduling.cycle_time import CycleTimeEntry, MinimumCycleTime
@@ -20,7 +27,7 @@ def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) ->
     """Validate, compute with the library's defaults for everything not given, encode."""
     from pmc_core.topp.cycle_time import minimum_cycle_time  # casadi loads on first use
 
-    check_samples(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
+    check_samples(trajectory_samples(req.trajectory), max_samples)
     params = request_robot(req.robot, req.payload)
     trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
     r = minimum_cycle_time(

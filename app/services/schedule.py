@@ -16,6 +16,7 @@ from .common import (
     library_points,
     optional_array,
     request_robot,
+    trajectory_samples,
 )
 
 __all__ = ["encode_schedule", "run_schedule", "schedule_request"]
@@ -27,7 +28,7 @@ def schedule_request(req: ScheduleRequest, *, max_samples: int) -> ScheduleResul
     Shared by ``/v1/schedule`` and ``/v1/schedule/plot``, so the figure of a body is the
     figure of the very schedule the JSON endpoint answers for it.
     """
-    check_samples(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
+    check_samples(trajectory_samples(req.trajectory), max_samples)
     params = request_robot(req.robot, req.payload)
     trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
     return schedule(

@@ -12,7 +12,7 @@ from pmc_core.units import ANGLE_TO_RAD, LENGTH_TO_M
 
 from ..core.errors import ApiError
 from ..schemas.simulate import SimulateRequest
-from .common import encode
+from .common import check_samples, encode, trajectory_samples
 
 if TYPE_CHECKING:
     from pmc_core.control import SimulationResult
@@ -40,27 +40,13 @@ def _motion(
     req: SimulateRequest, plant: PMCParameters, max_samples: int
 ) -> tuple[PoseTrajectory, float | None, Any]:
     if req.adept is not None:
-        if req.adept.samples > max_samples:
-            raise ApiError(
-                413,
-                "too_many_samples",
-                f"adept.samples: {req.adept.samples} is more than this service's "
-                f"limit of {max_samples}",
-                {"field": "adept.samples"},
-            )
+        check_samples({"adept.samples": req.adept.samples}, max_samples)
         from pmc_core.control import adept_design_pose
 
         tr = adept_cycle(req.adept.frequency, req.adept.samples, params=plant)
         return tr, req.adept.frequency, adept_design_pose()
     assert req.trajectory is not None
-    n = max(len(req.trajectory.times), len(req.trajectory.poses))
-    if n > max_samples:
-        raise ApiError(
-            413,
-            "too_many_samples",
-            f"trajectory: {n} samples, more than this service's limit of {max_samples}",
-            {"field": "trajectory.times"},
-        )
+    check_samples(trajectory_samples(req.trajectory), max_samples)
     poses = np.asarray(req.trajectory.poses, dtype=float).reshape(-1, 4)
     lf, af = LENGTH_TO_M[req.units.length], ANGLE_TO_RAD[req.units.angle]
     poses = poses * np.array([lf, lf, lf, af])

@@ -5,22 +5,15 @@ from __future__ import annotations
 from pmc_core import adept_cycle
 from pmc_core.units import pose_scale
 
-from ..core.errors import ApiError
 from ..schemas.common import Units
-from .common import encode
+from .common import check_samples, encode
 
 __all__ = ["run_adept"]
 
 
 def run_adept(frequency: float, samples: int, units: Units, *, max_samples: int) -> bytes:
     """The Adept cycle of :func:`pmc_core.adept_cycle`, poses in ``units``, encoded."""
-    if samples > max_samples:
-        raise ApiError(
-            422,
-            "too_many_samples",
-            f"samples: {samples} is more than this service's limit of {max_samples}",
-            {"field": "samples", "samples": samples, "max_samples": max_samples},
-        )
+    check_samples({"samples": samples}, max_samples)
     tr = adept_cycle(frequency=frequency, samples=samples)
     poses = tr.poses
     if units.length != "m" or units.angle != "rad":

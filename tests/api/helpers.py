@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import inspect
+import re
 from typing import Any
 
 import orjson
@@ -40,3 +41,19 @@ def library_defaults(func: Any) -> dict[str, Any]:
         for n, p in inspect.signature(func).parameters.items()
         if p.default is not inspect.Parameter.empty
     }
+
+
+_LEAK = re.compile(r"Traceback|File \"|/work/|site-packages|\.py\b|line \d+")
+
+
+def check_error(r: Any, status: int, code: str, **detail: Any) -> dict[str, Any]:
+    assert r.status_code == status, r.text
+    assert r.headers["content-type"].startswith("application/json")
+    data = r.json()
+    assert set(data) == {"code", "message", "detail"}
+    assert data["code"] == code, data
+    assert isinstance(data["message"], str) and data["message"]
+    for k, v in detail.items():
+        assert data["detail"].get(k) == v, (k, data)
+    assert not _LEAK.search(r.text), r.text
+    return data

@@ -1,10 +1,10 @@
 """Every error path: one body {code, message, detail}, naming field, sample index and limb;
-413 limits; JSON 404/405; no traceback or internal path ever in a body."""
+JSON 404/405; no traceback or internal path ever in a body (the 413 limits:
+``test_limits_api.py``)."""
 
 from __future__ import annotations
 
 import copy
-import re
 from typing import Any
 
 import numpy as np
@@ -13,22 +13,7 @@ import pytest
 from app.services import schedule as schedule_service
 from pmc_core import adept_cycle
 
-from .helpers import adept_body, post_json
-
-_LEAK = re.compile(r"Traceback|File \"|/work/|site-packages|\.py\b|line \d+")
-
-
-def check_error(r: Any, status: int, code: str, **detail: Any) -> dict[str, Any]:
-    assert r.status_code == status, r.text
-    assert r.headers["content-type"].startswith("application/json")
-    data = r.json()
-    assert set(data) == {"code", "message", "detail"}
-    assert data["code"] == code, data
-    assert isinstance(data["message"], str) and data["message"]
-    for k, v in detail.items():
-        assert data["detail"].get(k) == v, (k, data)
-    assert not _LEAK.search(r.text), r.text
-    return data
+from .helpers import adept_body, check_error, post_json
 
 
 def with_pose(body: dict[str, Any], i: int, pose: Any) -> dict[str, Any]:
@@ -304,48 +289,7 @@ def test_invalid_json_and_wrong_body(client):
     check_error(client.post("/v1/schedule"), 422, "missing_field")
 
 
-def test_body_over_byte_limit_by_content_length(make_client, small):
-    c = make_client(max_body_bytes=4096)
-    data = check_error(post_json(c, "/v1/schedule", small), 413, "payload_too_large")
-    assert data["detail"]["max_bytes"] == 4096
-
-
-def test_body_over_byte_limit_streamed(make_client, small):
-    """A chunked body (no Content-Length) is cut off while it streams."""
-    import orjson
-
-    c = make_client(max_body_bytes=4096)
-    raw = orjson.dumps(small)
-
-    def chunks():
-        for i in range(0, len(raw), 1000):
-            yield raw[i : i + 1000]
-
-    r = c.post("/v1/schedule", content=chunks(), headers={"content-type": "application/json"})
-    check_error(r, 413, "payload_too_large")
-
-
-def test_too_many_samples(make_client):
-    c = make_client(max_samples=100)
-    data = check_error(
-        post_json(c, "/v1/schedule", adept_body(samples=101)),
-        413,
-        "too_many_samples",
-        field="trajectory.times",
-        max_samples=100,
-    )
-    assert data["detail"]["samples"] == 101
-    assert post_json(c, "/v1/schedule", adept_body(samples=100)).status_code == 200
-
-
-def test_default_limits_allow_100k_samples_and_16_mb():
-    from app.core.settings import Settings
-
-    s = Settings()
-    assert s.max_samples == 100_000 and s.max_body_bytes == 16 * 1024 * 1024
-
-
-def test_adept_errors(make_client, client):
+def test_adept_errors(client):
     check_error(
         client.get("/v1/trajectories/adept?frequency=0"),
         422,
@@ -364,10 +308,6 @@ def test_adept_errors(make_client, client):
     )
     check_error(
         client.get("/v1/trajectories/adept?length=km"), 422, "invalid_request", field="length"
-    )
-    c = make_client(max_samples=1000)
-    check_error(
-        c.get("/v1/trajectories/adept?samples=1001"), 422, "too_many_samples", field="samples"
     )
 
 

@@ -106,10 +106,11 @@ def test_simulate_huge_pid_bandwidth_is_422(make_client, bandwidth):
 
 
 def test_error_body_with_an_int_beyond_64_bits(make_client):
-    """``?samples=4666791711077551848254603264`` is echoed in the 422 detail; orjson raised
-    TypeError (Integer exceeds 64-bit range) inside the error handler: a 500."""
+    """``?samples=4666791711077551848254603264`` is echoed in the 413 detail (the sample
+    limit); orjson raised TypeError (Integer exceeds 64-bit range) inside the error handler:
+    a 500."""
     r = make_client().get("/v1/trajectories/adept?samples=4666791711077551848254603264")
-    assert r.status_code == 422, r.text
+    assert r.status_code == 413, r.text
     assert r.json()["detail"]["samples"] == 4666791711077551848254603264
 
 
