@@ -8,11 +8,17 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from pmc_core import PMCParameters, PoseTrajectory, adept_cycle
-from pmc_core.units import ANGLE_TO_RAD, LENGTH_TO_M
 
 from ..core.errors import ApiError
 from ..schemas.simulate import SimulateRequest
-from .common import check_samples, encode, trajectory_samples
+from .common import (
+    build_trajectory,
+    check_samples,
+    encode,
+    optional_array,
+    request_robot,
+    trajectory_samples,
+)
 
 if TYPE_CHECKING:
     from pmc_core.control import SimulationResult
@@ -47,17 +53,14 @@ def _motion(
         return tr, req.adept.frequency, adept_design_pose()
     assert req.trajectory is not None
     check_samples(trajectory_samples(req.trajectory), max_samples)
-    poses = np.asarray(req.trajectory.poses, dtype=float).reshape(-1, 4)
-    lf, af = LENGTH_TO_M[req.units.length], ANGLE_TO_RAD[req.units.angle]
-    poses = poses * np.array([lf, lf, lf, af])
-    return PoseTrajectory(req.trajectory.times, poses, plant), None, None
+    return build_trajectory(req.trajectory, req.units, plant), None, None
 
 
 def run_simulate(req: SimulateRequest, *, max_samples: int, summary: bool) -> bytes:
     """Build the motion, run :func:`pmc_core.control.simulate_closed_loop`, encode."""
     from pmc_core.control import simulate_closed_loop  # scipy.signal loads on first use
 
-    plant = PMCParameters.from_dict(req.robot) if req.robot else PMCParameters()
+    plant = request_robot(req.robot)
     traj, f_adept, pose = _motion(req, plant, max_samples)
     steps = traj.duration * req.control_rate
     if steps > MAX_SIMULATION_STEPS:
@@ -69,9 +72,6 @@ def run_simulate(req: SimulateRequest, *, max_samples: int, summary: bool) -> by
             {"field": "control_rate", "steps": int(steps), "max_steps": MAX_SIMULATION_STEPS},
         )
 
-    def arr(m: Any) -> Any:
-        return None if m is None else np.asarray(m, dtype=float)
-
     res = simulate_closed_loop(
         traj,
         controller=req.controller,
@@ -79,13 +79,13 @@ def run_simulate(req: SimulateRequest, *, max_samples: int, summary: bool) -> by
         unknown_payload=req.mismatch.payload,
         velocity_scheduling=req.velocity_scheduling,
         frequency=req.frequency if req.frequency is not None else f_adept,
-        pose=arr(req.pose) if req.pose is not None else pose,
-        Q=arr(req.Q),
-        R=arr(req.R),
-        N=arr(req.N),
-        observer_poles=arr(req.observer_poles),
+        pose=optional_array(req.pose) if req.pose is not None else pose,
+        Q=optional_array(req.Q),
+        R=optional_array(req.R),
+        N=optional_array(req.N),
+        observer_poles=optional_array(req.observer_poles),
         observer_factor=req.observer_factor,
-        observer_initial_error=arr(req.observer_initial_error),
+        observer_initial_error=optional_array(req.observer_initial_error),
         pid_bandwidth=req.pid_bandwidth,
         control_rate=req.control_rate,
         plant_substeps=req.plant_substeps,

@@ -110,6 +110,10 @@ def test_options_reach_the_library(client):
         ({"adept": {"frequency": 4.0}, "R": [[1.0]]}, "R"),
         ({"adept": {"frequency": 0.01}, "control_rate": 2000.0}, "control_rate"),
         ({"adept": {"frequency": 4.0}, "robot": {"tau_max": -1.0}}, "robot.tau_max"),
+        # the request field, as on /v1/schedule (were 'payload', a field simulate lacks, and
+        # the bare name)
+        ({"adept": {"frequency": 4.0}, "robot": {"payload": -1.0}}, "robot.payload"),
+        ({"adept": {"frequency": 4.0}, "robot": {"no_such": 1.0}}, "robot.no_such"),
     ],
 )
 def test_bad_requests_are_422_with_the_field(client, body, field):
