@@ -1,7 +1,9 @@
 """The one place where errors become HTTP responses with the body ``{code, message, detail}``.
 
 - :class:`pmc_core.PmcError` (bad data, unreachable pose, bad option) -> 422, naming the request
-  field (``trajectory.poses``, ``robot.tau_max``, ...), the sample index and the limb;
+  field (``trajectory.poses``, ``robot.tau_max``, ...), the sample index and the limb; one
+  that is also a :class:`TimeoutError` (a spent compute budget,
+  ``pmc_core.topp.ComputeLimitError``) -> 504, same body (:func:`pmc_status`);
 - request validation (pydantic) -> 422, same body;
 - :class:`ApiError` (401, 413, ...) -> its status;
 - Starlette's HTTP errors (404, 405) -> JSON with the same body;
@@ -23,7 +25,16 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from pmc_core import PmcError, PMCParameters
 
-__all__ = ["ApiError", "api_field", "error_body", "error_response", "install_error_handlers"]
+__all__ = [
+    "ApiError",
+    "api_field",
+    "error_body",
+    "error_response",
+    "install_error_handlers",
+    "pmc_error_detail",
+    "pmc_status",
+    "validation_detail",
+]
 
 log = logging.getLogger("app")
 
@@ -96,6 +107,13 @@ def error_response(
         media_type="application/json",
         headers=headers,
     )
+
+
+def pmc_status(exc: PmcError) -> int:
+    """HTTP status of a library error, by the builtin it also is: a :class:`TimeoutError`
+    (the compute budget ran out) is 504, anything else is invalid input, 422. Keyed on the
+    builtin so that the app need not import the heavy module that defines the error."""
+    return 504 if isinstance(exc, TimeoutError) else 422
 
 
 def pmc_error_detail(exc: PmcError) -> dict[str, Any]:
@@ -172,7 +190,7 @@ def _validation_code(detail: dict[str, Any]) -> str:
 
 async def _on_pmc_error(request: Request, exc: Exception) -> Response:
     assert isinstance(exc, PmcError)
-    return error_response(422, exc.code, exc.message, pmc_error_detail(exc))
+    return error_response(pmc_status(exc), exc.code, exc.message, pmc_error_detail(exc))
 
 
 async def _on_validation_error(request: Request, exc: Exception) -> Response:

@@ -99,7 +99,7 @@ def request_robot(robot: dict[str, float], payload: float | None = None) -> PMCP
         name = exc.field or ""
         if name == "payload" and payload is not None:
             raise
-        raise ApiError(422, exc.code, f"robot.{exc.message}", {"field": f"robot.{name}"}) from exc
+        raise ParameterError(f"robot.{exc.message}", field=f"robot.{name}") from exc
 
 
 def check_samples(counts: Mapping[str, int], max_samples: int) -> None:

@@ -8,7 +8,6 @@ from typing import TYPE_CHECKING, Any
 
 from pmc_core.units import ANGLE_TO_RAD
 
-from ..core.errors import ApiError
 from ..schemas.compare import CompareToppraRequest
 from .common import (
     build_trajectory,
@@ -35,29 +34,26 @@ def compare_request(
     Shared by ``/v1/compare/toppra`` and its ``/plot`` twin, so both answer the same
     comparison for the same body. Returns the comparison, the trajectory and the robot.
     """
-    from pmc_core.topp import ComputeLimitError, compare_toppra  # toppra loads here
+    from pmc_core.topp import compare_toppra  # toppra loads here
 
     check_samples(trajectory_samples(req.trajectory), max_samples)
     params = request_robot(req.robot, req.payload)
     trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
-    try:
-        r = compare_toppra(
-            trajectory,
-            critical_points=library_points(req.critical_points),
-            params=params,
-            wrench=optional_array(req.wrench),
-            cycle_time=req.cycle_time,
-            torque_limit=req.torque_limit,
-            velocity_limit=req.velocity_limit,
-            gridpoints=req.gridpoints,
-            compute_limit=req.compute_limit,
-            discretization=req.discretization,
-            basis=req.basis,
-            gain=req.gain,
-            max_jerk_ratio=req.max_jerk_ratio,
-        )
-    except ComputeLimitError as exc:
-        raise ApiError(504, exc.code, exc.message, exc.to_detail()) from exc
+    r = compare_toppra(  # a spent compute_limit raises ComputeLimitError: 504 (core.errors)
+        trajectory,
+        critical_points=library_points(req.critical_points),
+        params=params,
+        wrench=optional_array(req.wrench),
+        cycle_time=req.cycle_time,
+        torque_limit=req.torque_limit,
+        velocity_limit=req.velocity_limit,
+        gridpoints=req.gridpoints,
+        compute_limit=req.compute_limit,
+        discretization=req.discretization,
+        basis=req.basis,
+        gain=req.gain,
+        max_jerk_ratio=req.max_jerk_ratio,
+    )
     return r, trajectory, params
 
 
