@@ -289,28 +289,6 @@ def test_invalid_json_and_wrong_body(client):
     check_error(client.post("/v1/schedule"), 422, "missing_field")
 
 
-def test_adept_errors(client):
-    check_error(
-        client.get("/v1/trajectories/adept?frequency=0"),
-        422,
-        "invalid_trajectory",
-        field="frequency",
-    )
-    check_error(
-        client.get("/v1/trajectories/adept?samples=3"), 422, "invalid_trajectory", field="samples"
-    )
-    check_error(
-        client.get("/v1/trajectories/adept?samples=abc"),
-        422,
-        "invalid_request",
-        field="samples",
-        **{"in": "query"},
-    )
-    check_error(
-        client.get("/v1/trajectories/adept?length=km"), 422, "invalid_request", field="length"
-    )
-
-
 def test_unknown_route_is_json_404(client):
     data = check_error(client.get("/v2/schedule"), 404, "not_found", path="/v2/schedule")
     assert "/v2/schedule" in data["message"]

@@ -1,4 +1,4 @@
-"""/healthz, /readyz, /metrics (Prometheus text) and GET /v1/robots/default."""
+"""/healthz, /readyz and /metrics (Prometheus text)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,6 @@ import warnings
 
 from app.core.settings import Settings
 from app.main import create_app
-from pmc_core import PARAMETER_UNITS, PMCParameters
 
 from .helpers import adept_body, post_json
 
@@ -30,14 +29,6 @@ def test_readyz_after_warm_up_only():
         r = warm.get("/readyz")
         assert r.status_code == 200, r.text
         assert r.json() == {"status": "ready", "checks": {"acceleration": "ok", "torque": "ok"}}
-
-
-def test_robots_default_has_every_parameter_with_unit(client):
-    data = client.get("/v1/robots/default").json()
-    assert data["name"] == "default"
-    assert data["parameters"] == PMCParameters.describe()
-    assert {k: v["unit"] for k, v in data["parameters"].items()} == PARAMETER_UNITS
-    assert {k: v["value"] for k, v in data["parameters"].items()} == PMCParameters().to_dict()
 
 
 _SAMPLE = re.compile(r"^([a-z_]+)(\{[^}]*\})? ([-+0-9.eInf]+)$")

@@ -10,6 +10,7 @@ import pytest
 
 from app.schemas.schedule import ScheduleResponse, ScheduleSummary
 from pmc_core import TABLE1_POINTS, PMCParameters, PoseTrajectory, adept_cycle, schedule
+from pmc_core.dynamics import motor_torques
 
 from .helpers import adept_body, post_json
 
@@ -192,17 +193,6 @@ def test_robot_payload_in_robot_overrides(client, body):
     assert a["torque"] == b["torque"]
 
 
-def test_adept_body_round_trip(client):
-    """GET /v1/trajectories/adept is usable as is as a schedule body, also in mm/deg."""
-    for query in ("", "?length=mm&angle=deg"):
-        adept = client.get(f"/v1/trajectories/adept{query}").json()
-        r = post_json(client, "/v1/schedule?include=summary", {**adept, "basis": "acceleration"})
-        assert r.status_code == 200, r.text
-        ref = schedule(adept_cycle(), basis="acceleration")
-        got = [[p["t"], p["A"], p["B"]] for p in r.json()["critical_points"]]
-        np.testing.assert_allclose(got, ref.critical_points, rtol=1e-9)
-
-
 def test_large_requests_give_memory_back(client, monkeypatch):
     """After a large request the heap is trimmed (glibc), once the answer is sent."""
     from app.services import common
@@ -221,3 +211,27 @@ def test_malloc_trim_is_callable_here():
 
     trim = common._load_malloc_trim()
     assert trim is None or trim(0) in (0, 1)
+
+
+def test_schedule_optimal_keeps_poses_and_matches_an_independent_evaluation(client):
+    body = adept_body(samples=401, critical_points="optimal", max_jerk_ratio=2.0)
+    r = post_json(client, "/v1/schedule", body)
+    assert r.status_code == 200, r.text
+    out = r.json()
+    assert out["status"] in ("optimal", "improved"), out["message"]
+    assert out["optimizer"]["form"] == "spline"
+    tr = adept_cycle(samples=401)
+    rebuilt = PoseTrajectory(out["times"], tr.poses)
+    peak = float(np.abs(motor_torques(rebuilt)).max())
+    assert max(out["peaks"]["torque"]["scheduled"]) == pytest.approx(peak, rel=1e-3)
+    assert peak < max(out["peaks"]["torque"]["original"])
+    jerk0 = np.abs(tr.joints.psi_dddot).max()
+    # 1 %: on this coarse grid the one-sided end stencils of the two grids differ a little
+    assert np.abs(rebuilt.joints.psi_dddot).max() <= 2.0 * jerk0 * (1 + 1e-2)
+    assert out["times"][-1] - out["times"][0] == pytest.approx(1.0, rel=1e-12)
+
+
+def test_max_jerk_ratio_without_optimal_is_a_422(client):
+    r = post_json(client, "/v1/schedule", adept_body(samples=101, max_jerk_ratio=2.0))
+    assert r.status_code == 422
+    assert r.json()["detail"]["field"] == "max_jerk_ratio"

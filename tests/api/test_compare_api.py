@@ -105,3 +105,12 @@ def test_explicit_null_limits_take_the_defaults(client):
     r = post_json(client, URL, adept_body(gridpoints=100, torque_limit=None, velocity_limit=None))
     assert r.status_code == 200
     assert r.json()["torque_limit"] == [10.0] * 4
+
+
+def test_compare_has_ct_optimal_at_or_above_the_bound(client):
+    body = adept_body(samples=401, critical_points="optimal", gridpoints=400)
+    r = post_json(client, "/v1/compare/toppra", body)
+    assert r.status_code == 200, r.text
+    m = r.json()["methods"]
+    opt = max(m["ct_optimal"]["peak_torque_dense"])
+    assert m["min_peak_bound"]["value"] * 0.98 <= opt < max(m["ct_auto"]["peak_torque_dense"])
