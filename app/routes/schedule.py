@@ -20,6 +20,8 @@ from ..schemas.schedule import (
 from ..services.common import release_task
 from ..services.schedule import run_schedule
 
+__all__ = ["router"]
+
 router = APIRouter(tags=["scheduling"], route_class=CsvOrJSONRoute)
 
 
