@@ -2,43 +2,19 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-import numpy as np
 from fastapi import APIRouter
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
-from pmc_core.io.json import cycle_time_json
+from ..core.deps import SettingsDep
+from ..core.routing import FastJSONRoute
+from ..schemas.common import ErrorBody
+from ..schemas.cycle_time import MinimumCycleTimeRequest, MinimumCycleTimeResponse
+from ..services.cycle_time import run_minimum_cycle_time
 
-from ..deps import SettingsDep
-from ..routing import FastJSONRoute
-from ..schemas import ErrorBody
-from ..schemas_cycle_time import MinimumCycleTimeRequest, MinimumCycleTimeResponse
-from ..service import _check_size, _robot, build_trajectory, encode
-
-if TYPE_CHECKING:
-    pass
-
-__all__ = ["router", "run_minimum_cycle_time"]
+__all__ = ["router"]
 
 router = APIRouter(tags=["cycle time"], route_class=FastJSONRoute)
-
-
-def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) -> bytes:
-    """Validate, compute with the library's defaults for everything not given, encode."""
-    from pmc_core.topp.cycle_time import minimum_cycle_time  # casadi loads on first use
-
-    _check_size(len(req.trajectory.times), len(req.trajectory.poses), max_samples)
-    params = _robot(req)  # type: ignore[arg-type]  # same fields as ScheduleRequest
-    trajectory = build_trajectory(req, params)  # type: ignore[arg-type]
-    r = minimum_cycle_time(
-        trajectory, params=params, wrench=None if req.wrench is None else np.asarray(req.wrench),
-        torque_limit=req.torque_limit, velocity_limit=req.velocity_limit,
-        max_jerk_ratio=req.max_jerk_ratio, knots=req.knots, time_limit=req.time_limit,
-        toppra=req.toppra,
-    )  # fmt: skip
-    return encode(cycle_time_json(r, length_unit=req.units.length, angle_unit=req.units.angle))
 
 
 @router.post(

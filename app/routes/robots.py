@@ -6,7 +6,9 @@ from fastapi import APIRouter
 
 from pmc_core import PMCParameters
 
-from ..schemas import RobotParameters
+from ..schemas.robots import RobotParameters
+
+__all__ = ["router"]
 
 router = APIRouter(prefix="/robots", tags=["robots"])
 

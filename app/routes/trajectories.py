@@ -8,9 +8,12 @@ from fastapi import APIRouter, Query
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
-from ..deps import SettingsDep
-from ..schemas import ADEPT_DEFAULTS, AdeptResponse, AngleUnit, ErrorBody, LengthUnit, Units
-from ..service import run_adept
+from ..core.deps import SettingsDep
+from ..schemas.common import AngleUnit, ErrorBody, LengthUnit, Units
+from ..schemas.trajectories import ADEPT_DEFAULTS, AdeptResponse
+from ..services.trajectories import run_adept
+
+__all__ = ["router"]
 
 router = APIRouter(prefix="/trajectories", tags=["trajectories"])
 
@@ -20,7 +23,10 @@ router = APIRouter(prefix="/trajectories", tags=["trajectories"])
     operation_id="get_adept_cycle",
     summary="The reference Adept test cycle",
     response_model=AdeptResponse,
-    responses={422: {"model": ErrorBody, "description": "invalid frequency or samples"}},
+    responses={
+        413: {"model": ErrorBody, "description": "samples over the limit"},
+        422: {"model": ErrorBody, "description": "invalid frequency or samples"},
+    },
 )
 async def get_adept_cycle(
     settings: SettingsDep,

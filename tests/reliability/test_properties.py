@@ -17,7 +17,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from app.config import Settings
+from app.core.settings import Settings
 from app.main import create_app
 from pmc_core import (
     PmcError,
@@ -125,7 +125,7 @@ def test_no_nan_in_any_output_for_a_reachable_trajectory(c, basis, payload, gain
     r = schedule(PoseTrajectory(tr.times, tr.poses, params), basis=basis, gain=gain)
     arrays = [r.times, r.ct, *r.original.as_dict().values(), *r.scheduled.as_dict().values()]
     arrays += [v for peaks in r.peaks.values() for v in (peaks.original, peaks.scheduled)]
-    arrays += [v for rms in r.rms.values() for v in rms.values()]
+    arrays += [v for rms in r.rms.values() for v in (rms.original, rms.scheduled)]
     if basis == "torque":
         arrays += [r.torque_original, r.torque_scheduled]
     for a in arrays:

@@ -71,6 +71,9 @@ def test_compute_limit_answers_504_and_the_worker_stays_healthy(client):
     body = r.json()
     assert body["code"] == "compute_limit_exceeded"
     assert body["detail"]["field"] == "compute_limit" and "budget" in body["message"]
+    # the library's own detail, mapped by the one PmcError handler (core/errors.py)
+    assert set(body["detail"]) == {"field", "limit_s", "stage"}
+    assert body["detail"]["limit_s"] == 1e-4
     assert client.get("/healthz").status_code == 200
     again = post_json(client, URL, adept_body(gridpoints=100))
     assert again.status_code == 200
@@ -102,3 +105,12 @@ def test_explicit_null_limits_take_the_defaults(client):
     r = post_json(client, URL, adept_body(gridpoints=100, torque_limit=None, velocity_limit=None))
     assert r.status_code == 200
     assert r.json()["torque_limit"] == [10.0] * 4
+
+
+def test_compare_has_ct_optimal_at_or_above_the_bound(client):
+    body = adept_body(samples=401, critical_points="optimal", gridpoints=400)
+    r = post_json(client, "/v1/compare/toppra", body)
+    assert r.status_code == 200, r.text
+    m = r.json()["methods"]
+    opt = max(m["ct_optimal"]["peak_torque_dense"])
+    assert m["min_peak_bound"]["value"] * 0.98 <= opt < max(m["ct_auto"]["peak_torque_dense"])

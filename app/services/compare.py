@@ -1,0 +1,68 @@
+"""``POST /v1/compare/toppra`` (and its figure): request -> :func:`pmc_core.compare_toppra`
+-> answer. toppra (and its matplotlib) load on the first comparison, not in every idle
+worker."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from pmc_core.io.json import comparison_json
+
+from ..schemas.compare import CompareToppraRequest
+from .common import (
+    build_trajectory,
+    check_samples,
+    encode,
+    library_points,
+    optional_array,
+    request_robot,
+    trajectory_samples,
+)
+
+if TYPE_CHECKING:
+    from pmc_core import PMCParameters, PoseTrajectory
+    from pmc_core.topp import ToppraComparison
+
+__all__ = ["compare_request", "encode_comparison", "run_compare"]
+
+
+def compare_request(
+    req: CompareToppraRequest, *, max_samples: int
+) -> tuple[ToppraComparison, PoseTrajectory, PMCParameters]:
+    """Validate and compare with the library's defaults for everything not given.
+
+    Shared by ``/v1/compare/toppra`` and its ``/plot`` twin, so both answer the same
+    comparison for the same body. Returns the comparison, the trajectory and the robot.
+    """
+    from pmc_core.topp import compare_toppra  # toppra loads here
+
+    check_samples(trajectory_samples(req.trajectory), max_samples)
+    params = request_robot(req.robot, req.payload)
+    trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
+    r = compare_toppra(  # a spent compute_limit raises ComputeLimitError: 504 (core.errors)
+        trajectory,
+        critical_points=library_points(req.critical_points),
+        params=params,
+        wrench=optional_array(req.wrench),
+        cycle_time=req.cycle_time,
+        torque_limit=req.torque_limit,
+        velocity_limit=req.velocity_limit,
+        gridpoints=req.gridpoints,
+        compute_limit=req.compute_limit,
+        discretization=req.discretization,
+        basis=req.basis,
+        gain=req.gain,
+        max_jerk_ratio=req.max_jerk_ratio,
+    )
+    return r, trajectory, params
+
+
+def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
+    """The comparison of :func:`compare_request`, encoded as the JSON answer."""
+    r, _, _ = compare_request(req, max_samples=max_samples)
+    return encode(encode_comparison(r, req))
+
+
+def encode_comparison(r: ToppraComparison, req: CompareToppraRequest) -> dict[str, Any]:
+    """The response of ``POST /v1/compare/toppra`` from the library's comparison."""
+    return comparison_json(r, length_unit=req.units.length, angle_unit=req.units.angle)

@@ -1,0 +1,44 @@
+"""``POST /v1/cycle-time/minimum``: request -> :func:`pmc_core.minimum_cycle_time` -> answer.
+casadi loads on the first request, not in every idle worker."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from pmc_core.io.json import cycle_time_json
+
+from ..schemas.cycle_time import MinimumCycleTimeRequest
+from .common import (
+    build_trajectory,
+    check_samples,
+    encode,
+    optional_array,
+    request_robot,
+    trajectory_samples,
+)
+
+if TYPE_CHECKING:
+    from pmc_core.scheduling.cycle_time import MinimumCycleTime
+
+__all__ = ["encode_cycle_time", "run_minimum_cycle_time"]
+
+
+def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) -> bytes:
+    """Validate, compute with the library's defaults for everything not given, encode."""
+    from pmc_core.topp.cycle_time import minimum_cycle_time  # casadi loads on first use
+
+    check_samples(trajectory_samples(req.trajectory), max_samples)
+    params = request_robot(req.robot, req.payload)
+    trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
+    r = minimum_cycle_time(
+        trajectory, params=params, wrench=optional_array(req.wrench),
+        torque_limit=req.torque_limit, velocity_limit=req.velocity_limit,
+        max_jerk_ratio=req.max_jerk_ratio, knots=req.knots, time_limit=req.time_limit,
+        toppra=req.toppra,
+    )  # fmt: skip
+    return encode(encode_cycle_time(r, req))
+
+
+def encode_cycle_time(r: MinimumCycleTime, req: MinimumCycleTimeRequest) -> dict[str, Any]:
+    """The response of ``POST /v1/cycle-time/minimum`` from the library's result."""
+    return cycle_time_json(r, length_unit=req.units.length, angle_unit=req.units.angle)

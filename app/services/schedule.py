@@ -1,0 +1,60 @@
+"""``POST /v1/schedule`` (and the schedule figure): request -> :func:`pmc_core.schedule` ->
+answer. Angles go back into the request's unit on the way out."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pmc_core import ScheduleResult, schedule
+from pmc_core.io.json import schedule_json
+
+from ..schemas.schedule import ScheduleRequest
+from .common import (
+    build_trajectory,
+    check_samples,
+    encode,
+    library_points,
+    optional_array,
+    request_robot,
+    trajectory_samples,
+)
+
+__all__ = ["encode_schedule", "run_schedule", "schedule_request"]
+
+
+def schedule_request(req: ScheduleRequest, *, max_samples: int) -> ScheduleResult:
+    """Validate and schedule with the library's defaults for everything not given.
+
+    Shared by ``/v1/schedule`` and ``/v1/schedule/plot``, so the figure of a body is the
+    figure of the very schedule the JSON endpoint answers for it.
+    """
+    check_samples(trajectory_samples(req.trajectory), max_samples)
+    params = request_robot(req.robot, req.payload)
+    trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
+    return schedule(
+        trajectory,
+        critical_points=library_points(req.critical_points),
+        basis=req.basis,
+        cycle_time=req.cycle_time,
+        wrench=optional_array(req.wrench),
+        gain=req.gain,
+        max_jerk_ratio=req.max_jerk_ratio,
+    )
+
+
+def run_schedule(req: ScheduleRequest, *, max_samples: int, summary: bool = False) -> bytes:
+    """The schedule of :func:`schedule_request`, encoded as the JSON answer."""
+    result = schedule_request(req, max_samples=max_samples)
+    return encode(encode_schedule(result, req, summary=summary))
+
+
+def encode_schedule(
+    result: ScheduleResult, req: ScheduleRequest, *, summary: bool
+) -> dict[str, Any]:
+    """The response of ``POST /v1/schedule`` from the library's result."""
+    body = schedule_json(
+        result, summary=summary, length_unit=req.units.length, angle_unit=req.units.angle
+    )
+    if not summary:
+        body["trajectory"]["poses"] = req.trajectory.poses
+    return body
