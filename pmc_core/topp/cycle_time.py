@@ -10,7 +10,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..defaults import CYCLE_TIME_LIMIT, DEFAULT_COMPUTE_LIMIT, DEFAULT_GRIDPOINTS, DEFAULT_KNOTS
+from ..defaults import (
+    CYCLE_TIME_LIMIT,
+    DEFAULT_COMPUTE_LIMIT,
+    DEFAULT_DISCRETIZATION,
+    DEFAULT_GRIDPOINTS,
+    DEFAULT_KNOTS,
+)
 from ..errors import ParameterError, PmcError
 from ..params import PMCParameters, limit_vector
 from ..scheduling.cycle_time import (
@@ -35,11 +41,11 @@ def _toppra(
     """TOPP-RA's time-optimal duration under the limits (one solve, no comparison around it)."""
     t0 = time.perf_counter()
     try:
-        check_options(DEFAULT_GRIDPOINTS, compute_limit, wrench, "collocation")
+        check_options(DEFAULT_GRIDPOINTS, compute_limit, wrench, DEFAULT_DISCRETIZATION)
         deadline = Deadline(float(compute_limit))
         _, segs = build_segments(
             trajectory, P, wrench, tau_lim, w_lim, gridpoints=DEFAULT_GRIDPOINTS,
-            interpolation=False,
+            interpolation=DEFAULT_DISCRETIZATION == "interpolation",
         )  # fmt: skip
         m, _ = time_optimal(segs, P, wrench, tau_lim, w_lim, deadline)
     except PmcError as exc:
