@@ -7,14 +7,9 @@ held between samples (zero-order hold) and saturated at ``tau_max``. Measurement
 motor angles ``psi`` (inverse kinematics of the plant pose), optionally quantised to
 ``encoder_counts`` per revolution and disturbed by seeded Gaussian noise (rad).
 
-The desired motion is interpolated once, before the loop, at the controller's sample times
-(quintic interpolating spline of the trajectory's poses, differentiated exactly); the motor
-profiles (chain rule) and the feed-forward torque ``tau_d`` (inverse dynamics of the
-controller's model) are precomputed on that grid. The loop does only small fixed-size work.
-``tau_d[k]`` is the desired torque at the middle of the hold interval, ``t_k + dt / 2``: the
-held torque then matches the continuous profile to O(dt^2). Sampling it at ``t_k`` instead
-delays the feed-forward by half a sample, an O(dt) tracking error that, with a perfect
-model, was ~99 % of LQR's error at 4 Hz (0.013 mm against 8e-5 mm).
+The desired motion, its motor profiles and the feed-forward torque ``tau_d`` are computed
+once, before the loop, on the controller's sample grid (:mod:`.desired`). The loop does only
+small fixed-size work.
 
 LQR (eq. 17): ``tau = tau_d - K e^``, ``e^ = [e_p; e_v^]`` with the measured normalised
 position error ``e_p = J_p psi_m - sigma_p,d`` and the velocity error ``e_v^`` from the
@@ -39,15 +34,15 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import make_interp_spline
 
 from .. import dynamics
 from ..defaults import DEFAULT_CONTROL_RATE, OBSERVER_POLE_FACTOR, PID_BANDWIDTH_HZ
 from ..errors import ParameterError, PmcError
-from ..kinematics import inverse_kinematics, jacobian, joint_derivatives, validate_poses
+from ..kinematics import inverse_kinematics, jacobian, validate_poses
 from ..params import PMCParameters
 from ..scheduling import schedule
 from ..trajectory import PoseTrajectory, adept_cycle, adept_pose
+from .desired import desired_motion
 from .lqr import LQRDesign, design_lqr, design_pose
 from .normalized import check_frequency, position_matrix, velocity_matrix
 from .observer import default_observer_poles, design_observer
@@ -68,8 +63,6 @@ Controller = Literal["pid", "lqr"]
 
 #: Controllers :func:`simulate_closed_loop` knows.
 CONTROLLERS = ("pid", "lqr")
-#: Spline degree of the desired-motion interpolation.
-_SPLINE_DEGREE = 5
 
 
 def adept_design_pose() -> Array:
@@ -197,11 +190,6 @@ def _positive(value: float, name: str) -> float:
     return v
 
 
-def _desired(trajectory: PoseTrajectory, times: Array) -> tuple[Array, Array, Array]:
-    spl = make_interp_spline(trajectory.times, trajectory.poses, k=_SPLINE_DEGREE)
-    return spl(times), spl(times, 1), spl(times, 2)
-
-
 def simulate_closed_loop(
     trajectory: PoseTrajectory,
     *,
@@ -321,23 +309,11 @@ def simulate_closed_loop(
         info["critical_points"] = [list(p) for p in sched.critical_points]
 
     # -- desired motion at the controller's sample times (vectorised, once) ----------------
-    dt = 1.0 / rate
-    n_steps = int(math.floor(trajectory.duration * rate + 1e-9))
-    if n_steps < 2:
-        raise ParameterError(
-            f"control_rate: {rate} Hz gives fewer than 2 samples over {trajectory.duration} s",
-            field="control_rate",
-        )
-    t = trajectory.times[0] + dt * np.arange(n_steps + 1)
-    xd, vd, ad = _desired(trajectory, t)
-    psi_d, psid_d, _, _ = joint_derivatives(xd, vd, ad, None, model, check=False)
-    # feed-forward held over [t_k, t_k + dt]: the desired torque at the interval's midpoint,
-    # which the held value matches to O(dt^2); tau_d(t_k) would lag the motion by dt / 2
-    th = np.minimum(t + 0.5 * dt, trajectory.times[-1])
-    xh, vh, ah = _desired(trajectory, th)
-    tau_d = np.asarray(dynamics.inverse_dynamics(xh, vh, ah, model, w, check=False))
+    desired = desired_motion(trajectory, rate, model, w)
+    dt, t, xd, vd = desired.dt, desired.time, desired.poses, desired.velocities
+    psi_d, psid_d, tau_d = desired.psi, desired.psi_dot, desired.torque
     Jp, Jv = position_matrix(f, model), velocity_matrix(model)
-    K1 = n_steps + 1
+    K1 = t.size
 
     # -- measurement model ----------------------------------------------------------------
     rng = np.random.default_rng(seed)
