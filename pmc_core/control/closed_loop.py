@@ -28,8 +28,6 @@ Mismatch: ``model_params`` is the controller's robot (``M*``, ``tau_d``, PID ine
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from enum import StrEnum
 from typing import Any, Literal
 
 import numpy as np
@@ -38,15 +36,22 @@ from numpy.typing import ArrayLike, NDArray
 from .. import dynamics
 from ..defaults import DEFAULT_CONTROL_RATE, OBSERVER_POLE_FACTOR, PID_BANDWIDTH_HZ
 from ..errors import ParameterError, PmcError
-from ..kinematics import inverse_kinematics, jacobian, validate_poses
+from ..kinematics import inverse_kinematics, validate_poses
 from ..params import PMCParameters
 from ..scheduling import schedule
 from ..trajectory import PoseTrajectory, adept_cycle, adept_pose
 from .desired import desired_motion
 from .lqr import LQRDesign, design_lqr, design_pose
-from .normalized import check_frequency, position_matrix, velocity_matrix
+from .normalized import check_frequency, position_matrix
 from .observer import default_observer_poles, design_observer
 from .pid import PIDGains, tune_pid
+from .result import (
+    CLOSED_LOOP_MESSAGES,
+    ClosedLoopStatus,
+    LoopRecord,
+    SimulationResult,
+    simulation_result,
+)
 
 __all__ = [
     "CLOSED_LOOP_MESSAGES",
@@ -68,119 +73,6 @@ CONTROLLERS = ("pid", "lqr")
 def adept_design_pose() -> Array:
     """Mid pose of the default Adept cycle, ``adept_pose(0.5)`` (lifted), shape (4,)."""
     return np.asarray(adept_pose(np.array(0.5)), dtype=float)
-
-
-class ClosedLoopStatus(StrEnum):
-    """How a closed-loop run ended (:attr:`SimulationResult.status`)."""
-
-    OK = "ok"
-    LEFT_WORKSPACE = "left_workspace"
-    DIVERGED = "diverged"
-
-
-#: What each :class:`ClosedLoopStatus` means (the result's ``message`` adds the particulars).
-CLOSED_LOOP_MESSAGES: dict[ClosedLoopStatus, str] = {
-    ClosedLoopStatus.OK: "the whole motion was tracked",
-    ClosedLoopStatus.LEFT_WORKSPACE: "the plant left the workspace: the series stop there",
-    ClosedLoopStatus.DIVERGED: "the plant's state stopped being finite: the series stop there",
-}
-
-
-@dataclass(frozen=True)
-class SimulationResult:
-    """Outcome of :func:`simulate_closed_loop`; series at the controller's sample times.
-
-    Attributes
-    ----------
-    time : ndarray (K,)
-        Sample times (s).
-    desired_poses, actual_poses : ndarray (K, 4)
-        ``[xc, yc, zc, phi]`` (m, rad).
-    desired_psi, actual_psi : ndarray (K, 4)
-        Motor angles (rad); ``actual_psi`` is the true (unquantised, noiseless) angle.
-    torques : ndarray (K, 4)
-        Applied (saturated) motor torques (N m), held until the next sample.
-    position_error_mm, orientation_error_mrad : ndarray (K,)
-        ``1000 |xyz - xyz_d|`` and ``1000 |phi - phi_d|``.
-    normalized_error : ndarray (K, 8)
-        ``sigma - sigma_d`` (m/s) of the true state, eq. 9 with the cycle frequency.
-    max_torque, max_torque_demand : ndarray (4,)
-        Peak ``|tau|`` per motor applied, and demanded before saturation (N m).
-    saturation_fraction : float
-        Fraction of samples with at least one motor at ``tau_max``.
-    observer_error : ndarray (K, 4) or None
-        ``sigma_v^ - sigma_v`` (m/s) of the LQR's observer; ``None`` for PID.
-    status : ClosedLoopStatus
-        ``ok``, ``left_workspace`` or ``diverged`` (the series stop there;
-        :data:`CLOSED_LOOP_MESSAGES`).
-    message : str
-    info : dict
-        Design details (gains, poles, rates, options).
-    """
-
-    controller: str
-    frequency: float
-    control_rate: float
-    velocity_scheduling: bool
-    time: Array
-    desired_poses: Array
-    actual_poses: Array
-    desired_psi: Array
-    actual_psi: Array
-    torques: Array
-    position_error_mm: Array
-    orientation_error_mrad: Array
-    normalized_error: Array
-    max_torque: Array
-    max_torque_demand: Array
-    saturation_fraction: float
-    observer_error: Array | None
-    tau_max: float
-    status: ClosedLoopStatus = ClosedLoopStatus.OK
-    message: str = ""
-    info: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def max_position_error_mm(self) -> float:
-        return float(self.position_error_mm.max())
-
-    @property
-    def rms_position_error_mm(self) -> float:
-        return float(np.sqrt(np.mean(self.position_error_mm**2)))
-
-    @property
-    def max_orientation_error_mrad(self) -> float:
-        return float(self.orientation_error_mrad.max())
-
-    @property
-    def rms_orientation_error_mrad(self) -> float:
-        return float(np.sqrt(np.mean(self.orientation_error_mrad**2)))
-
-    def summary(self) -> dict[str, Any]:
-        """Scalars and per-motor peaks, JSON-ready."""
-        out: dict[str, Any] = {
-            "controller": self.controller,
-            "velocity_scheduling": self.velocity_scheduling,
-            "frequency": self.frequency,
-            "control_rate": self.control_rate,
-            "duration": float(self.time[-1] - self.time[0]) if self.time.size else 0.0,
-            "samples": int(self.time.size),
-            "max_torque": self.max_torque.tolist(),
-            "max_torque_demand": self.max_torque_demand.tolist(),
-            "tau_max": self.tau_max,
-            "saturation_fraction": self.saturation_fraction,
-            "max_position_error_mm": self.max_position_error_mm,
-            "rms_position_error_mm": self.rms_position_error_mm,
-            "max_orientation_error_mrad": self.max_orientation_error_mrad,
-            "rms_orientation_error_mrad": self.rms_orientation_error_mrad,
-            "max_normalized_error": float(np.abs(self.normalized_error).max()),
-            "max_observer_error": (
-                None if self.observer_error is None else float(np.abs(self.observer_error).max())
-            ),
-            "status": str(self.status),
-            "message": self.message,
-        }
-        return out
 
 
 def _positive(value: float, name: str) -> float:
@@ -312,7 +204,7 @@ def simulate_closed_loop(
     desired = desired_motion(trajectory, rate, model, w)
     dt, t, xd, vd = desired.dt, desired.time, desired.poses, desired.velocities
     psi_d, psid_d, tau_d = desired.psi, desired.psi_dot, desired.torque
-    Jp, Jv = position_matrix(f, model), velocity_matrix(model)
+    Jp = position_matrix(f, model)
     K1 = t.size
 
     # -- measurement model ----------------------------------------------------------------
@@ -430,49 +322,12 @@ def simulate_closed_loop(
         )
 
     # -- post-processing (vectorised) -----------------------------------------------------
-    try:
-        validate_poses(X[:last], plant, field="actual_poses")
-    except PmcError as exc:
-        bad = getattr(exc, "index", None)
-        if bad is not None and bad < last:
-            last = max(int(bad), 1)
-            status, message = ClosedLoopStatus.LEFT_WORKSPACE, f"at t = {t[bad]:.6g} s: {exc}"
-    sl = slice(0, last)
-    Xs, XDs, PSIs = X[sl], XD[sl], PSI[sl]
-    psid_true = np.einsum("nij,nj->ni", jacobian(Xs, plant, check=False), XDs)
-    sigma_err = np.hstack(((PSIs - psi_d[sl]) @ Jp.T, (psid_true - psid_d[sl]) @ Jv.T))
-    obs_err = None
-    if EV is not None:
-        obs_err = EV[sl] - sigma_err[:, 4:]
-    pos_err = 1000.0 * np.linalg.norm(Xs[:, :3] - xd[sl, :3], axis=1)
-    ori_err = 1000.0 * np.abs(Xs[:, 3] - xd[sl, 3])
-    torques = TAU[sl]
-    at_limit = (np.abs(torques) >= tmax * (1 - 1e-12)).any(axis=1)
-    if status == "ok" and at_limit.any():
-        message = f"torque saturated at {tmax:g} N m on {100 * at_limit.mean():.1f} % of samples"
-    return SimulationResult(
-        controller=controller,
-        frequency=f,
-        control_rate=rate,
-        velocity_scheduling=bool(velocity_scheduling),
-        time=t[sl],
-        desired_poses=xd[sl],
-        actual_poses=Xs,
-        desired_psi=psi_d[sl],
-        actual_psi=PSIs,
-        torques=torques,
-        position_error_mm=pos_err,
-        orientation_error_mrad=ori_err,
-        normalized_error=sigma_err,
-        max_torque=np.abs(torques).max(axis=0),
-        max_torque_demand=np.abs(DEM[sl]).max(axis=0),
-        saturation_fraction=float(at_limit.mean()),
-        observer_error=obs_err,
-        tau_max=tmax,
-        status=status,
-        message=message,
+    record = LoopRecord(X, XD, PSI, TAU, DEM, EV, last, status, message)
+    return simulation_result(
+        record, desired, controller=controller, frequency=f, control_rate=rate,
+        velocity_scheduling=velocity_scheduling, plant=plant, model=model, tau_max=tmax,
         info=info,
-    )
+    )  # fmt: skip
 
 
 def simulate_adept(
