@@ -40,11 +40,10 @@ from ..kinematics import inverse_kinematics, validate_poses
 from ..params import PMCParameters
 from ..scheduling import schedule
 from ..trajectory import PoseTrajectory, adept_cycle, adept_pose
+from .controllers import SampledController, lqr_controller, pid_controller
 from .desired import desired_motion
-from .lqr import LQRDesign, design_lqr, design_pose
-from .normalized import check_frequency, position_matrix
-from .observer import default_observer_poles, design_observer
-from .pid import PIDGains, tune_pid
+from .lqr import design_pose
+from .normalized import check_frequency
 from .result import (
     CLOSED_LOOP_MESSAGES,
     ClosedLoopStatus,
@@ -203,8 +202,6 @@ def simulate_closed_loop(
     # -- desired motion at the controller's sample times (vectorised, once) ----------------
     desired = desired_motion(trajectory, rate, model, w)
     dt, t, xd, vd = desired.dt, desired.time, desired.poses, desired.velocities
-    psi_d, psid_d, tau_d = desired.psi, desired.psi_dot, desired.torque
-    Jp = position_matrix(f, model)
     K1 = t.size
 
     # -- measurement model ----------------------------------------------------------------
@@ -212,41 +209,18 @@ def simulate_closed_loop(
     noise = rng.normal(0.0, noise_std, size=(K1, 4)) if noise_std > 0 else None
     quantum = None if encoder_counts is None else 2.0 * np.pi / float(encoder_counts)
 
-    design: LQRDesign | None = None
-    gains: PIDGains | None = None
+    ctrl: SampledController
     if controller == "lqr":
-        design = design_lqr(f, model, pose=x_design, Q=Q, R=R, N=N)
-        poles = (
-            default_observer_poles(design, observer_factor)
-            if observer_poles is None
-            else np.asarray(observer_poles)
-        )
-        obs = design_observer(design.A, design.B, poles)
-        dobs = obs.discretize(dt * 1.0)
-        info.update(
-            K=design.K.tolist(),
-            closed_loop_poles=[complex(p) for p in design.closed_loop_poles],
-            observer_poles=[complex(p) for p in obs.poles],
-            care_residual=design.residual,
-        )
-        Kp, Kv = design.K[:, :4].copy(), design.K[:, 4:].copy()
-        L = obs.L
-        Ad, G0, G1, Gt = dobs.Ad, dobs.G0, dobs.G1, dobs.Gt
-        sp_d = psi_d @ Jp.T
-        ev0 = (
-            np.zeros(4)
-            if observer_initial_error is None
-            else np.asarray(observer_initial_error, float).reshape(4)
-        )
+        ctrl = lqr_controller(
+            desired, f, model, pose=x_design, Q=Q, R=R, N=N,
+            observer_poles=observer_poles, observer_factor=observer_factor,
+            observer_initial_error=observer_initial_error, tau_max=tmax,
+        )  # fmt: skip
     else:
-        gains = tune_pid(x_design, model, bandwidth_hz=pid_bandwidth)
-        info.update(
-            kp=gains.kp.tolist(),
-            ki=gains.ki.tolist(),
-            kd=gains.kd.tolist(),
-            bandwidth_hz=gains.bandwidth_hz,
+        ctrl = pid_controller(
+            desired, model, plant, w, pose=x_design, bandwidth_hz=pid_bandwidth, tau_max=tmax
         )
-        kp, ki, kd, tf = gains.kp, gains.ki, gains.kd, gains.filter_time
+    info.update(ctrl.info)
 
     # -- the loop -------------------------------------------------------------------------
     x = xd[0].copy()
@@ -255,24 +229,11 @@ def simulate_closed_loop(
     XD = np.empty((K1, 4))
     PSI = np.empty((K1, 4))
     TAU = np.empty((K1, 4))
-    DEM = np.empty((K1, 4))
-    EV = np.empty((K1, 4)) if controller == "lqr" else None
     h = dt / plant_substeps
     rk4 = dynamics.rk4_step
+    step = ctrl.step
     status, message = ClosedLoopStatus.OK, ""
     last = K1
-    if controller == "pid":
-        hold = np.asarray(
-            dynamics.inverse_dynamics(
-                x[None], np.zeros((1, 4)), np.zeros((1, 4)), plant, w, check=False
-            )
-        ).reshape(4)
-        integ = hold / ki
-        wf = psid_d[0].copy()
-    ep_prev = np.zeros(4)
-    v_prev = np.zeros(4)
-    psi_m_prev = np.zeros(4)
-    kappa = np.zeros(4)
     try:
         for k in range(K1):
             psi = inverse_kinematics(x, plant, check=False)
@@ -282,28 +243,7 @@ def simulate_closed_loop(
             psi_m = psi if noise is None else psi + noise[k]
             if quantum is not None:
                 psi_m = np.round(psi_m / quantum) * quantum
-            if controller == "lqr":
-                ep = Jp @ psi_m - sp_d[k]
-                if k == 0:
-                    kappa = ev0 - L @ ep
-                else:
-                    kappa = Ad @ kappa + G0 @ ep_prev + G1 @ (ep - ep_prev) + Gt @ v_prev
-                ev = kappa + L @ ep
-                EV[k] = ev  # type: ignore[index]
-                dem = tau_d[k] - Kp @ ep - Kv @ ev
-                tau = np.clip(dem, -tmax, tmax)
-                v_prev = tau - tau_d[k]
-                ep_prev = ep
-            else:
-                if k > 0:
-                    wf = (tf * wf + (psi_m - psi_m_prev)) / (tf + dt)
-                psi_m_prev = psi_m
-                e = psi_d[k] - psi_m
-                dem = kp * e + ki * integ + kd * (psid_d[k] - wf)
-                tau = np.clip(dem, -tmax, tmax)
-                # conditional integration: freeze where saturated and e pushes further out
-                integ = integ + dt * e * ~((tau != dem) & (e * dem > 0))
-            DEM[k] = dem
+            tau = step(k, psi_m)
             TAU[k] = tau
             if k + 1 < K1:
                 for _ in range(plant_substeps):
@@ -322,7 +262,8 @@ def simulate_closed_loop(
         )
 
     # -- post-processing (vectorised) -----------------------------------------------------
-    record = LoopRecord(X, XD, PSI, TAU, DEM, EV, last, status, message)
+    estimate = ctrl.velocity_error_estimate
+    record = LoopRecord(X, XD, PSI, TAU, ctrl.demand, estimate, last, status, message)
     return simulation_result(
         record, desired, controller=controller, frequency=f, control_rate=rate,
         velocity_scheduling=velocity_scheduling, plant=plant, model=model, tau_max=tmax,
