@@ -4,7 +4,10 @@
 - :mod:`.lqr`: per-C-drive LQR from the CARE with cross term (eq. 10-17);
 - :mod:`.observer`: minimum-order Luenberger observer of ``sigma_v`` (eq. 19-23);
 - :mod:`.pid`: the PID baseline;
-- :mod:`.closed_loop`: sampled closed loop on the 11-body plant, :class:`SimulationResult`;
+- :mod:`.closed_loop`: sampled closed loop on the 11-body plant (:func:`simulate_closed_loop`),
+  built from :mod:`.desired` (the desired motion on the controller grid), :mod:`.controllers`
+  (one class per controller, one ``step``), :mod:`.loop` (encoder, ZOH, RK4 plant) and
+  :mod:`.result` (:class:`SimulationResult`, the post-processing);
 - :mod:`.sweep`: PID / LQR / LQR + velocity scheduling at 1-4 Hz (Fig. 8-9).
 """
 

@@ -1,25 +1,21 @@
 """Closed-loop simulation: sampled PID or LQR + observer on the 11-body plant.
 
-Plant: the full 11-body forward dynamics of :mod:`pmc_core.dynamics`, integrated in pose
-coordinates ``(x, x_dot)`` with its fixed-step RK4 (``plant_substeps`` steps per controller
-sample). Controller: sampled at ``control_rate`` (default :data:`DEFAULT_CONTROL_RATE`), torque
-held between samples (zero-order hold) and saturated at ``tau_max``. Measurement: only the
-motor angles ``psi`` (inverse kinematics of the plant pose), optionally quantised to
-``encoder_counts`` per revolution and disturbed by seeded Gaussian noise (rad).
+:func:`simulate_closed_loop` checks its options and runs, in order:
 
-The desired motion, its motor profiles and the feed-forward torque ``tau_d`` are computed
-once, before the loop, on the controller's sample grid (:mod:`.desired`). The loop does only
-small fixed-size work.
+1. the desired motion on the controller's sample grid, the motor profiles and the
+   feed-forward torque ``tau_d`` (:func:`~.desired.desired_motion`), once, vectorised;
+2. the controller's design: LQR (eq. 13-17) + minimum-order observer (eq. 19-23)
+   (:func:`~.controllers.lqr_controller`) or PID (:func:`~.controllers.pid_controller`);
+3. the loop (:func:`~.loop.run_loop`): per sample the encoder's reading (noise,
+   quantisation; :class:`~.loop.Encoder`), the controller's ``step`` (saturated torque, held
+   over the sample) and the RK4 steps of the plant;
+4. the post-processing into a :class:`~.result.SimulationResult`
+   (:func:`~.result.simulation_result`), vectorised.
 
-LQR (eq. 17): ``tau = tau_d - K e^``, ``e^ = [e_p; e_v^]`` with the measured normalised
-position error ``e_p = J_p psi_m - sigma_p,d`` and the velocity error ``e_v^`` from the
-minimum-order observer (eq. 20-23) run on the error system of eq. 13 (measured ``e_p``, input
-``v = tau - tau_d``, the applied, saturated torque). Its matrices are those of eq. 21; running
-it on the error rather than on ``sigma`` itself keeps the model's gravity and coupling, which
-``tau_d`` compensates, out of the estimate. ``sigma_v^ = sigma_v,d + e_v^``.
-
-PID (:mod:`pmc_core.control.pid`): no model; its integrator starts at the torque that holds the
-plant at rest at the start pose (its own steady state before the cycle starts).
+Controller: sampled at ``control_rate`` (default :data:`DEFAULT_CONTROL_RATE`), torque held
+between samples (zero-order hold) and saturated at ``tau_max``. Measurement: only the motor
+angles ``psi``, optionally quantised to ``encoder_counts`` per revolution and disturbed by
+seeded Gaussian noise (rad).
 
 Mismatch: ``model_params`` is the controller's robot (``M*``, ``tau_d``, PID inertias);
 ``unknown_payload`` adds a payload to the plant only.
@@ -33,24 +29,18 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import dynamics
 from ..defaults import DEFAULT_CONTROL_RATE, OBSERVER_POLE_FACTOR, PID_BANDWIDTH_HZ
-from ..errors import ParameterError, PmcError
-from ..kinematics import inverse_kinematics, validate_poses
+from ..errors import ParameterError
+from ..kinematics import validate_poses
 from ..params import PMCParameters
 from ..scheduling import schedule
 from ..trajectory import PoseTrajectory, adept_cycle, adept_pose
 from .controllers import SampledController, lqr_controller, pid_controller
 from .desired import desired_motion
+from .loop import Encoder, run_loop
 from .lqr import design_pose
 from .normalized import check_frequency
-from .result import (
-    CLOSED_LOOP_MESSAGES,
-    ClosedLoopStatus,
-    LoopRecord,
-    SimulationResult,
-    simulation_result,
-)
+from .result import CLOSED_LOOP_MESSAGES, ClosedLoopStatus, SimulationResult, simulation_result
 
 __all__ = [
     "CLOSED_LOOP_MESSAGES",
@@ -79,6 +69,49 @@ def _positive(value: float, name: str) -> float:
     if not (math.isfinite(v) and v > 0):
         raise ParameterError(f"{name}: must be finite and > 0, got {value}", field=name)
     return v
+
+
+def _robots(
+    trajectory: PoseTrajectory,
+    params: PMCParameters | None,
+    model_params: PMCParameters | None,
+    unknown_payload: float,
+) -> tuple[PMCParameters, PMCParameters, float]:
+    """The simulated robot (with the unknown payload), the controller's, and that payload."""
+    plant = trajectory.params if params is None else params
+    extra_payload = float(unknown_payload)
+    if not (math.isfinite(extra_payload) and extra_payload >= 0):
+        raise ParameterError(
+            f"unknown_payload: must be >= 0 kg, got {unknown_payload}", field="unknown_payload"
+        )
+    model = plant if model_params is None else model_params
+    if extra_payload > 0:
+        plant = plant.replace(payload=plant.payload + extra_payload)
+    return plant, model, extra_payload
+
+
+def _sampling_options(
+    control_rate: float,
+    plant_substeps: int,
+    tau_max: float | None,
+    noise_std: float,
+    encoder_counts: int | None,
+    plant: PMCParameters,
+) -> tuple[float, float]:
+    """Checked sampling, saturation and measurement options: ``(rate, tau_max)``."""
+    rate = _positive(control_rate, "control_rate")
+    if int(plant_substeps) != plant_substeps or plant_substeps < 1:
+        raise ParameterError(
+            f"plant_substeps: must be an integer >= 1, got {plant_substeps}", field="plant_substeps"
+        )
+    tmax = plant.tau_max if tau_max is None else _positive(tau_max, "tau_max")
+    if not (math.isfinite(noise_std) and noise_std >= 0):
+        raise ParameterError(f"noise_std: must be >= 0 rad, got {noise_std}", field="noise_std")
+    if encoder_counts is not None and (int(encoder_counts) != encoder_counts or encoder_counts < 1):
+        raise ParameterError(
+            f"encoder_counts: must be an integer >= 1, got {encoder_counts}", field="encoder_counts"
+        )
+    return rate, tmax
 
 
 def simulate_closed_loop(
@@ -160,27 +193,10 @@ def simulate_closed_loop(
         )
     if not isinstance(trajectory, PoseTrajectory):
         raise ParameterError("trajectory: expected a PoseTrajectory", field="trajectory")
-    plant = trajectory.params if params is None else params
-    extra_payload = float(unknown_payload)
-    if not (math.isfinite(extra_payload) and extra_payload >= 0):
-        raise ParameterError(
-            f"unknown_payload: must be >= 0 kg, got {unknown_payload}", field="unknown_payload"
-        )
-    model = plant if model_params is None else model_params
-    if extra_payload > 0:
-        plant = plant.replace(payload=plant.payload + extra_payload)
-    rate = _positive(control_rate, "control_rate")
-    if int(plant_substeps) != plant_substeps or plant_substeps < 1:
-        raise ParameterError(
-            f"plant_substeps: must be an integer >= 1, got {plant_substeps}", field="plant_substeps"
-        )
-    tmax = plant.tau_max if tau_max is None else _positive(tau_max, "tau_max")
-    if not (math.isfinite(noise_std) and noise_std >= 0):
-        raise ParameterError(f"noise_std: must be >= 0 rad, got {noise_std}", field="noise_std")
-    if encoder_counts is not None and (int(encoder_counts) != encoder_counts or encoder_counts < 1):
-        raise ParameterError(
-            f"encoder_counts: must be an integer >= 1, got {encoder_counts}", field="encoder_counts"
-        )
+    plant, model, extra_payload = _robots(trajectory, params, model_params, unknown_payload)
+    rate, tmax = _sampling_options(
+        control_rate, plant_substeps, tau_max, noise_std, encoder_counts, plant
+    )
     f = (1.0 / trajectory.duration) if frequency is None else check_frequency(frequency)
     x_design = design_pose(trajectory.poses) if pose is None else np.asarray(pose, float)
     validate_poses(x_design[None, :] if x_design.shape == (4,) else x_design, model, field="pose")
@@ -199,16 +215,8 @@ def simulate_closed_loop(
         trajectory = sched.trajectory
         info["critical_points"] = [list(p) for p in sched.critical_points]
 
-    # -- desired motion at the controller's sample times (vectorised, once) ----------------
     desired = desired_motion(trajectory, rate, model, w)
-    dt, t, xd, vd = desired.dt, desired.time, desired.poses, desired.velocities
-    K1 = t.size
-
-    # -- measurement model ----------------------------------------------------------------
-    rng = np.random.default_rng(seed)
-    noise = rng.normal(0.0, noise_std, size=(K1, 4)) if noise_std > 0 else None
-    quantum = None if encoder_counts is None else 2.0 * np.pi / float(encoder_counts)
-
+    encoder = Encoder.seeded(desired.time.size, noise_std, encoder_counts, seed)
     ctrl: SampledController
     if controller == "lqr":
         ctrl = lqr_controller(
@@ -221,49 +229,7 @@ def simulate_closed_loop(
             desired, model, plant, w, pose=x_design, bandwidth_hz=pid_bandwidth, tau_max=tmax
         )
     info.update(ctrl.info)
-
-    # -- the loop -------------------------------------------------------------------------
-    x = xd[0].copy()
-    xdot = vd[0].copy()
-    X = np.empty((K1, 4))
-    XD = np.empty((K1, 4))
-    PSI = np.empty((K1, 4))
-    TAU = np.empty((K1, 4))
-    h = dt / plant_substeps
-    rk4 = dynamics.rk4_step
-    step = ctrl.step
-    status, message = ClosedLoopStatus.OK, ""
-    last = K1
-    try:
-        for k in range(K1):
-            psi = inverse_kinematics(x, plant, check=False)
-            X[k] = x
-            XD[k] = xdot
-            PSI[k] = psi
-            psi_m = psi if noise is None else psi + noise[k]
-            if quantum is not None:
-                psi_m = np.round(psi_m / quantum) * quantum
-            tau = step(k, psi_m)
-            TAU[k] = tau
-            if k + 1 < K1:
-                for _ in range(plant_substeps):
-                    x, xdot = rk4(x, xdot, tau, h, plant, w)
-                x = np.asarray(x, float).reshape(4)
-                xdot = np.asarray(xdot, float).reshape(4)
-                if not (np.isfinite(x).all() and np.isfinite(xdot).all()):
-                    last, status = k + 1, ClosedLoopStatus.DIVERGED
-                    message = f"plant state not finite at t = {t[k + 1]:.6g} s"
-                    break
-    except (PmcError, np.linalg.LinAlgError, FloatingPointError) as exc:
-        last, status, message = (
-            k + 1,
-            ClosedLoopStatus.DIVERGED,
-            f"at t = {t[min(k, K1 - 1)]:.6g} s: {exc}",
-        )
-
-    # -- post-processing (vectorised) -----------------------------------------------------
-    estimate = ctrl.velocity_error_estimate
-    record = LoopRecord(X, XD, PSI, TAU, ctrl.demand, estimate, last, status, message)
+    record = run_loop(desired, ctrl, encoder, plant, w, plant_substeps)
     return simulation_result(
         record, desired, controller=controller, frequency=f, control_rate=rate,
         velocity_scheduling=velocity_scheduling, plant=plant, model=model, tau_max=tmax,
