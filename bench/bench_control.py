@@ -5,19 +5,25 @@ Prints, measured in the same run:
 - the 12-run sweep (PID, LQR, LQR + velocity scheduling at 1, 2, 3, 4 Hz; target <= 30 s);
 - the baseline: the plant's RK4 steps alone (same number of steps, constant torque), and the
   ratio closed loop / plant (what the controller, measurement and setup add).
-Run: .venv/bin/python bench/bench_control.py
+Run: .venv/bin/python bench/bench_control.py (measures the pmc_core of this checkout, not the
+one the virtualenv has installed in editable mode).
 """
 
 from __future__ import annotations
 
 import statistics
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
-from pmc_core import rk4_step
-from pmc_core.control import control_sweep, simulate_adept
-from pmc_core.control.closed_loop import adept_design_pose
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from pmc_core import rk4_step  # noqa: E402
+from pmc_core.control import control_sweep, simulate_adept  # noqa: E402
+from pmc_core.control.closed_loop import adept_design_pose  # noqa: E402
 
 
 def median_time(fn, repeat=3):
