@@ -31,8 +31,8 @@ test: $(DEVSTAMP)
 	$(PY) -m pytest -n 2 -q
 
 check: $(DEVSTAMP)
-	$(PY) -m ruff check pmc_core app tests bench scripts
-	$(PY) -m ruff format --check pmc_core app tests bench scripts
+	$(PY) -m ruff check pmc_core app tests bench scripts examples
+	$(PY) -m ruff format --check pmc_core app tests bench scripts examples
 	$(PY) -m mypy pmc_core app
 	$(VENV)/bin/lint-imports
 	$(PY) -m pytest -n 2 -q -m "not slow"
