@@ -18,7 +18,7 @@ print(f"Adept cycle: {len(cycle)} samples, T = {cycle.duration:g} s")
 # accelerations or torques) above its RMS; each becomes one (t_i/T, A_i, B_i/T) of eq. 2.
 for basis, unit in (("acceleration", "rad/s^2"), ("torque", "N*m")):
     result = schedule(cycle, critical_points="auto", basis=basis)
-    peaks = result.peaks[basis]  # per motor: "original" (4,), "scheduled" (4,), "reduction"
+    peaks = result.peaks[basis]  # PeakStats: .original (4,), .scheduled (4,), .reduction
     print(f"\nauto, {basis} basis: {len(result.critical_points)} critical points")
     for t, A, B in result.critical_points:
         print(f"  t/T = {t:.3f}  A = {A:.3f}  B/T = {B:.3f}")
@@ -32,9 +32,8 @@ for basis, unit in (("acceleration", "rad/s^2"), ("torque", "N*m")):
         f"(relative error {result.cycle_time_error:.1e}); "
         f"C_t in [{result.ct.min():.3f}, {result.ct.max():.3f}]"
     )
-    if result.limits is not None:  # the motor limits of the default robot, before and after
-        ok = result.limits.scheduled.ok
-        print(f"  within the motor limits after scheduling: {ok}")
+    # the motor limits of the default robot, checked on the scheduled motion
+    print(f"  within the motor limits after scheduling: {result.limits.scheduled.ok}")
 
 # The paper's Table 1 points (found on the physical robot): on this model's default
 # parameters they are not where the peaks are, so they need not lower them.

@@ -30,8 +30,12 @@ for name, m in cmp.methods.items():
     duration = "" if m.duration is None else f"{m.duration:.6f}"
     print(f"{name:24s} {m.status:10s} {duration:>12s} {'' if peak is None else f'{peak:.4f}':>18s}")
 
-bound = cmp.methods["min_peak_bound"].value
+bound_method = cmp.methods["min_peak_bound"]
+bound = bound_method.value
 print(f"bound: {bound:.4f} N*m")
+# the bound's own re-timing, evaluated densely: a little above the bound, which only the
+# gridpoints are held to
+print(f"bound re-timing, dense peak: {float(bound_method.peak_torque_dense.max()):.4f} N*m")
 # C_t keeps the path and its smoothness; how far its peak is above the bound:
 print(f"C_t (auto) peak / bound = {cmp.ct_auto_over_bound:.4f}")
 fastest = cmp.methods["toppra_time_optimal"]

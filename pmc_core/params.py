@@ -13,7 +13,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import ParameterError
 
-__all__ = ["PMCParameters", "PARAMETER_UNITS", "DEFAULT_PARAMETERS", "limit_vector", "or_default"]
+__all__ = [
+    "PMCParameters",
+    "PARAMETER_UNITS",
+    "DEFAULT_PARAMETERS",
+    "LimitVerdict",
+    "check_limits",
+    "limit_vector",
+    "or_default",
+]
 
 #: SI unit of every parameter, by name.
 PARAMETER_UNITS: dict[str, str] = {
@@ -173,3 +181,46 @@ def limit_vector(value: ArrayLike | float | None, default: float, name: str) -> 
             f"{name}: every value must be finite and > 0, got {arr.tolist()}", field=name
         )
     return arr
+
+
+@dataclass(frozen=True)
+class LimitVerdict:
+    """Peaks (4,) measured against per-motor limits (4,): the largest ``peak / limit`` of the
+    torques and of the speeds, and whether every motor keeps each (``<=``, exactly)."""
+
+    torque_ratio: float
+    speed_ratio: float
+    torque_ok: bool
+    speed_ok: bool
+
+    @property
+    def within(self) -> bool:
+        """Every motor keeps both limits."""
+        return self.torque_ok and self.speed_ok
+
+    @property
+    def torque_exceedance(self) -> float:
+        """``torque_ratio - 1``: > 0 when a torque exceeds its limit."""
+        return self.torque_ratio - 1.0
+
+
+def check_limits(
+    peak_torque: ArrayLike, peak_speed: ArrayLike, torque_limit: ArrayLike, speed_limit: ArrayLike
+) -> LimitVerdict:
+    """The one check of motor peaks against limits (every scheduler and TOPP-RA entry uses it).
+
+    Parameters
+    ----------
+    peak_torque, peak_speed : array_like, shape (4,)
+        Peak ``|tau|`` (N m) and ``|psi_dot|`` (rad/s) per motor.
+    torque_limit, speed_limit : array_like, shape (4,) or scalar
+        The limits, as :func:`limit_vector` gives them.
+    """
+    pt, ps = np.asarray(peak_torque, dtype=float), np.asarray(peak_speed, dtype=float)
+    tl, sl = np.asarray(torque_limit, dtype=float), np.asarray(speed_limit, dtype=float)
+    return LimitVerdict(
+        torque_ratio=float(np.max(pt / tl)),
+        speed_ratio=float(np.max(ps / sl)),
+        torque_ok=bool((pt <= tl).all()),
+        speed_ok=bool((ps <= sl).all()),
+    )

@@ -20,26 +20,23 @@ from .common import (
 )
 
 if TYPE_CHECKING:
-    from pmc_core import PMCParameters, PoseTrajectory
     from pmc_core.topp import ToppraComparison
 
 __all__ = ["compare_request", "encode_comparison", "run_compare"]
 
 
-def compare_request(
-    req: CompareToppraRequest, *, max_samples: int
-) -> tuple[ToppraComparison, PoseTrajectory, PMCParameters]:
+def compare_request(req: CompareToppraRequest, *, max_samples: int) -> ToppraComparison:
     """Validate and compare with the library's defaults for everything not given.
 
     Shared by ``/v1/compare/toppra`` and its ``/plot`` twin, so both answer the same
-    comparison for the same body. Returns the comparison, the trajectory and the robot.
+    comparison for the same body.
     """
     from pmc_core.topp import compare_toppra  # toppra loads here
 
     check_samples(trajectory_samples(req.trajectory), max_samples)
     params = request_robot(req.robot, req.payload)
     trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
-    r = compare_toppra(  # a spent compute_limit raises ComputeLimitError: 504 (core.errors)
+    return compare_toppra(  # a spent compute_limit raises ComputeLimitError: 504 (core.errors)
         trajectory,
         critical_points=library_points(req.critical_points),
         params=params,
@@ -54,12 +51,11 @@ def compare_request(
         gain=req.gain,
         max_jerk_ratio=req.max_jerk_ratio,
     )
-    return r, trajectory, params
 
 
 def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
     """The comparison of :func:`compare_request`, encoded as the JSON answer."""
-    r, _, _ = compare_request(req, max_samples=max_samples)
+    r = compare_request(req, max_samples=max_samples)
     return encode(encode_comparison(r, req))
 
 

@@ -18,14 +18,15 @@ from .common import (
 )
 
 if TYPE_CHECKING:
-    from pmc_core.scheduling.cycle_time import MinimumCycleTime
+    from pmc_core.scheduling.minimum import MinimumCycleTime
 
 __all__ = ["encode_cycle_time", "run_minimum_cycle_time"]
 
 
 def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) -> bytes:
     """Validate, compute with the library's defaults for everything not given, encode."""
-    from pmc_core.topp.cycle_time import minimum_cycle_time  # casadi loads on first use
+    # toppra (with matplotlib) and casadi load on the first request, not in every idle worker
+    from pmc_core.topp.cycle_time import minimum_cycle_time
 
     check_samples(trajectory_samples(req.trajectory), max_samples)
     params = request_robot(req.robot, req.payload)

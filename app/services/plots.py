@@ -102,6 +102,6 @@ def render_compare(
 ) -> bytes:
     """Compare as ``POST /v1/compare/toppra`` does, then draw torque per method."""
     plots = _plots()
-    r, _, _ = compare_request(req, max_samples=max_samples)
+    r = compare_request(req, max_samples=max_samples)
     data: bytes = plots.toppra_figure(r, fmt=fmt, width=width, height=height)
     return data

@@ -23,7 +23,6 @@ from .common import (
     Progress,
     draw,
     plots_module,
-    pose_scale_of,
     robot_of,
     say,
     units_of,
@@ -55,10 +54,7 @@ def cmd_adept(args: argparse.Namespace) -> int:
     out = args.output
     if out and out.endswith(".json"):
         write_json(
-            {
-                "trajectory": {"times": tr.times, "poses": tr.poses / pose_scale_of(units)},
-                "units": units,
-            },
+            io_json.trajectory_json(tr, length_unit=units["length"], angle_unit=units["angle"]),
             out,
         )
     else:

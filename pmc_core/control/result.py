@@ -152,32 +152,6 @@ class SimulationResult:
     def rms_orientation_error_mrad(self) -> float:
         return float(np.sqrt(np.mean(self.orientation_error_mrad**2)))
 
-    def summary(self) -> dict[str, Any]:
-        """Scalars and per-motor peaks, JSON-ready."""
-        out: dict[str, Any] = {
-            "controller": self.controller,
-            "velocity_scheduling": self.velocity_scheduling,
-            "frequency": self.frequency,
-            "control_rate": self.control_rate,
-            "duration": float(self.time[-1] - self.time[0]) if self.time.size else 0.0,
-            "samples": int(self.time.size),
-            "max_torque": self.max_torque.tolist(),
-            "max_torque_demand": self.max_torque_demand.tolist(),
-            "tau_max": self.tau_max,
-            "saturation_fraction": self.saturation_fraction,
-            "max_position_error_mm": self.max_position_error_mm,
-            "rms_position_error_mm": self.rms_position_error_mm,
-            "max_orientation_error_mrad": self.max_orientation_error_mrad,
-            "rms_orientation_error_mrad": self.rms_orientation_error_mrad,
-            "max_normalized_error": float(np.abs(self.normalized_error).max()),
-            "max_observer_error": (
-                None if self.observer_error is None else float(np.abs(self.observer_error).max())
-            ),
-            "status": str(self.status),
-            "message": self.message,
-        }
-        return out
-
 
 def workspace_exit(
     record: LoopRecord, plant: PMCParameters, times: Array

@@ -66,7 +66,7 @@ def control_sweep(
 ) -> SweepResult:
     """Simulate every scheme of ``cases`` on the Adept cycle at every frequency.
 
-    ``options`` go to :func:`~.simulate.simulate_adept` (noise, mismatch, weights, ...).
+    ``options`` go to :func:`~.closed_loop.simulate_adept` (noise, mismatch, weights, ...).
     """
     runs: dict[tuple[str, float], SimulationResult] = {}
     for f in frequencies:

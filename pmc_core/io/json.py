@@ -22,8 +22,9 @@ from ..units import pose_scale
 
 if TYPE_CHECKING:  # pragma: no cover (their packages load scipy.signal, casadi, toppra)
     from ..control.closed_loop import SimulationResult
-    from ..scheduling.cycle_time import CycleTimeEntry, MinimumCycleTime
+    from ..scheduling.minimum import CycleTimeEntry, MinimumCycleTime
     from ..topp.result import MethodResult, ToppraComparison
+    from ..trajectory import PoseTrajectory
 
 __all__ = [
     "SIMULATION_SERIES",
@@ -33,6 +34,8 @@ __all__ = [
     "plain",
     "schedule_json",
     "simulation_json",
+    "simulation_summary",
+    "trajectory_json",
 ]
 
 Array = NDArray[np.float64]
@@ -228,13 +231,53 @@ def cycle_time_json(
     }
 
 
+def simulation_summary(res: SimulationResult) -> dict[str, Any]:
+    """The scalars of a closed-loop run and its per-motor peaks (the answer's ``summary``)."""
+    return {
+        "controller": res.controller,
+        "velocity_scheduling": res.velocity_scheduling,
+        "frequency": res.frequency,
+        "control_rate": res.control_rate,
+        "duration": float(res.time[-1] - res.time[0]) if res.time.size else 0.0,
+        "samples": int(res.time.size),
+        "max_torque": res.max_torque.tolist(),
+        "max_torque_demand": res.max_torque_demand.tolist(),
+        "tau_max": res.tau_max,
+        "saturation_fraction": res.saturation_fraction,
+        "max_position_error_mm": res.max_position_error_mm,
+        "rms_position_error_mm": res.rms_position_error_mm,
+        "max_orientation_error_mrad": res.max_orientation_error_mrad,
+        "rms_orientation_error_mrad": res.rms_orientation_error_mrad,
+        "max_normalized_error": float(np.abs(res.normalized_error).max()),
+        "max_observer_error": (
+            None if res.observer_error is None else float(np.abs(res.observer_error).max())
+        ),
+        "status": str(res.status),
+        "message": res.message,
+    }
+
+
+def trajectory_json(
+    trajectory: PoseTrajectory, *, length_unit: str = "m", angle_unit: str = "rad"
+) -> dict[str, Any]:
+    """A trajectory as a ``POST /v1/schedule`` body takes it (``GET /v1/trajectories/adept``'s
+    answer): times (s) and poses in ``length_unit`` and ``angle_unit``, with the units."""
+    poses = trajectory.poses
+    if (length_unit, angle_unit) != ("m", "rad"):
+        poses = poses / pose_scale(length_unit, angle_unit)
+    return {
+        "trajectory": {"times": trajectory.times, "poses": poses},
+        "units": _units(length_unit, angle_unit),
+    }
+
+
 def simulation_json(
     res: SimulationResult, *, summary: bool = False, max_points: int | None = None
 ) -> dict[str, Any]:
     """The answer of ``POST /v1/simulate`` for ``res``: its scalars, and (unless ``summary``)
     each time series of :data:`SIMULATION_SERIES` at ``max_points`` evenly spaced samples
     at most (all of them for ``None``)."""
-    body: dict[str, Any] = {"summary": res.summary()}
+    body: dict[str, Any] = {"summary": simulation_summary(res)}
     if summary:
         return body
     k = res.time.shape[0]

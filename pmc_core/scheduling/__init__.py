@@ -21,8 +21,8 @@ from .schedule import schedule
 # casadi (IPOPT) loads with these, on first access
 _LAZY = {
     "optimal_schedule": "optimal",
-    "CycleTimeEntry": "cycle_time",
-    "MinimumCycleTime": "cycle_time",
+    "CycleTimeEntry": "minimum",
+    "MinimumCycleTime": "minimum",
 }
 
 

@@ -4,7 +4,7 @@ Four ways to time the same pose path, side by side:
 
 ``unscheduled``
     The trajectory scaled uniformly, ``t' = t / u``. With the path parameter ``s`` = the
-    original time (see :mod:`pmc_core.optimal`), ``s1 = 1/u`` and ``s2 = 0``, so
+    original time (see :mod:`pmc_core.scheduling.nlp`), ``s1 = 1/u`` and ``s2 = 0``, so
     ``tau(u) = b u^2 + f u + c`` per sample and motor and the speed is ``u psi_dot``: the
     largest ``u`` reached from rest (``u = 0``) before any torque or speed crosses its limit is
     the first positive root of those quadratics, in closed form. ``T_min = T_0 / u``.
@@ -13,13 +13,13 @@ Four ways to time the same pose path, side by side:
     cycle time (the points depend on it), bisected on ``T``: the smallest feasible ``T`` found
     from a feasible upper bracket (the peak is not guaranteed monotone in ``T``).
 ``ct_optimal``
-    One NLP with the spline form of :mod:`pmc_core.optimal` without the cycle-time equality:
-    ``min T = sum_k C_k dt_k`` subject to ``|tau_km| <= tau_max_m``, ``|psi_dot_km / s1_k|
+    One NLP with the spline form of :mod:`pmc_core.scheduling.optimal` without the cycle-time
+    equality: ``min T = sum_k C_k dt_k`` subject to ``|tau_km| <= tau_max_m``, ``|psi_dot_km / s1_k|
     <= omega_max_m`` (and optionally the jerk cap, relative to the unscheduled trajectory at
     the same ``T``), warm-started from the unscheduled minimum (which is feasible).
 ``toppra_time_optimal``
     TOPP-RA's time-optimal duration under the same limits
-    (:func:`pmc_core.toppra_compare.compare_toppra`): the physical limit of any re-timing.
+    (:func:`pmc_core.topp.compare.time_optimal`, one solve): the physical limit of any re-timing.
 
 Every entry is measured again on its own re-timed trajectory (peak torque and speed at every
 sample) and says whether it keeps the limits.
@@ -28,8 +28,7 @@ sample) and says whether it keeps the limits.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
-from enum import StrEnum
+from dataclasses import replace
 from typing import Any
 
 import casadi as ca
@@ -38,9 +37,10 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 
 from ..dynamics import inverse_dynamics
-from ..params import PMCParameters
+from ..params import PMCParameters, check_limits
 from ..trajectory import PoseTrajectory
 from .eq2 import schedule_ct
+from .minimum import CycleTimeEntry, CycleTimeStatus
 from .nlp import (
     IPOPT_SUCCESS,
     casadi_sparse,
@@ -55,15 +55,7 @@ from .timemap import TimeMap
 
 Array = NDArray[np.float64]
 
-__all__ = [
-    "BISECTION_RTOL",
-    "LIMIT_RTOL",
-    "CycleTimeStatus",
-    "CYCLE_TIME_MESSAGES",
-    "CycleTimeEntry",
-    "MinimumCycleTime",
-    "ct_cycle_times",
-]
+__all__ = ["BISECTION_RTOL", "LIMIT_RTOL", "ct_cycle_times"]
 
 
 #: Relative width at which the bisection of ``ct_auto`` stops.
@@ -72,94 +64,12 @@ BISECTION_RTOL = 1e-5
 LIMIT_RTOL = 1e-6
 
 
-class CycleTimeStatus(StrEnum):
-    """How the minimum cycle time of one method came out (:attr:`CycleTimeEntry.status`)."""
-
-    OK = "ok"
-    INFEASIBLE = "infeasible"
-    NOT_CONVERGED = "not_converged"
-    FAILED = "failed"
-
-
-#: What each :class:`CycleTimeStatus` means (the entry's ``message`` adds the particulars).
-CYCLE_TIME_MESSAGES: dict[CycleTimeStatus, str] = {
-    CycleTimeStatus.OK: "the shortest cycle time keeping the limits",
-    CycleTimeStatus.INFEASIBLE: "no cycle time keeps the limits: a static load exceeds them",
-    CycleTimeStatus.NOT_CONVERGED: "a feasible cycle time, not proven minimal",
-    CycleTimeStatus.FAILED: "the method gave no usable cycle time",
-}
-
-
-@dataclass(frozen=True)
-class CycleTimeEntry:
-    """The minimum cycle time of one method.
-
-    Attributes
-    ----------
-    status : CycleTimeStatus
-        ``ok``, ``infeasible`` (no cycle time keeps the limits: the static load exceeds
-        the torque limit), ``not_converged`` (the result is feasible but not proven minimal)
-        or ``failed`` (:data:`CYCLE_TIME_MESSAGES`).
-    cycle_time : float or None
-        Shortest cycle time found (s).
-    peak_torque, peak_speed : ndarray (4,) or None
-        Per motor on the trajectory timed to ``cycle_time`` (N m, rad/s).
-    binding : str or None
-        ``"torque"``, ``"speed"`` or ``"torque+speed"``: which limit is reached.
-    within_limits : bool or None
-    compute_ms : float
-    message : str
-    critical_points : list of (t/T, A, B/T) or None
-        ``ct_auto``: the automatic points at the shortest cycle time.
-    times : ndarray (N,) or None
-        ``ct_optimal``: the grid of the shortest schedule (s).
-    coefficients : list of float or None
-        ``ct_optimal``: the spline coefficients of its C_t, scaled to average 1.
-    iterations : int or None
-        ``ct_optimal``: IPOPT's iterations.
-    gridpoints : int or None
-        ``toppra_time_optimal``: gridpoints used, summed over the segments.
-    limit_exceedance : float or None
-        ``toppra_time_optimal``: ``max(peak_dense / limit) - 1`` between the gridpoints.
-    """
-
-    status: CycleTimeStatus
-    cycle_time: float | None = None
-    peak_torque: Array | None = None
-    peak_speed: Array | None = None
-    binding: str | None = None
-    within_limits: bool | None = None
-    compute_ms: float = 0.0
-    message: str = ""
-    critical_points: list[list[float]] | None = None
-    times: Array | None = None
-    coefficients: list[float] | None = None
-    iterations: int | None = None
-    gridpoints: int | None = None
-    limit_exceedance: float | None = None
-
-    @property
-    def frequency(self) -> float | None:
-        """``1 / cycle_time`` (Hz)."""
-        return None if not self.cycle_time else 1.0 / self.cycle_time
-
-
-@dataclass(frozen=True)
-class MinimumCycleTime:
-    """Outcome of :func:`minimum_cycle_time`: ``methods`` keyed ``unscheduled``, ``ct_auto``,
-    ``ct_optimal``, ``toppra_time_optimal``; the limits used (4,) and the total compute time."""
-
-    methods: dict[str, CycleTimeEntry]
-    torque_limit: Array
-    velocity_limit: Array
-    compute_ms: float
-
-
 def _measure(
     tau: Array, speed: Array, tau_lim: Array, w_lim: Array
 ) -> tuple[Array, Array, str, bool]:
     pt, ps = np.abs(tau).max(axis=0), np.abs(speed).max(axis=0)
-    rt, rs = float((pt / tau_lim).max()), float((ps / w_lim).max())
+    v = check_limits(pt, ps, tau_lim, w_lim)
+    rt, rs = v.torque_ratio, v.speed_ratio  # kept to LIMIT_RTOL: IPOPT's constraint tolerance
     near = max(rt, rs) * (1.0 - 1e-3)
     binding = "+".join(n for n, r in (("torque", rt), ("speed", rs)) if r >= near)
     ok = rt <= 1.0 + LIMIT_RTOL and rs <= 1.0 + LIMIT_RTOL

@@ -9,7 +9,7 @@ from enum import StrEnum
 import numpy as np
 from numpy.typing import NDArray
 
-from ..params import PMCParameters
+from ..params import PMCParameters, check_limits
 
 Array = NDArray[np.float64]
 
@@ -141,21 +141,21 @@ def rms_stats(times: Array, original: Array, new_times: Array, scheduled: Array)
 
 
 def _check(P: PMCParameters, speed: Array, torque: Array | None) -> LimitCheck:
-    w = float(np.abs(speed).max())
-    speed_ok = w <= P.omega_max
+    ps = np.abs(speed).max(axis=0)
+    pt = np.zeros(4) if torque is None else np.abs(torque).max(axis=0)
+    v = check_limits(pt, ps, P.tau_max, P.omega_max)
     tq = torque_ok = excess = None
     if torque is not None:
-        tq = float(np.abs(torque).max())
-        torque_ok = tq <= P.tau_max
-        excess = max(0.0, tq / P.tau_max - 1.0)
+        tq, torque_ok = float(pt.max()), v.torque_ok
+        excess = max(0.0, v.torque_ratio - 1.0)
     return LimitCheck(
-        peak_speed=w,
-        speed_ok=speed_ok,
-        speed_exceedance=max(0.0, w / P.omega_max - 1.0),
+        peak_speed=float(ps.max()),
+        speed_ok=v.speed_ok,
+        speed_exceedance=max(0.0, v.speed_ratio - 1.0),
         peak_torque=tq,
         torque_ok=torque_ok,
         torque_exceedance=excess,
-        ok=speed_ok and torque_ok is not False,
+        ok=v.speed_ok and torque_ok is not False,
     )
 
 

@@ -44,7 +44,7 @@ def min_peak_bound(
     Root of ``log(D(limit) / T)`` by Brent's method (bisection-safeguarded), ``D`` the sum of
     the segments' TOPP-RA time-optimal durations, monotone in the limit. The friction offset
     is frozen during one root search and updated from its solution until the bound moves
-    less than :data:`FRICTION_RTOL` (the outer fixed point).
+    less than :data:`~pmc_core.topp.solve.FRICTION_RTOL` (the outer fixed point).
     """
     static = max(float(np.abs(s.torque.c).max()) for s in segs)
     start: list[Array | None] = [None] * len(segs)

@@ -14,8 +14,8 @@ The comparison re-times one pose path four ways and measures each on the same fo
 How the problem is given to TOPP-RA
 -----------------------------------
 *Segments.* The cycle is split at its rest points (motor speed zero: both ends and every
-interior speed minimum below :data:`REST_RTOL` of the peak, e.g. the turnaround of the Adept
-cycle) and every segment is solved rest to rest (``sd = 0`` at both ends).
+interior speed minimum below :data:`~pmc_core.topp.path.REST_RTOL` of the peak, e.g. the
+turnaround of the Adept cycle) and every segment is solved rest to rest (``sd = 0`` at both ends).
 
 *Path.* In each segment the pose path ``x(s)`` is a quintic interpolating B-spline through the
 trajectory's pose samples, with ``s`` in ``[0, 1]`` the normalised motor-space arc length
@@ -24,21 +24,21 @@ original time at a rest). :class:`PosePath` has toppra's ``__call__(s, order)`` 
 
 *Dynamics.* ``tau = a(s) sdd + b(s) sd^2 + c(s)`` with ``a, b, c`` from
 :func:`pmc_core.dynamics.path_coefficients` in one vectorised call over the gridpoints, handed
-to toppra by :class:`TorqueConstraint` (toppra's canonical linear form, ``F v <= g``).
-*Viscous friction* ``b_motor psi'(s) sd`` is linear in ``sd`` and has no place in that form:
-it is added to ``c(s)`` with ``sd`` of the previous solve, iterated to a fixed point
-(:data:`FRICTION_RTOL`; the first solve is without it) and it is included in full in every
-dense torque. *Speed limits* ``|psi'(s)| sd <= omega`` become bounds on ``x = sd^2``
-(:class:`SpeedConstraint`), ``psi'(s) = J(x(s)) x'(s)`` with the analytic Jacobian.
+to toppra by :class:`TorqueConstraint` (toppra's canonical linear form, ``F v <= g``). *Viscous
+friction* ``b_motor psi'(s) sd`` is linear in ``sd`` and has no place in that form: it is added
+to ``c(s)`` with ``sd`` of the previous solve, iterated to a fixed point
+(:data:`~pmc_core.topp.solve.FRICTION_RTOL`; the first solve is without it) and it is included
+in full in every dense torque. *Speed limits* ``|psi'(s)| sd <= omega`` become bounds on
+``x = sd^2`` (:class:`SpeedConstraint`), ``psi'(s) = J(x(s)) x'(s)`` with the analytic Jacobian.
 
 *Evaluation.* TOPP-RA's output has a constant ``sdd`` per grid interval (toppra's
 ``ParametrizeConstAccel``); every TOPP-RA entry is evaluated on it at
-:data:`DENSE_PER_INTERVAL` instants per interval with the full inverse dynamics (friction
-included): ``peak_torque_dense``, against ``peak_torque_grid`` at the gridpoints. C_t entries
-are evaluated at every sample of the scheduled trajectory (a smooth re-timing). Motor jerk of a
-TOPP-RA output is impulsive at the gridpoints (``sdd`` jumps); its ``peak_jerk`` is the
-difference quotient of the motor acceleration between consecutive dense instants, so it grows
-as the sampling is refined.
+:data:`~pmc_core.topp.evaluate.DENSE_PER_INTERVAL` instants per interval with the full inverse
+dynamics (friction included): ``peak_torque_dense``, against ``peak_torque_grid`` at the
+gridpoints. C_t entries are evaluated at every sample of the scheduled trajectory (a smooth
+re-timing). Motor jerk of a TOPP-RA output is impulsive at the gridpoints (``sdd`` jumps); its
+``peak_jerk`` is the difference quotient of the motor acceleration between consecutive dense
+instants, so it grows as the sampling is refined.
 
 Failures are results: ``status`` is ``"ok"``, ``"infeasible"`` (a limit below the static
 load), ``"duration_unreachable"`` (with ``optimal_duration``) or ``"failed"`` (with toppra's
@@ -63,7 +63,7 @@ from ..defaults import (
 )
 from ..dynamics.inverse import inverse_dynamics
 from ..errors import ParameterError
-from ..params import PMCParameters, limit_vector
+from ..params import PMCParameters, check_limits, limit_vector
 from ..scheduling.ct import CriticalPoint
 from ..scheduling.result import Basis
 from ..scheduling.schedule import schedule
@@ -117,6 +117,7 @@ def _ct_entry(
         )
     dense = np.abs(tau).max(axis=0)
     speed = np.abs(res.scheduled.psi_dot).max(axis=0)
+    verdict = check_limits(dense, speed, torque_limit, speed_limit)
     return MethodResult(
         status=CompareStatus.OK,
         message=(
@@ -131,8 +132,8 @@ def _ct_entry(
         peak_speed=speed,
         peak_jerk=np.abs(res.scheduled.psi_dddot).max(axis=0),
         compute_ms=1e3 * (time.perf_counter() - t0),
-        limit_exceedance=float(np.max(dense / torque_limit) - 1.0),
-        within_limits=bool((dense <= torque_limit).all() and (speed <= speed_limit).all()),
+        limit_exceedance=verdict.torque_exceedance,
+        within_limits=verdict.within,
         critical_points=[list(p) for p in res.critical_points],
         profile=Profile(res.times - res.times[0], tau),
     )
@@ -161,8 +162,9 @@ def compare_toppra(
     trajectory : PoseTrajectory
         The path (its poses) and its original timing; it must start and end at rest.
     critical_points : "auto", "optimal" or sequence of (t_i/T, A_i, B_i/T)
-        For ``ct_given``, or ``"optimal"`` for ``ct_optimal`` (:mod:`pmc_core.optimal`, with
-        ``max_jerk_ratio``); ``ct_auto`` is always computed.
+        For ``ct_given``, or ``"optimal"`` for ``ct_optimal``
+        (:mod:`pmc_core.scheduling.optimal`, with ``max_jerk_ratio``); ``ct_auto`` is always
+        computed.
     params : PMCParameters, optional
         Robot; defaults to the trajectory's.
     wrench : array_like (6,), optional

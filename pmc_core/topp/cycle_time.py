@@ -19,12 +19,7 @@ from ..defaults import (
 )
 from ..errors import ParameterError, PmcError
 from ..params import PMCParameters, limit_vector
-from ..scheduling.cycle_time import (
-    CycleTimeEntry,
-    CycleTimeStatus,
-    MinimumCycleTime,
-    ct_cycle_times,
-)
+from ..scheduling.minimum import CycleTimeEntry, CycleTimeStatus, MinimumCycleTime
 from ..trajectory import PoseTrajectory
 from .compare import check_options, time_optimal
 from .solve import Deadline, build_segments
@@ -111,6 +106,8 @@ def minimum_cycle_time(
     P = trajectory.params if params is None else params
     tau_lim = limit_vector(torque_limit, P.tau_max, "torque_limit")
     w_lim = limit_vector(velocity_limit, P.omega_max, "velocity_limit")
+    from ..scheduling.cycle_time import ct_cycle_times  # defers casadi (IPOPT) to first use
+
     methods = ct_cycle_times(
         trajectory, P, wrench=wrench, tau_lim=tau_lim, w_lim=w_lim,
         max_jerk_ratio=max_jerk_ratio, knots=int(knots), time_limit=float(time_limit),

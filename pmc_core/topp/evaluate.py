@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 
 from ..dynamics.inverse import inverse_dynamics
 from ..kinematics import joint_derivatives
-from ..params import PMCParameters
+from ..params import PMCParameters, check_limits
 from .result import CompareStatus, MethodResult, Profile
 from .solve import Segment, Solution
 
@@ -70,15 +70,16 @@ def evaluate_toppra(
     dense = np.max([np.abs(x).max(axis=0) for x in dense_tau], axis=0)
     gridp = np.max([np.abs(x).max(axis=0) for x in grid_tau], axis=0)
     speed = np.max(speeds, axis=0)
+    verdict = check_limits(dense, speed, torque_limit, speed_limit)
     return {
         "duration": float(sum(s.duration for s in sols)),
         "peak_torque_dense": dense,
         "peak_torque_grid": gridp,
         "peak_speed": speed,
         "peak_jerk": np.max(jerks, axis=0),
-        "limit_exceedance": float(np.max(dense / torque_limit) - 1.0),
+        "limit_exceedance": verdict.torque_exceedance,
         "dense_over_grid": float(dense.max() / gridp.max() - 1.0),
-        "within_limits": bool((dense <= torque_limit).all() and (speed <= speed_limit).all()),
+        "within_limits": verdict.within,
         "profile": Profile(np.concatenate(times), np.concatenate(dense_tau)),
     }
 

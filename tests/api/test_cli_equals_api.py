@@ -1,4 +1,5 @@
-"""``pmc schedule -o`` writes the very answer ``POST /v1/schedule`` gives for the same input.
+"""``pmc schedule -o`` writes the very answer ``POST /v1/schedule`` gives for the same input
+in SI units (the CLI writes SI; the service answers in the request's units).
 
 Both go through :func:`pmc_core.io.json.schedule_json`; before, the CLI had a copy of the
 encoding that dropped the ``optimizer`` block of ``--points optimal``.

@@ -7,6 +7,7 @@ import pytest
 
 from pmc_core import adept_cycle
 from pmc_core.control import simulate_adept
+from pmc_core.io.json import simulation_summary
 
 FAST = {"control_rate": 1000.0}
 
@@ -20,7 +21,7 @@ def test_adept_summary_equals_the_library(client):
     assert r.status_code == 200, r.text
     data = r.json()
     assert set(data) == {"summary"}
-    lib = simulate_adept(4.0, "lqr", **FAST).summary()
+    lib = simulation_summary(simulate_adept(4.0, "lqr", **FAST))
     s = data["summary"]
     assert s["status"] == "ok"
     for key in (
@@ -80,17 +81,19 @@ def test_options_reach_the_library(client):
         **FAST,
     }
     s = post(client, body, include="summary").json()["summary"]
-    lib = simulate_adept(
-        4.0,
-        "lqr",
-        velocity_scheduling=True,
-        noise_std=1e-4,
-        encoder_counts=8192,
-        seed=3,
-        unknown_payload=0.5,
-        tau_max=7.0,
-        **FAST,
-    ).summary()
+    lib = simulation_summary(
+        simulate_adept(
+            4.0,
+            "lqr",
+            velocity_scheduling=True,
+            noise_std=1e-4,
+            encoder_counts=8192,
+            seed=3,
+            unknown_payload=0.5,
+            tau_max=7.0,
+            **FAST,
+        )
+    )
     assert s["max_torque"] == pytest.approx(lib["max_torque"], rel=1e-12)
     assert s["tau_max"] == 7.0 and max(s["max_torque"]) <= 7.0
 

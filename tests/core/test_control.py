@@ -28,6 +28,7 @@ from pmc_core.control import (
     weighted_frobenius_norm,
 )
 from pmc_core.control.closed_loop import adept_design_pose
+from pmc_core.io.json import simulation_summary
 from pmc_core.kinematics import inverse_kinematics
 
 POSE = adept_design_pose()
@@ -238,7 +239,7 @@ def test_result_is_frozen_and_consistent(runs_4hz):
     np.testing.assert_allclose(r.actual_psi, inverse_kinematics(r.actual_poses), atol=1e-9)
     assert r.observer_error is not None
     assert runs_4hz["pid"].observer_error is None
-    s = r.summary()
+    s = simulation_summary(r)
     assert s["max_position_error_mm"] == r.max_position_error_mm
     assert len(s["max_torque"]) == 4
 

@@ -4,6 +4,7 @@ it shows come from the library (checked against independent evaluations where th
 from __future__ import annotations
 
 import io
+import re
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -13,6 +14,7 @@ pytest.importorskip("matplotlib")
 from PIL import Image  # noqa: E402
 
 from pmc_core import ParameterError, adept_cycle, motor_torques, plots, schedule  # noqa: E402
+from pmc_core.io.json import comparison_json  # noqa: E402
 
 
 def png_size(data: bytes) -> tuple[int, int]:
@@ -136,6 +138,11 @@ def test_toppra_figure_draws_the_measured_torques_with_the_wrench():
     free = _rebuilt_toppra_torque(cmp.methods["min_peak_bound"], cmp, tr, None)
     assert abs(np.abs(free).max() - cmp.methods["min_peak_bound"].value) > 0.01
     assert png_size(plots.toppra_figure(cmp, width=800, height=600)) == (800, 600)
+    # what the figure draws: each curve's label states its peak, which is the answer's
+    svg = plots.toppra_figure(cmp, fmt="svg").decode()
+    drawn = sorted(float(x) for x in re.findall(r"peak ([0-9.]+) N·m", svg))
+    answer = comparison_json(cmp)["methods"]
+    assert drawn == sorted(float(f"{max(answer[name]['peak_torque_dense']):.3g}") for name in prof)
 
 
 def test_ct_figure_plots_the_applied_factor(sched_acc):

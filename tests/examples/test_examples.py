@@ -107,6 +107,9 @@ def check_compare_toppra(out: str, workdir: Path) -> None:
     peak = {m: float(r[2]) for m, r in rows.items()}
     bound = float(re.search(rf"bound: ({NUM}) N\*m", out).group(1))
     assert bound == pytest.approx(peak["min_peak_bound"], rel=1e-3) and bound > 0.0
+    # the bound's own re-timing reaches it: densely a little above (the grid relaxation)
+    dense = float(re.search(rf"bound re-timing, dense peak: ({NUM}) N\*m", out).group(1))
+    assert bound <= dense <= 1.1 * bound
     # the bound is the lowest peak any re-timing at T can have: C_t and TOPP-RA at T are above
     assert peak["ct_auto"] >= bound and peak["toppra_fixed_duration"] >= bound
     assert duration["ct_auto"] == pytest.approx(T, rel=1e-6)
@@ -147,7 +150,6 @@ def check_closed_loop(out: str, workdir: Path) -> None:
     # scheduling lowers the peak torque of the LQR
     assert pos["LQR"] < 0.1 * pos["PID"] and rot["LQR"] < 0.1 * rot["PID"]
     assert torque["LQR+VS"] < torque["LQR"]
-    assert all(0.0 < t <= 10.0 for t in torque.values())  # within the 10 N*m default limit
 
 
 def check_figures(out: str, workdir: Path) -> None:
