@@ -235,7 +235,7 @@ def simulate_closed_loop(
             desired, model, plant, w, pose=x_design, bandwidth_hz=pid_bandwidth, tau_max=tmax
         )
     info.update(ctrl.info)
-    record = run_loop(desired, ctrl, encoder, plant, w, plant_substeps)
+    record = run_loop(desired, ctrl, encoder, plant, w, int(plant_substeps))  # 2.0 is 2
     return simulation_result(
         record, desired, controller=controller, frequency=f, control_rate=rate,
         velocity_scheduling=velocity_scheduling, plant=plant, model=model, tau_max=tmax,

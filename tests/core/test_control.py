@@ -309,3 +309,13 @@ def test_pid_gains_place_a_triple_pole_at_the_bandwidth():
     for m, kd, kp, ki in zip(g.inertia, g.kd, g.kp, g.ki, strict=True):
         roots = np.roots([m, kd, kp, ki])
         np.testing.assert_allclose(roots, -w, rtol=1e-4)
+
+
+def test_an_integral_float_plant_substeps_is_that_many_steps():
+    """``plant_substeps=2.0`` passed the check, then ``range(2.0)`` raised TypeError."""
+    kw = {"samples": 101, "control_rate": 1000.0}
+    a = simulate_adept(4.0, "pid", plant_substeps=2.0, **kw)
+    b = simulate_adept(4.0, "pid", plant_substeps=2, **kw)
+    np.testing.assert_array_equal(a.actual_poses, b.actual_poses)
+    with pytest.raises(ParameterError, match="plant_substeps"):
+        simulate_adept(4.0, "pid", plant_substeps=2.5, **kw)
