@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from pmc_core import plots
+
 from ..core.errors import ApiError
 from ..schemas.compare import CompareToppraRequest
 from ..schemas.schedule import ScheduleRequest
@@ -60,10 +62,10 @@ def choose_format(fmt: str | None, accept: str | None) -> str:
 
 
 def _plots() -> Any:
+    """:mod:`pmc_core.plots`, once matplotlib (the optional ``plots`` extra) is known to be
+    installed; else a 501."""
     try:
-        import matplotlib  # noqa: F401
-
-        from pmc_core import plots
+        import matplotlib  # noqa: F401  (only checks that it is installed)
     except ImportError as exc:
         raise ApiError(
             501, "plots_unavailable", f"figures need matplotlib (extra 'plots'): {exc}"

@@ -14,6 +14,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
+from .. import plots
 from ..io.json import plain
 from ..params import PMCParameters
 from ..units import pose_scale
@@ -130,10 +131,10 @@ def figure_format(path: str, fmt: str | None) -> str:
 
 
 def plots_module() -> Any:
+    """:mod:`pmc_core.plots`, once matplotlib (the ``plots`` extra, imported by the figures
+    themselves) is known to be there."""
     try:
-        import matplotlib  # noqa: F401
-
-        from .. import plots
+        import matplotlib  # noqa: F401  (only checks that it is installed)
     except ImportError:
         raise CliError(
             "figures need matplotlib: pip install 'pmc-trajectory[plots]'", EXIT_FAILED

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import io
 import re
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
@@ -114,8 +115,6 @@ def font_sizes(width: int, height: int) -> dict[str, float]:
 
 def wrap_text(text: str, width_px: float, pt: float) -> str:
     """``text`` broken into lines that fit ``width_px`` at ``pt`` points (mean glyph 0.5 em)."""
-    import textwrap
-
     per_line = max(20, int(width_px / (0.5 * pt * DPI / 72.0)))
     return "\n".join(textwrap.wrap(text, per_line, break_on_hyphens=False)) if text else text
 
