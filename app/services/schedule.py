@@ -51,10 +51,12 @@ def run_schedule(req: ScheduleRequest, *, max_samples: int, summary: bool = Fals
 def encode_schedule(
     result: ScheduleResult, req: ScheduleRequest, *, summary: bool
 ) -> dict[str, Any]:
-    """The response of ``POST /v1/schedule`` from the library's result."""
-    body = schedule_json(
-        result, summary=summary, length_unit=req.units.length, angle_unit=req.units.angle
+    """The response of ``POST /v1/schedule``: the library's encoding in the request's units,
+    with the request's own poses echoed back."""
+    return schedule_json(
+        result,
+        summary=summary,
+        length_unit=req.units.length,
+        angle_unit=req.units.angle,
+        poses=req.trajectory.poses,
     )
-    if not summary:
-        body["trajectory"]["poses"] = req.trajectory.poses
-    return body

@@ -12,12 +12,9 @@ from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
-import numpy as np
-
 from .. import plots
 from ..io.json import plain
 from ..params import PMCParameters
-from ..units import pose_scale
 
 __all__ = [
     "EXIT_OK",
@@ -26,7 +23,6 @@ __all__ = [
     "CliError",
     "Progress",
     "units_of",
-    "pose_scale_of",
     "robot_of",
     "write_json",
     "say",
@@ -89,10 +85,6 @@ class Progress:
 
 def units_of(args: argparse.Namespace) -> dict[str, Any]:
     return {"length": args.length_unit, "angle": args.angle_unit}
-
-
-def pose_scale_of(units: dict[str, Any]) -> np.ndarray:
-    return pose_scale(units["length"], units["angle"])
 
 
 def robot_of(args: argparse.Namespace) -> PMCParameters | None:

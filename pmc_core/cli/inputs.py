@@ -14,8 +14,8 @@ from ..io.csv import csv_trajectory, read_csv
 from ..params import PMCParameters
 from ..scheduling.ct import TABLE1_POINTS
 from ..trajectory import PoseTrajectory
-from ..units import ANGLE_TO_RAD, LENGTH_TO_M
-from .common import CliError, pose_scale_of
+from ..units import ANGLE_TO_RAD, LENGTH_TO_M, pose_scale
+from .common import CliError
 
 __all__ = ["load_trajectory", "parse_points"]
 
@@ -42,7 +42,7 @@ def _json_trajectory(
     except (TypeError, ValueError):
         raise CliError(f"{source}: trajectory.times and .poses must be numbers") from None
     if poses.ndim == 2 and poses.shape[1] == 4:
-        poses = poses * pose_scale_of(u)
+        poses = poses * pose_scale(u["length"], u["angle"])
     return PoseTrajectory(times, poses, params), body
 
 

@@ -118,12 +118,14 @@ def schedule_json(
     summary: bool = False,
     length_unit: str = "m",
     angle_unit: str = "rad",
+    poses: Any = None,
 ) -> dict[str, Any]:
     """The answer of ``POST /v1/schedule`` for ``result``.
 
     ``summary``: only cycle time, critical points, peaks, limits, status (and the optimiser's
-    report); else also the grid, ``C_t``, the scheduled poses (in ``length_unit`` and
-    ``angle_unit``), motor profiles, torques and RMS.
+    report); else also the grid, ``C_t``, the scheduled poses (``poses`` as given, e.g. the
+    request's own, else the result's in ``length_unit`` and ``angle_unit``), motor profiles,
+    torques and RMS.
     """
     a = _per_angle(angle_unit)
     body: dict[str, Any] = {
@@ -144,9 +146,10 @@ def schedule_json(
     if summary:
         return body
     J = result.scheduled
-    poses = result.trajectory.poses
-    if (length_unit, angle_unit) != ("m", "rad"):
-        poses = poses / pose_scale(length_unit, angle_unit)
+    if poses is None:
+        poses = result.trajectory.poses
+        if (length_unit, angle_unit) != ("m", "rad"):
+            poses = poses / pose_scale(length_unit, angle_unit)
     body.update(
         times=result.times,
         ct=result.ct,

@@ -26,6 +26,7 @@ __all__ = [
     "check_points",
     "ct_integral",
     "ct",
+    "grid_from_steps",
     "scale_steps",
 ]
 
@@ -124,6 +125,17 @@ def ct(t: ArrayLike, cycle_time: float, critical_points: Sequence[CriticalPoint]
     )
 
 
+def grid_from_steps(t0: float, steps: Array, cycle_time: float) -> Array:
+    """The time grid ``t0 + cumsum(steps)`` (N,), its end pinned to ``t0 + cycle_time`` (the
+    steps sum to it to rounding). The one construction of a scheduled grid."""
+    out = np.empty(steps.shape[0] + 1)
+    out[0] = t0
+    np.cumsum(steps, out=out[1:])
+    out[1:] += t0
+    out[-1] = t0 + cycle_time
+    return out
+
+
 def scale_steps(
     times: Array, cycle_time: float, points: Sequence[CriticalPoint]
 ) -> tuple[Array, Array]:
@@ -145,12 +157,7 @@ def scale_steps(
         )
     c = 1.0 / float(np.dot(raw, dt / cycle_time))  # scale-free: no overflow at T ~ 1e308
     factor = c * raw
-    new_dt = factor * dt
-    out = np.empty_like(times)
-    out[0] = t0
-    np.cumsum(new_dt, out=out[1:])
-    out[1:] += t0
-    out[-1] = t0 + cycle_time  # the cumulative sum equals it to rounding; pin the end exactly
+    out = grid_from_steps(t0, factor * dt, cycle_time)
     steps = np.diff(out)
     if not (c > 0.0 and (steps > 0.0).all()):
         # A bump so tall (or narrow) that the normalisation squeezes the other steps below the

@@ -7,7 +7,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
-from .measures import OptimizerInfo, ScheduleStatus
+from .ct import grid_from_steps
 from .result import Basis, ScheduleResult, assemble_result, retime_profiles
 
 Array = NDArray[np.float64]
@@ -32,21 +32,14 @@ def schedule_from_factors(
     factor: Array,
     points: list[tuple[float, float, float]],
     tau0: Array | None,
-    status: ScheduleStatus = ScheduleStatus.OK,
-    message: str = "",
-    optimizer: OptimizerInfo | None = None,
 ) -> ScheduleResult:
-    """A :class:`ScheduleResult` for per-step factors ``factor``, built as :func:`schedule`."""
+    """A :class:`ScheduleResult` for per-step factors ``factor``, built as :func:`schedule`
+    (status ``ok``; the optimiser replaces it with its own verdict)."""
     dt = np.diff(base.times)
     factor = factor * (T / float(np.dot(factor, dt)))  # the cycle time on the grid exactly
-    new_times = np.empty_like(base.times)
-    new_times[0] = base.times[0]
-    np.cumsum(factor * dt, out=new_times[1:])
-    new_times[1:] += base.times[0]
-    new_times[-1] = base.times[0] + T
+    new_times = grid_from_steps(float(base.times[0]), factor * dt, T)
     scheduled, xv, xa = retime_profiles(base, new_times, poses=basis == "torque")
     return assemble_result(
         base, new_times, factor, points, T, basis, P, wrench, tau0, scheduled, xv, xa,
-        trajectory=base.with_times(new_times), status=status, message=message,
-        optimizer=optimizer,
+        trajectory=base.with_times(new_times),
     )  # fmt: skip
