@@ -142,6 +142,8 @@ def rms_stats(times: Array, original: Array, new_times: Array, scheduled: Array)
 
 def _check(P: PMCParameters, speed: Array, torque: Array | None) -> LimitCheck:
     ps = np.abs(speed).max(axis=0)
+    # without torques (acceleration basis) a zero torque stands in: it keeps any limit, and
+    # the torque entries of the check stay None
     pt = np.zeros(4) if torque is None else np.abs(torque).max(axis=0)
     v = check_limits(pt, ps, P.tau_max, P.omega_max)
     tq = torque_ok = excess = None
