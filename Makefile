@@ -7,7 +7,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 DEVSTAMP := $(VENV)/.installed-dev
 
-.PHONY: run test check bench openapi clean
+.PHONY: run test check bench openapi clean system-packages
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -27,7 +27,11 @@ run: $(STAMP)
 openapi: $(STAMP)
 	$(PY) -m app.openapi
 
-test: $(DEVSTAMP)
+# Debian packages some tests drive for real (chromium, postgresql), installed when missing
+system-packages:
+	bash scripts/system-packages.sh
+
+test: $(DEVSTAMP) system-packages
 	$(PY) -m pytest -n 2 -q
 
 check: $(DEVSTAMP)

@@ -19,6 +19,7 @@ from typing import Any
 import orjson
 from fastapi import Request, Response
 from fastapi.routing import APIRoute
+from pydantic import BaseModel
 from starlette.concurrency import run_in_threadpool
 
 from pmc_core.io.csv import CsvError, parse_csv, rows_trajectory
@@ -27,6 +28,8 @@ from pmc_core.units import ANGLE_TO_RAD, LENGTH_TO_M, pose_scale
 from .errors import ApiError
 
 __all__ = [
+    "CSV_BODY_FIELD",
+    "CSV_DEFAULTS",
     "CSV_OPENAPI",
     "CSV_OPTIONS",
     "CSV_QUERY",
@@ -65,16 +68,37 @@ class FastJSONRoute(APIRoute):
 
 #: Query parameters of a ``text/csv`` body (a JSON body has these fields in itself).
 CSV_OPTIONS = ("basis", "cycle_time", "gain", "payload")
-#: Every query parameter of a ``text/csv`` body; a JSON body with one of them is a 422 (it
-#: was silently ignored: a PLC sending ``?payload=0.5`` got the answer without payload).
-CSV_QUERY = frozenset({"length_unit", "angle_unit", *CSV_OPTIONS})
+#: Where each query parameter of a ``text/csv`` body sits in the JSON body.
+CSV_BODY_FIELD: dict[str, tuple[str, ...]] = {
+    "length_unit": ("units", "length"),
+    "angle_unit": ("units", "angle"),
+    **{name: (name,) for name in CSV_OPTIONS},
+}
+#: Every query parameter of a ``text/csv`` body.
+CSV_QUERY = frozenset(CSV_BODY_FIELD)
+#: Their defaults, for the text/csv body (said in the descriptions, not as schema defaults).
+CSV_DEFAULTS = {"length_unit": "m", "angle_unit": "rad"}
+
+# Why the spec gives these parameters no `default`: Swagger UI's "Try it out" and generated
+# clients (openapi-python-client) send every query parameter that has one, so a JSON body came
+# with ?length_unit=m&angle_unit=rad and, under the old rule (any of them beside a JSON body
+# is a 422, because a parameter the server does not read must never be silently ignored),
+# every call from the docs page failed. Now the defaults live in the descriptions, and with a
+# JSON body a value that agrees with the body (or with the body's default) is accepted: it
+# changes nothing, so nothing is ignored. A value that disagrees is still a 422 naming both
+# the query parameter and the body field (:func:`json_body_query`).
+_CSV_NOTE = (
+    "With a JSON body: accepted when equal to the body's {field} (or its default), else 422."
+)
 #: OpenAPI of the CSV body and its query parameters.
 CSV_OPENAPI: dict[str, Any] = {
     "requestBody": {
         "content": {
             "text/csv": {
+                # binary: a file, which generators type (openapi-python-client: File)
                 "schema": {
                     "type": "string",
+                    "format": "binary",
                     "description": "header t,x,y,z,phi, then one sample a "
                     "line (t in s; units by length_unit, angle_unit); # lines are comments",
                 },
@@ -87,16 +111,17 @@ CSV_OPENAPI: dict[str, Any] = {
             "name": "length_unit",
             "in": "query",
             "required": False,
-            "description": "text/csv bodies only (422 with a JSON body): unit of x, y, z",
-            "schema": {"type": "string", "enum": ["m", "mm"], "default": "m"},
+            "description": "text/csv bodies: unit of x, y, z (m | mm; default m). "
+            + _CSV_NOTE.format(field="units.length"),
+            "schema": {"type": "string", "enum": ["m", "mm"]},
         },
         {
             "name": "angle_unit",
             "in": "query",
             "required": False,
-            "description": "text/csv bodies only (422 with a JSON body): unit of phi (and of "
-            "the answer's angles)",
-            "schema": {"type": "string", "enum": ["rad", "deg"], "default": "rad"},
+            "description": "text/csv bodies: unit of phi and of the answer's angles (rad | "
+            "deg; default rad). " + _CSV_NOTE.format(field="units.angle"),
+            "schema": {"type": "string", "enum": ["rad", "deg"]},
         },
     ]
     + [
@@ -104,8 +129,8 @@ CSV_OPENAPI: dict[str, Any] = {
             "name": name,
             "in": "query",
             "required": False,
-            "description": f"text/csv bodies only (422 with a JSON body): as the JSON body's "
-            f"'{name}'",
+            "description": f"text/csv bodies: as the JSON body's '{name}' (same default). "
+            + _CSV_NOTE.format(field=f"'{name}'"),
             "schema": {"type": "string" if name == "basis" else "number"},
         }
         for name in CSV_OPTIONS
@@ -120,7 +145,10 @@ def csv_body(data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source="body") from None
-    units = {"length": query.get("length_unit", "m"), "angle": query.get("angle_unit", "rad")}
+    units = {
+        "length": query.get("length_unit", CSV_DEFAULTS["length_unit"]),
+        "angle": query.get("angle_unit", CSV_DEFAULTS["angle_unit"]),
+    }
     if units["length"] not in LENGTH_TO_M or units["angle"] not in ANGLE_TO_RAD:
         raise CsvError(
             f"length_unit must be m|mm and angle_unit rad|deg, got {units}",
@@ -143,16 +171,77 @@ def csv_body(data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
     return body
 
 
-def json_body_query(query: Mapping[str, str]) -> None:
-    """422 when a query parameter of ``text/csv`` bodies comes with a JSON body."""
-    for name in query:
-        if name in CSV_QUERY:
+def _body_value(body: Any, model: type[BaseModel] | None, path: tuple[str, ...]) -> Any:
+    """The value at ``path`` of a raw JSON body, or the model's default when it is absent."""
+    value: Any = body
+    for key in path:
+        if isinstance(value, dict) and key in value:
+            value = value[key]
+            continue
+        field = model.model_fields.get(path[0]) if model is not None else None
+        if field is None:
+            return None
+        default = field.get_default(call_default_factory=True)
+        for sub in path[1:]:
+            default = getattr(default, sub, None)
+        return default
+    return value
+
+
+def _agrees(query: str, body: Any) -> bool:
+    if isinstance(body, bool) or body is None:
+        return False
+    if isinstance(body, (int, float)):
+        try:
+            return float(query) == float(body)
+        except ValueError:
+            return False
+    return query == body
+
+
+def json_body_query(query: Any, body: Any = None, model: type[BaseModel] | None = None) -> None:
+    """With a JSON body, a query parameter of ``text/csv`` bodies is accepted only when it
+    agrees with the body's field (or its default): a 422 naming both when it conflicts, so
+    that a parameter the server does not read is never silently ignored."""
+    for name in sorted(CSV_QUERY):
+        if name not in query:
+            continue
+        values = query.getlist(name) if hasattr(query, "getlist") else [query[name]]
+        path = CSV_BODY_FIELD[name]
+        where = ".".join(path)
+        if len(values) > 1:
             raise ApiError(
                 422, "invalid_request",
-                f"{name}: query parameter for text/csv bodies only; a JSON body carries "
-                f"{'units' if name.endswith('_unit') else name} as a field of the body",
-                {"field": name, "in": "query", "type": "csv_only"},
+                f"{name}: given {len(values)} times in the query",
+                {"field": name, "in": "query", "type": "repeated"},
             )  # fmt: skip
+        value = _body_value(body, model, path)
+        if not _agrees(values[0], value):
+            raise ApiError(
+                422, "invalid_request",
+                f"{name}: query value {values[0]!r} conflicts with the JSON body's {where} "
+                f"({value!r}); a JSON body carries {where} as a field of the body (the query "
+                f"parameter is for text/csv bodies)",
+                {"field": name, "in": "query", "type": "conflict", "body_field": where,
+                 "query_value": values[0], "body_value": value},
+            )  # fmt: skip
+
+
+def _replayed(request: Request, body: bytes, content_type: bytes | None) -> Request:
+    """A new request with ``body`` (already read from ``request``) and, if given, that
+    content type."""
+    scope = dict(request.scope)
+    if content_type is not None:
+        scope["headers"] = [
+            (k, v)
+            for k, v in request.scope["headers"]
+            if k not in (b"content-type", b"content-length")
+        ] + [(b"content-type", content_type), (b"content-length", str(len(body)).encode())]
+
+    async def receive() -> dict[str, Any]:
+        return {"type": "http.request", "body": body, "more_body": False}
+
+    return Request(scope, receive)
 
 
 class CsvOrJSONRoute(FastJSONRoute):
@@ -161,27 +250,31 @@ class CsvOrJSONRoute(FastJSONRoute):
 
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         handler = super().get_route_handler()
+        annotation = self.body_field.field_info.annotation if self.body_field else None
+        model: type[BaseModel] | None = (
+            annotation
+            if isinstance(annotation, type) and issubclass(annotation, BaseModel)
+            else None
+        )  # the body model: its defaults are what a query value must agree with
 
         async def csv_or_json_handler(request: Request) -> Response:
             ctype = request.headers.get("content-type", "").split(";")[0].strip().lower()
             if ctype != "text/csv":
-                json_body_query(request.query_params)
-                return await handler(request)
+                if not CSV_QUERY.intersection(request.query_params):
+                    return await handler(request)
+                data = await request.body()
+                try:
+                    raw = orjson.loads(data)
+                except orjson.JSONDecodeError:
+                    try:  # NaN / Infinity tokens, as _FastJSONRequest reads them
+                        raw = json.loads(data)
+                    except (ValueError, RecursionError):
+                        raw = None  # the handler answers the body's own decode error
+                if raw is not None:
+                    json_body_query(request.query_params, raw, model)
+                return await handler(_replayed(request, data, None))
             doc = await run_in_threadpool(csv_body, await request.body(), request.query_params)
             payload = orjson.dumps(doc, option=orjson.OPT_SERIALIZE_NUMPY)
-            scope = dict(request.scope)
-            scope["headers"] = [
-                (k, v)
-                for k, v in request.scope["headers"]
-                if k not in (b"content-type", b"content-length")
-            ] + [
-                (b"content-type", b"application/json"),
-                (b"content-length", str(len(payload)).encode()),
-            ]
-
-            async def receive() -> dict[str, Any]:
-                return {"type": "http.request", "body": payload, "more_body": False}
-
-            return await handler(Request(scope, receive))
+            return await handler(_replayed(request, payload, b"application/json"))
 
         return csv_or_json_handler

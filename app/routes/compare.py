@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from typing import Annotated
+
+from fastapi import APIRouter, Body
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
 from ..core.deps import SettingsDep
 from ..core.routing import FastJSONRoute
 from ..schemas.common import ErrorBody
-from ..schemas.compare import CompareToppraRequest, CompareToppraResponse
+from ..schemas.compare import COMPARE_EXAMPLES, CompareToppraRequest, CompareToppraResponse
 from ..services.compare import run_compare
 
 __all__ = ["router"]
@@ -28,7 +30,10 @@ router = APIRouter(tags=["comparison"], route_class=FastJSONRoute)
         504: {"model": ErrorBody, "description": "the compute budget (compute_limit) ran out"},
     },
 )
-async def compare_toppra_route(body: CompareToppraRequest, settings: SettingsDep) -> Response:
+async def compare_toppra_route(
+    body: Annotated[CompareToppraRequest, Body(openapi_examples=COMPARE_EXAMPLES)],
+    settings: SettingsDep,
+) -> Response:
     """Re-time the trajectory's pose path by C_t (auto and given points) and by TOPP-RA
     (time-optimal, and at the cycle time with TOPPRAsd) under the same 11-body dynamics and
     motor limits, and find the smallest peak motor torque any re-timing can have at the cycle

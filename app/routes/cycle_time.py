@@ -2,14 +2,20 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from typing import Annotated
+
+from fastapi import APIRouter, Body
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
 from ..core.deps import SettingsDep
 from ..core.routing import FastJSONRoute
 from ..schemas.common import ErrorBody
-from ..schemas.cycle_time import MinimumCycleTimeRequest, MinimumCycleTimeResponse
+from ..schemas.cycle_time import (
+    CYCLE_TIME_EXAMPLES,
+    MinimumCycleTimeRequest,
+    MinimumCycleTimeResponse,
+)
 from ..services.cycle_time import run_minimum_cycle_time
 
 __all__ = ["router"]
@@ -28,7 +34,8 @@ router = APIRouter(tags=["cycle time"], route_class=FastJSONRoute)
     },
 )
 async def minimum_cycle_time_route(
-    body: MinimumCycleTimeRequest, settings: SettingsDep
+    body: Annotated[MinimumCycleTimeRequest, Body(openapi_examples=CYCLE_TIME_EXAMPLES)],
+    settings: SettingsDep,
 ) -> Response:
     """The shortest cycle time at which the path keeps the motor torque and speed limits:
     unscheduled (uniform scaling), automatic C_t, optimal C_t and TOPP-RA's time-optimal

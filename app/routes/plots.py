@@ -12,15 +12,15 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from fastapi import APIRouter, Header, Query
+from fastapi import APIRouter, Body, Header, Query
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
 from ..core.deps import SettingsDep
 from ..core.routing import CSV_OPENAPI, CsvOrJSONRoute
 from ..schemas.common import ErrorBody
-from ..schemas.compare import CompareToppraRequest
-from ..schemas.schedule import ScheduleRequest
+from ..schemas.compare import COMPARE_EXAMPLES, CompareToppraRequest
+from ..schemas.schedule import SCHEDULE_EXAMPLES, ScheduleRequest
 from ..services.plots import MEDIA, choose_format, render_compare, render_schedule
 
 __all__ = ["router"]
@@ -31,7 +31,12 @@ router = APIRouter(tags=["plots"], route_class=CsvOrJSONRoute)
 Format = Literal["png", "svg"]
 _IMAGE_RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
-        "content": {"image/png": {}, "image/svg+xml": {}},
+        # typed as binary (PNG) and text (SVG), so that generators keep the answer:
+        # openapi-python-client maps them by openapi/python-client.yaml (README, Client)
+        "content": {
+            "image/png": {"schema": {"type": "string", "format": "binary"}},
+            "image/svg+xml": {"schema": {"type": "string"}},
+        },
         "description": "the figure, of width x height pixels",
     },
     406: {"model": ErrorBody, "description": "Accept names neither image/png nor image/svg+xml"},
@@ -61,7 +66,7 @@ def _image(data: bytes, fmt: str) -> Response:
     openapi_extra=CSV_OPENAPI,
 )
 async def plot_schedule(
-    body: ScheduleRequest,
+    body: Annotated[ScheduleRequest, Body(openapi_examples=SCHEDULE_EXAMPLES)],
     settings: SettingsDep,
     kind: Annotated[
         Literal["torque", "acceleration", "ct"] | None,
@@ -103,7 +108,7 @@ async def plot_schedule(
     openapi_extra=CSV_OPENAPI,
 )
 async def plot_compare_toppra(
-    body: CompareToppraRequest,
+    body: Annotated[CompareToppraRequest, Body(openapi_examples=COMPARE_EXAMPLES)],
     settings: SettingsDep,
     format: FormatQuery = None,
     width: WidthQuery = 1200,

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Query
+from fastapi import APIRouter, Body, Query
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
 from ..core.deps import SettingsDep
 from ..core.routing import FastJSONRoute
 from ..schemas.common import ErrorBody
-from ..schemas.simulate import SimulateRequest, SimulateResponse
+from ..schemas.simulate import SIMULATE_EXAMPLES, SimulateRequest, SimulateResponse
 from ..services.simulate import run_simulate
 
 __all__ = ["router"]
@@ -33,7 +33,7 @@ router = APIRouter(tags=["control"], route_class=FastJSONRoute)
     },
 )
 async def simulate(
-    body: SimulateRequest,
+    body: Annotated[SimulateRequest, Body(openapi_examples=SIMULATE_EXAMPLES)],
     settings: SettingsDep,
     include: Annotated[
         Literal["full", "summary"],

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import BaseModel, Field
 
@@ -14,10 +14,11 @@ from pmc_core.defaults import (
     MIN_SEGMENT_INTERVALS,
 )
 
-from .common import MotorLimits, Units
+from .common import EXAMPLE_TRAJECTORY, MotorLimits, Units
 from .schedule import ScheduleRequest
 
 __all__ = [
+    "COMPARE_EXAMPLES",
     "MAX_COMPUTE_LIMIT",
     "CompareMethod",
     "CompareToppraRequest",
@@ -26,6 +27,23 @@ __all__ = [
 
 #: Largest compute budget a request may ask for (s).
 MAX_COMPUTE_LIMIT = 60.0
+
+
+#: Bodies of ``POST /v1/compare/toppra`` (and its plot) for the docs' "Try it out".
+COMPARE_EXAMPLES: dict[str, dict[str, Any]] = {
+    "adept": {
+        "summary": "Adept cycle, library defaults",
+        "value": {"trajectory": EXAMPLE_TRAJECTORY},
+    },
+    "limits": {
+        "summary": "Per-motor torque limits, 400 gridpoints",
+        "value": {
+            "trajectory": EXAMPLE_TRAJECTORY,
+            "torque_limit": [8.0, 8.0, 9.0, 9.0],
+            "gridpoints": 400,
+        },
+    },
+}
 
 
 class CompareToppraRequest(ScheduleRequest):

@@ -6,13 +6,16 @@ Defaults are those of :func:`pmc_core.topp.cycle_time.minimum_cycle_time`, named
 
 from __future__ import annotations
 
+from typing import Any
+
 from pydantic import BaseModel, Field
 
 from pmc_core.defaults import COS_BETA_MAX, CYCLE_TIME_LIMIT, DEFAULT_KNOTS
 
-from .common import MotorLimits, RequestModel, Trajectory, Units, Vec6
+from .common import EXAMPLE_TRAJECTORY, MotorLimits, RequestModel, Trajectory, Units, Vec6
 
 __all__ = [
+    "CYCLE_TIME_EXAMPLES",
     "MAX_TIME_LIMIT",
     "CycleTimeMethod",
     "MinimumCycleTimeRequest",
@@ -23,6 +26,24 @@ __all__ = [
 MAX_TIME_LIMIT = 30.0
 
 
+#: Bodies of ``POST /v1/cycle-time/minimum`` for the docs' "Try it out" (each a 200).
+CYCLE_TIME_EXAMPLES: dict[str, dict[str, Any]] = {
+    "adept": {
+        "summary": "Adept cycle path, the robot's limits",
+        "value": {"trajectory": EXAMPLE_TRAJECTORY},
+    },
+    "limits": {
+        "summary": "Tighter torque limit, 0.5 kg payload, no TOPP-RA",
+        "value": {
+            "trajectory": EXAMPLE_TRAJECTORY,
+            "torque_limit": 6.0,
+            "payload": 0.5,
+            "toppra": False,
+        },
+    },
+}
+
+
 class MinimumCycleTimeRequest(RequestModel):
     """Body of ``POST /v1/cycle-time/minimum``: a path, the robot and the motor limits."""
 
@@ -31,7 +52,8 @@ class MinimumCycleTimeRequest(RequestModel):
     )
     robot: dict[str, float] = Field(
         default_factory=dict,
-        description="overrides of the default robot parameters, by the model card's names, "
+        description="overrides of the default robot parameters, by the names of docs/model.md "
+        "section 4, "
         "SI units (see GET /v1/robots/default)",
     )
     payload: float | None = Field(None, ge=0.0, description="payload at C (kg)")

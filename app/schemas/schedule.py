@@ -71,7 +71,8 @@ class ScheduleRequest(RequestModel):
     basis: Basis = Field(SCHEDULE_DEFAULTS["basis"], description="signal the automatic rule lowers")
     robot: dict[str, float] = Field(
         default_factory=dict,
-        description="overrides of the default robot parameters, by the model card's names, "
+        description="overrides of the default robot parameters, by the names of docs/model.md "
+        "section 4, "
         "SI units (see GET /v1/robots/default)",
         examples=[{"tau_max": 8.0}],
     )

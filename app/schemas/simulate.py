@@ -8,7 +8,7 @@ N m, m/s for the normalised states); ``units`` applies to the request's ``trajec
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, BaseModel, Field, model_validator
 
@@ -25,6 +25,7 @@ from .common import RequestModel, Trajectory, Units, Vec4
 from .trajectories import ADEPT_DEFAULTS
 
 __all__ = [
+    "SIMULATE_EXAMPLES",
     "AdeptSpec",
     "MismatchSpec",
     "NoiseSpec",
@@ -89,6 +90,26 @@ class MismatchSpec(RequestModel):
         description="payload at C (kg) carried by the plant and unknown "
         "to the controller (its M*, tau_d and PID inertias)",
     )
+
+
+#: Bodies of ``POST /v1/simulate`` for the docs' "Try it out" (each a 200; tests post them
+#: through the browser and a generated client).
+SIMULATE_EXAMPLES: dict[str, dict[str, Any]] = {
+    "lqr": {
+        "summary": "LQR on the Adept cycle at 1 Hz",
+        "description": "the normalised-variable LQR with observer and feed-forward, 101 samples",
+        "value": {"adept": {"frequency": 1.0, "samples": 101}, "controller": "lqr"},
+    },
+    "pid": {
+        "summary": "PID with velocity scheduling and an unknown payload",
+        "value": {
+            "adept": {"frequency": 1.0, "samples": 101},
+            "controller": "pid",
+            "velocity_scheduling": True,
+            "mismatch": {"payload": 0.5},
+        },
+    },
+}
 
 
 class SimulateRequest(RequestModel):

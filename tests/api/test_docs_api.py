@@ -86,3 +86,22 @@ def test_every_schedule_body_example_of_the_docs_schedules(client):
     assert r.status_code == 422
     assert r.json()["message"] == "times: at least 5 samples are needed, got 4"
     assert r.json()["detail"]["field"] == "trajectory.times"
+
+
+def test_every_body_example_of_every_operation_answers(client):
+    """Every JSON operation shows examples in /docs ("Try it out" starts from the first;
+    without one Swagger UI fills the schema's placeholders, which /v1/simulate and
+    /v1/cycle-time/minimum answered with 422), and each is a valid request."""
+    spec = client.get("/openapi.json").json()
+    posted = 0
+    for path, item in spec["paths"].items():
+        for method, op in item.items():
+            media = op.get("requestBody", {}).get("content", {}).get("application/json")
+            if media is None:
+                continue
+            assert media.get("examples"), f"{method} {path}: no example body"
+            for name, ex in media["examples"].items():
+                r = client.request(method, path, json=ex["value"])
+                assert r.status_code == 200, (path, name, r.text)
+                posted += 1
+    assert posted >= 12

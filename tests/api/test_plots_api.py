@@ -6,6 +6,7 @@ from __future__ import annotations
 import io
 import xml.etree.ElementTree as ET
 
+import numpy as np
 import pytest
 
 pytest.importorskip("matplotlib")
@@ -171,24 +172,31 @@ def test_spec_documents_the_csv_body(client):
 
 @pytest.mark.parametrize("url", ["/v1/schedule", "/v1/schedule/plot?format=svg"])
 @pytest.mark.parametrize(
-    ("query", "field"),
+    ("query", "field", "kind", "where"),
     [
-        ("payload=0.5", "payload"),
-        ("angle_unit=deg", "angle_unit"),
-        ("payload=null&payload=null", "payload"),
+        ("payload=0.5", "payload", "conflict", "payload"),
+        ("angle_unit=deg", "angle_unit", "conflict", "units.angle"),
+        ("basis=acceleration", "basis", "conflict", "basis"),
+        ("payload=null&payload=null", "payload", "repeated", None),
     ],
 )
-def test_csv_query_parameters_with_a_json_body_are_rejected(client, url, query, field):
+def test_csv_query_parameters_that_contradict_a_json_body_are_rejected(
+    client, url, query, field, kind, where
+):
     """The CSV body's query parameters were silently ignored with a JSON body: a client
     sending ?payload=0.5 got an answer without payload (schemathesis: a schema-violating
-    ?payload=null accepted). Now a 422 naming the parameter."""
+    ?payload=null accepted). A value the JSON body contradicts is a 422 naming both."""
     sep = "&" if "?" in url else "?"
     r = client.post(f"{url}{sep}{query}", json=adept_body(SMALL))
     assert r.status_code == 422, r.text
     err = r.json()
     assert err["code"] == "invalid_request"
-    assert err["detail"] == {"field": field, "in": "query", "type": "csv_only"}
-    assert err["message"].startswith(f"{field}: query parameter for text/csv bodies only")
+    assert err["detail"]["field"] == field
+    assert err["detail"]["in"] == "query"
+    assert err["detail"]["type"] == kind
+    if where is not None:
+        assert err["detail"]["body_field"] == where
+        assert f"conflicts with the JSON body's {where}" in err["message"]
     # the same query with a CSV body is taken
     r = client.post(
         f"{url}{sep}{query.split('&')[0]}".replace("payload=null", "payload=0.5"),
@@ -196,6 +204,34 @@ def test_csv_query_parameters_with_a_json_body_are_rejected(client, url, query, 
         headers={"content-type": "text/csv"},
     )
     assert r.status_code == 200, r.text
+
+
+@pytest.mark.parametrize("url", ["/v1/schedule", "/v1/schedule/plot?format=svg"])
+@pytest.mark.parametrize(
+    ("query", "extra"),
+    [
+        ("length_unit=m&angle_unit=rad", {}),  # what Swagger UI and generated clients sent
+        ("angle_unit=deg", {"units": {"length": "m", "angle": "deg"}}),
+        ("payload=0.5", {"payload": 0.5}),
+        ("payload=0.5&gain=2", {"payload": 0.5, "gain": 2.0}),
+        ("basis=torque", {}),  # the body's default
+    ],
+)
+def test_csv_query_parameters_that_agree_with_a_json_body_are_accepted(client, url, query, extra):
+    """A query value equal to the JSON body's own (or its default) changes nothing, so it
+    is not ignored: the answer is the one without the query."""
+    sep = "&" if "?" in url else "?"
+    body = {**adept_body(SMALL), **extra}
+    if "units" in extra:  # adept_body's poses are in rad
+        body["trajectory"] = {
+            "times": body["trajectory"]["times"],
+            "poses": [[*p[:3], float(np.degrees(p[3]))] for p in body["trajectory"]["poses"]],
+        }
+    with_query = client.post(f"{url}{sep}{query}", json=body)
+    without = client.post(url, json=body)
+    assert with_query.status_code == without.status_code == 200, with_query.text
+    if "plot" not in url:  # figures carry render ids; the numbers must be the same
+        assert with_query.content == without.content
 
 
 @pytest.mark.parametrize("route", ["/v1/schedule/plot", "/v1/compare/toppra/plot"])
