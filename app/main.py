@@ -21,8 +21,9 @@ from . import __version__
 from .core.deps import require_api_key
 from .core.errors import install_error_handlers
 from .core.metrics import Metrics
-from .core.middleware import ApiKeyMiddleware, BodyLimitMiddleware, MetricsMiddleware
+from .core.middleware import ApiKeyMiddleware, BodyLimitMiddleware
 from .core.settings import Settings, get_settings
+from .core.telemetry import TelemetryMiddleware
 from .routes import (
     compare,
     cycle_time,
@@ -64,6 +65,7 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
         if state != "ok":
             log.error("warm-up of basis %s %s", basis, state)
     yield
+    Metrics.worker_exit()
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -78,7 +80,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         lifespan=_lifespan,
     )
     app.state.settings = settings
-    app.state.metrics = Metrics()
+    app.state.metrics = Metrics(__version__, core_version) if settings.telemetry else None
     app.state.checks = {}
     app.state.core_version = core_version
 
@@ -109,5 +111,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             allow_methods=["GET", "POST"],
             allow_headers=["Content-Type", "X-API-Key"],
         )
-    app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
+    if settings.telemetry:  # outermost: ids and timing cover the 401s and 413s too
+        app.add_middleware(
+            TelemetryMiddleware, metrics=app.state.metrics, access=settings.access_log
+        )
     return app

@@ -25,6 +25,8 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from pmc_core import PmcError, PMCParameters
 
+from .context import current_request
+
 __all__ = [
     "ApiError",
     "api_field",
@@ -33,6 +35,7 @@ __all__ = [
     "install_error_handlers",
     "pmc_error_detail",
     "pmc_status",
+    "unexpected_error",
     "validation_detail",
 ]
 
@@ -84,7 +87,12 @@ def api_field(name: str | None) -> str | None:
 
 
 def error_body(code: str, message: str, detail: dict[str, Any] | None = None) -> dict[str, Any]:
-    return {"code": code, "message": message, "detail": detail or {}}
+    """The one error body; ``detail.request_id`` is the request's (:mod:`.telemetry`)."""
+    detail = dict(detail or {})
+    info = current_request()
+    if info is not None:
+        detail["request_id"] = info.request_id
+    return {"code": code, "message": message, "detail": detail}
 
 
 def _dumps(body: dict[str, Any]) -> bytes:
@@ -222,9 +230,16 @@ async def _on_http_error(request: Request, exc: Exception) -> Response:
     )
 
 
-async def _on_unexpected(request: Request, exc: Exception) -> Response:
-    log.error("unhandled error on %s %s", request.method, request.url.path, exc_info=exc)
+def unexpected_error(method: str, path: str, exc: BaseException) -> Response:
+    """The 500 of a bug: the traceback to the log (under the request id), a generic body."""
+    log.error("unhandled error on %s %s", method, path, exc_info=exc)
     return error_response(500, "internal_error", "internal server error; the error was logged")
+
+
+async def _on_unexpected(request: Request, exc: Exception) -> Response:
+    # reached only with PMC_TELEMETRY=false: else app.core.telemetry answers it, inside the
+    # request's context (this handler runs in Starlette's outermost ServerErrorMiddleware)
+    return unexpected_error(request.method, request.url.path, exc)
 
 
 def install_error_handlers(app: FastAPI) -> None:

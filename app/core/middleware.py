@@ -4,22 +4,21 @@
 - :class:`ApiKeyMiddleware`: ``/v1`` requests without the right ``X-API-Key`` are a 401
   (:func:`key_error` is the one check, also behind the OpenAPI dependency of
   :mod:`app.core.deps`);
-- :class:`MetricsMiddleware`: every HTTP request timed into :class:`~app.core.metrics.Metrics`.
+
+Request ids, the access log and the metrics are :class:`app.core.telemetry.TelemetryMiddleware`.
 """
 
 from __future__ import annotations
 
 import hmac
-import time
 
 from pydantic import SecretStr
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from .errors import ApiError, error_response
-from .metrics import Metrics, route_label
 
-__all__ = ["ApiKeyMiddleware", "BodyLimitMiddleware", "MetricsMiddleware", "key_error"]
+__all__ = ["ApiKeyMiddleware", "BodyLimitMiddleware", "key_error"]
 
 
 class BodyLimitMiddleware:
@@ -114,33 +113,3 @@ class ApiKeyMiddleware:
                 await response(scope, receive, send)
                 return
         await self.app(scope, receive, send)
-
-
-class MetricsMiddleware:
-    """Pure ASGI middleware that times every HTTP request into a :class:`Metrics`."""
-
-    def __init__(self, app: ASGIApp, metrics: Metrics) -> None:
-        self.app = app
-        self.metrics = metrics
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
-        status = 500
-        start = time.perf_counter()
-
-        async def send_wrapper(message: Message) -> None:
-            nonlocal status
-            if message["type"] == "http.response.start":
-                status = int(message["status"])
-            await send(message)
-
-        self.metrics.in_progress += 1
-        try:
-            await self.app(scope, receive, send_wrapper)
-        finally:
-            self.metrics.in_progress -= 1
-            self.metrics.observe(
-                scope.get("method", "GET"), route_label(scope), status, time.perf_counter() - start
-            )

@@ -40,7 +40,17 @@ class Settings(BaseSettings):
         default="",
         description="allowed CORS origins, comma separated ('*' for any); empty: no CORS",
     )
-    access_log: bool = Field(default=True, description="log one line per request")
+    access_log: bool = Field(
+        default=True, description="log one line per request (logger pmc.access)"
+    )
+    log_format: Literal["json", "text"] = Field(
+        default="text",
+        description="log lines: one JSON object per line (the Docker image's) or plain text",
+    )
+    telemetry: bool = Field(
+        default=True,
+        description="request ids, access log and metrics; off only to measure what they cost",
+    )
     log_level: Literal["critical", "error", "warning", "info", "debug", "trace"] = "info"
     api_key: SecretStr | None = Field(
         default=None, description="when set, every /v1 route needs header X-API-Key with this value"

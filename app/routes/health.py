@@ -5,6 +5,8 @@ from __future__ import annotations
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse, PlainTextResponse
 
+from ..core.errors import ApiError
+from ..core.metrics import CONTENT_TYPE
 from ..schemas.common import Health
 from ..services.health import readiness
 
@@ -40,7 +42,10 @@ async def get_readiness(request: Request) -> JSONResponse:
     responses={200: {"content": {"text/plain": {}}, "description": "Prometheus text format"}},
 )
 async def get_metrics(request: Request) -> PlainTextResponse:
-    """Request counts and latency histograms per route (this worker process)."""
-    return PlainTextResponse(
-        request.app.state.metrics.render(), media_type="text/plain; version=0.0.4; charset=utf-8"
-    )
+    """Request counts, latency and sample histograms per route, summed over every worker
+    (prometheus_client's multiprocess mode when the service runs several), and the build's
+    versions. 404 when the service runs with ``PMC_TELEMETRY=false``."""
+    metrics = request.app.state.metrics
+    if metrics is None:
+        raise ApiError(404, "not_found", "metrics are off (PMC_TELEMETRY=false)")
+    return PlainTextResponse(metrics.render(), media_type=CONTENT_TYPE)

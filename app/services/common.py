@@ -21,6 +21,7 @@ from pmc_core import ParameterError, PMCParameters, PoseTrajectory
 from pmc_core.defaults import COS_BETA_MAX
 from pmc_core.units import pose_scale
 
+from ..core.context import note_samples
 from ..core.errors import ApiError
 from ..schemas.common import CriticalPoint, Trajectory, Units
 
@@ -108,6 +109,7 @@ def check_samples(counts: Mapping[str, int], max_samples: int) -> None:
     (:func:`trajectory_samples`, or ``{"samples": n}`` for a generated cycle); the error names
     the field with the most (the first of equal ones)."""
     field, n = max(counts.items(), key=lambda item: item[1])
+    note_samples(n)  # for the request's log line and the samples histogram
     if n > max_samples:
         raise ApiError(
             413,

@@ -57,3 +57,9 @@ def check_error(r: Any, status: int, code: str, **detail: Any) -> dict[str, Any]
         assert data["detail"].get(k) == v, (k, data)
     assert not _LEAK.search(r.text), r.text
     return data
+
+
+def without_request_id(body: dict[str, Any]) -> dict[str, Any]:
+    """An error body without ``detail.request_id`` (each request has its own)."""
+    detail = {k: v for k, v in body.get("detail", {}).items() if k != "request_id"}
+    return {**body, "detail": detail}

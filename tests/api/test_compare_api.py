@@ -72,7 +72,7 @@ def test_compute_limit_answers_504_and_the_worker_stays_healthy(client):
     assert body["code"] == "compute_limit_exceeded"
     assert body["detail"]["field"] == "compute_limit" and "budget" in body["message"]
     # the library's own detail, mapped by the one PmcError handler (core/errors.py)
-    assert set(body["detail"]) == {"field", "limit_s", "stage"}
+    assert set(body["detail"]) == {"field", "limit_s", "stage", "request_id"}
     assert body["detail"]["limit_s"] == 1e-4
     assert client.get("/healthz").status_code == 200
     again = post_json(client, URL, adept_body(gridpoints=100))

@@ -310,8 +310,12 @@ def test_unexpected_error_is_a_bare_500(make_client, small, monkeypatch, caplog)
     c = make_client(raise_server_exceptions=False)
     r = post_json(c, "/v1/schedule", small)
     data = check_error(r, 500, "internal_error")
-    assert "secret" not in r.text and data["detail"] == {}
-    assert any("secret detail" in str(rec.exc_info) for rec in caplog.records if rec.exc_info)
+    rid = r.headers["x-request-id"]
+    assert "secret" not in r.text and data["detail"] == {"request_id": rid}
+    logged = [rec for rec in caplog.records if rec.exc_info]
+    assert any("secret detail" in str(rec.exc_info) for rec in logged)
+    # the traceback is logged under the request's id, which the client also got
+    assert [rec.request_id for rec in logged] == [rid]
 
 
 def test_library_value_error_outside_pmc_errors_is_500_not_leaked(make_client, small, monkeypatch):

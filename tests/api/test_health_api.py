@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import re
 import warnings
+
+from prometheus_client.parser import text_string_to_metric_families
 
 from app.core.settings import Settings
 from app.main import create_app
@@ -31,17 +32,18 @@ def test_readyz_after_warm_up_only():
         assert r.json() == {"status": "ready", "checks": {"acceleration": "ok", "torque": "ok"}}
 
 
-_SAMPLE = re.compile(r"^([a-z_]+)(\{[^}]*\})? ([-+0-9.eInf]+)$")
+_ORDER = ["method", "route", "status", "le"]
 
 
 def _parse(text):
+    """``{'name{labels}': value}`` by prometheus_client's own parser (labels in the order
+    method, route, status, le), so that the exposition is checked as Prometheus reads it."""
     out = {}
-    for line in text.splitlines():
-        if not line or line.startswith("#"):
-            continue
-        m = _SAMPLE.match(line)
-        assert m, f"not Prometheus text: {line!r}"
-        out[m.group(1) + (m.group(2) or "")] = float(m.group(3))
+    for family in text_string_to_metric_families(text):
+        for sample in family.samples:
+            keys = sorted(sample.labels, key=lambda k: (_ORDER.index(k) if k in _ORDER else 9, k))
+            labels = ",".join(f'{k}="{sample.labels[k]}"' for k in keys)
+            out[sample.name + (f"{{{labels}}}" if labels else "")] = sample.value
     return out
 
 
@@ -67,6 +69,14 @@ def test_metrics_counts_and_histograms_per_route(client):
     assert m[f"pmc_http_request_duration_seconds_sum{{{lab}}}"] > 0
     assert "# TYPE pmc_http_request_duration_seconds histogram" in r.text
     assert m["pmc_http_requests_in_progress"] == 1  # this very request
+    from app import __version__
+    from pmc_core import __version__ as core_version
+
+    build = f'pmc_build_info{{library_version="{core_version}",service_version="{__version__}"}}'
+    assert m[build] == 1
+    # samples per request: the three 51-sample schedules (the bad body has none)
+    assert m['pmc_http_request_samples_count{route="/v1/schedule"}'] == 3
+    assert m['pmc_http_request_samples_sum{route="/v1/schedule"}'] == 3 * 51
 
 
 def test_metrics_are_per_app(make_client):

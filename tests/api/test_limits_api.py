@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from .helpers import adept_body, check_error, post_json
+from .helpers import adept_body, check_error, post_json, without_request_id
 
 
 @pytest.fixture(scope="module")
@@ -121,7 +121,11 @@ def test_the_sample_limit_names_the_longer_of_times_and_poses(make_client):
     body = adept_body(samples=21)
     body["trajectory"]["times"] = body["trajectory"]["times"][:20]
     data = check_error(post_json(c, "/v1/schedule", body), 413, "too_many_samples")
-    assert data["detail"] == {"field": "trajectory.poses", "samples": 21, "max_samples": 20}
+    assert without_request_id(data)["detail"] == {
+        "field": "trajectory.poses",
+        "samples": 21,
+        "max_samples": 20,
+    }
 
 
 def test_at_the_limit_every_sample_route_answers(make_client):

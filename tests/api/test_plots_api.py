@@ -14,7 +14,7 @@ from PIL import Image  # noqa: E402
 
 from app.services.plots import choose_format  # noqa: E402
 
-from .helpers import adept_body  # noqa: E402
+from .helpers import adept_body, without_request_id  # noqa: E402
 
 SMALL = 201
 
@@ -85,7 +85,9 @@ def test_schedule_plot_errors_are_the_json_endpoint_errors(client):
     assert r.status_code == 422
     err = r.json()
     assert err["code"] == "unreachable_pose" and err["detail"]["index"] == 7
-    assert err == client.post("/v1/schedule", json=body).json()
+    assert without_request_id(err) == without_request_id(
+        client.post("/v1/schedule", json=body).json()
+    )
     r = client.post("/v1/schedule/plot?kind=torque", json=adept_body(SMALL, basis="acceleration"))
     assert r.status_code == 422
     r = client.post("/v1/schedule/plot?width=10", json=adept_body(SMALL))
@@ -243,6 +245,7 @@ def test_plot_routes_take_every_field_of_the_json_body(client, route):
     plot, answer = client.post(route, json=body), client.post(json_route, json=body)
     assert answer.status_code in (200, 422)
     if answer.status_code == 422:
-        assert plot.status_code == 422 and plot.json() == answer.json()
+        assert plot.status_code == 422
+        assert without_request_id(plot.json()) == without_request_id(answer.json())
     else:
         assert plot.status_code == 200

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from app import server
@@ -45,13 +47,23 @@ def test_get_settings_is_cached():
     assert get_settings() is get_settings()
 
 
-def test_serve_runs_uvicorn_from_settings(monkeypatch, capsys):
+def test_serve_runs_uvicorn_from_settings(monkeypatch, caplog):
     calls = []
+    configs = []
     monkeypatch.setattr(server.uvicorn, "run", lambda target, **kw: calls.append((target, kw)))
+    # this process's logging stays pytest's (caplog needs propagation to the root logger)
+    monkeypatch.setattr(server.logging.config, "dictConfig", configs.append)
+    monkeypatch.delenv("PROMETHEUS_MULTIPROC_DIR", raising=False)
     monkeypatch.setattr(
         server, "get_settings", lambda: Settings(port=8123, workers=2, access_log=False)
     )
-    assert server.serve() == 0
+    with caplog.at_level("INFO", logger="app"):
+        assert server.serve() == 0
+    # two workers: a fresh directory for their metrics, which /metrics sums
+    shared = server.os.environ.pop("PROMETHEUS_MULTIPROC_DIR")
+    assert Path(shared).is_dir() and not any(Path(shared).iterdir())
+    Path(shared).rmdir()
+    assert configs == [calls[0][1]["log_config"]]
     target, kw = calls[0]
     assert target == "app.main:create_app" and kw["factory"] is True
     assert (kw["host"], kw["port"], kw["workers"], kw["access_log"]) == (
@@ -60,7 +72,7 @@ def test_serve_runs_uvicorn_from_settings(monkeypatch, capsys):
         2,
         False,
     )
-    assert "docs at http://127.0.0.1:8123/docs" in capsys.readouterr().out
+    assert "docs at http://127.0.0.1:8123/docs" in caplog.text
 
 
 def test_cors_only_when_configured(make_client):
