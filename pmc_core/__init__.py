@@ -36,6 +36,7 @@ from .errors import (
 )
 from .kinematics import (
     COS_BETA_MAX,
+    FOREARM_SIN_MIN,
     drive_matrix,
     forward_kinematics,
     inverse_kinematics,
@@ -96,6 +97,7 @@ def __getattr__(name: str) -> Any:
 __all__ = [
     "COS_BETA_MAX",
     "DEFAULT_PARAMETERS",
+    "FOREARM_SIN_MIN",
     "PARAMETER_UNITS",
     "TABLE1_POINTS",
     "CycleTimeEntry",

@@ -10,6 +10,7 @@ from typing import Final
 
 __all__ = [
     "COS_BETA_MAX",
+    "FOREARM_SIN_MIN",
     "MIN_SAMPLES",
     "AUTO_GAIN",
     "AUTO_GAIN_TORQUE",
@@ -34,6 +35,10 @@ __all__ = [
 
 #: Default singularity margin: poses with ``|cos beta_i|`` above it are rejected.
 COS_BETA_MAX = 0.98
+#: Default parallel-singularity margin: poses whose forearm inclination below the horizontal,
+#: ``-D_h,i / l``, is smaller are rejected (docs/model.md section 2.4); a nut above its elbow
+#: (``D_h,i > 0``, the other assembly mode) is rejected whatever the margin.
+FOREARM_SIN_MIN = 0.1
 
 # --- trajectories
 

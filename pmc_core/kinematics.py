@@ -18,12 +18,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .defaults import COS_BETA_MAX
+from .defaults import COS_BETA_MAX, FOREARM_SIN_MIN
 from .errors import DimensionError, ParameterError, UnreachablePoseError
 from .params import PMCParameters, or_default
 
 __all__ = [
     "COS_BETA_MAX",
+    "FOREARM_SIN_MIN",
     "TWO_PI",
     "as_samples",
     "drive_matrix",
@@ -32,6 +33,7 @@ __all__ = [
     "forward_kinematics",
     "jacobian",
     "validate_poses",
+    "forearm_inclination",
     "joint_derivatives",
     "LimbMotion",
     "limb_motion",
@@ -97,21 +99,97 @@ def _elbow_trig(
     return g, ca * cb - sa * sb, sa * cb + ca * sb
 
 
+def _check_margins(cos_beta_max: float, forearm_sin_min: float) -> None:
+    # the comparisons also reject NaN, which would disable the checks
+    if not 0.0 < cos_beta_max <= 1.0:
+        raise ParameterError(
+            f"cos_beta_max: must be in (0, 1], got {cos_beta_max}", field="cos_beta_max"
+        )
+    if not 0.0 < forearm_sin_min < 1.0:
+        raise ParameterError(
+            f"forearm_sin_min: must be in (0, 1), got {forearm_sin_min}", field="forearm_sin_min"
+        )
+
+
+def forearm_inclination(poses: ArrayLike, params: PMCParameters | None = None) -> Array:
+    """Sine of each forearm's inclination below the horizontal, ``-D_h,i / l``, shape (N, 2).
+
+    Column ``i - 1`` is limb ``i``, with the elbow of the IK branch (docs/model.md section
+    2.4): negative for a nut above its elbow (the other assembly mode), near 0 at the parallel
+    singularity. Poses are not validated (NaN where a limb cannot reach).
+    """
+    P = or_default(params)
+    x, single = as_samples(poses, "poses")
+    h1, h2 = _nut_heights(x, P.q)
+    w = np.stack((x[:, 1], x[:, 0]))
+    h = np.stack((h1, h2))
+    with np.errstate(invalid="ignore"):
+        _, _, sg = _elbow_trig(w, h, P, angle=False)
+    out = (-(h - P.r * sg) / P.l).T
+    return out[0] if single else out
+
+
+def _forearm_findings(
+    limb: int, w: Array, h: Array, ok: NDArray[np.bool_], P: PMCParameters, forearm_sin_min: float
+) -> list[tuple[int, int, str, str]]:
+    """The assembly-mode and parallel-singularity checks of one limb (docs/model.md 2.4).
+
+    ``-D_h / l`` is the sine of the forearm's inclination below the horizontal, with the elbow
+    of the IK branch; ``ok`` masks the samples the reach and serial checks already passed.
+    """
+    _, _, sg = _elbow_trig(w, h, P, angle=False)
+    incl = -(h - P.r * sg) / P.l
+    found = []
+    above = (incl < 0.0) & ok
+    if above.any():
+        i = int(np.argmax(above))
+        found.append(
+            (
+                i,
+                limb,
+                "assembly_mode",
+                f"nut {limb} is above its elbow (D_h{limb} = {-incl[i] * P.l:.6g} m > 0): the "
+                "other assembly mode, not reachable without crossing the parallel singularity",
+            )
+        )
+    flat = (incl < forearm_sin_min) & ~above & ok
+    if flat.any():
+        i = int(np.argmax(flat))
+        found.append(
+            (
+                i,
+                limb,
+                "forearm_horizontal",
+                f"-D_h{limb} / l = {incl[i]:.6g} < {forearm_sin_min:g} (forearm too close to "
+                "horizontal, the parallel singularity)",
+            )
+        )
+    return found
+
+
 def validate_poses(
     poses: ArrayLike,
     params: PMCParameters | None = None,
     *,
     cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
     field: str = "poses",
 ) -> Array:
-    """Check that every pose is finite, in the quadrant and reachable away from singularity.
+    """Check that every pose is finite, in the quadrant, reachable in the built assembly mode
+    and away from both singularities (docs/model.md section 2.4).
 
     Parameters
     ----------
     poses : array_like, shape (N, 4) or (4,)
         ``[xc, yc, zc, phi]`` in m and rad.
     cos_beta_max : float
-        Singularity margin: ``|cos beta_i|`` must not exceed it (docs/model.md section 2).
+        Serial-singularity margin: ``|cos beta_i|`` must not exceed it, in (0, 1].
+    forearm_sin_min : float
+        Parallel-singularity margin: the forearm's inclination below the horizontal,
+        ``-D_h,i / l``, must be at least this, in (0, 1). A nut above its elbow
+        (``D_h,i > 0``) is the other assembly mode and is rejected as such.
+    field : str
+        Name of the argument in the error.
 
     Returns
     -------
@@ -120,13 +198,14 @@ def validate_poses(
     Raises
     ------
     UnreachablePoseError
-        For the first offending sample, with its index, the limb and the reason.
+        For the first offending sample, with its index, the limb and the reason:
+        ``not_finite``, ``outside_quadrant``, ``unreachable``, ``singular``,
+        ``assembly_mode`` or ``forearm_horizontal``.
+    ParameterError
+        For a margin out of its range (``field`` names it).
     """
     P = or_default(params)
-    if not 0.0 < cos_beta_max <= 1.0:  # also rejects NaN, which would disable the check
-        raise ParameterError(
-            f"cos_beta_max: must be in (0, 1], got {cos_beta_max}", field="cos_beta_max"
-        )
+    _check_margins(cos_beta_max, forearm_sin_min)
     x, _ = as_samples(poses, field)
     finite = np.isfinite(x).all(axis=1)
     if not finite.all():
@@ -174,6 +253,7 @@ def validate_poses(
                     "(too close to a singularity)",
                 )
             )
+        bad_index += _forearm_findings(limb, w, h, ~out & ~sing, P, forearm_sin_min)
     if bad_index:
         i, limb, reason, msg = min(bad_index)
         raise UnreachablePoseError(i, limb, reason, msg, field)
@@ -186,11 +266,12 @@ def joint_coordinates(
     *,
     check: bool = True,
     cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
 ) -> Array:
     """C-drive outputs ``d = [u1, theta1, u2, theta2]`` of eq. 3b for poses (N, 4) -> (N, 4)."""
     P = or_default(params)
     if check:
-        x = validate_poses(poses, P, cos_beta_max=cos_beta_max)
+        x = validate_poses(poses, P, cos_beta_max=cos_beta_max, forearm_sin_min=forearm_sin_min)
         single = np.ndim(poses) == 1
     else:
         x, single = as_samples(poses, "poses")
@@ -207,6 +288,7 @@ def inverse_kinematics(
     *,
     check: bool = True,
     cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
 ) -> Array:
     """Motor angles ``psi = J_C d`` of eq. 3 (rad).
 
@@ -218,54 +300,70 @@ def inverse_kinematics(
         Defaults to the default parameter set (docs/model.md section 4).
     check : bool
         Validate the workspace first (raise :class:`UnreachablePoseError`).
-    cos_beta_max : float
-        Singularity margin of the check.
+    cos_beta_max, forearm_sin_min : float
+        Serial and parallel singularity margins of the check (:func:`validate_poses`).
 
     Returns
     -------
     ndarray, shape (N, 4) or (4,)
         ``[psi_1L, psi_1R, psi_2L, psi_2R]``.
     """
-    d = joint_coordinates(poses, params, check=check, cos_beta_max=cos_beta_max)
+    d = joint_coordinates(
+        poses, params, check=check, cos_beta_max=cos_beta_max, forearm_sin_min=forearm_sin_min
+    )
     return d @ drive_matrix(params).T
 
 
-def forward_kinematics(psi: ArrayLike, params: PMCParameters | None = None) -> Array:
+def forward_kinematics(
+    psi: ArrayLike, params: PMCParameters | None = None, *, field: str = "psi"
+) -> Array:
     """Closed-form forward kinematics (docs/model.md section 2.5): psi (N, 4) -> poses (N, 4).
 
-    ``d = J_C^-1 psi`` gives ``xc, yc, theta1, theta2``; each nut height follows from
-    ``|P_i - E_i| = l`` on the branch that :func:`inverse_kinematics` uses (the nut below the
-    elbow in the workspace; the root whose elbow angle IK reproduces is taken, so the pair is an
-    exact inverse). Raises :class:`UnreachablePoseError` when a forearm cannot reach.
+    ``d = J_C^-1 psi`` gives ``xc, yc, theta1, theta2``, hence each elbow ``E_i``; each nut
+    height follows from ``|P_i - E_i| = l`` on the root below the elbow (the built assembly
+    mode), ``h_i = r sin g_i - sqrt(l^2 - (w_i - r cos g_i)^2)``. On the poses
+    :func:`validate_poses` accepts, this is the exact inverse of :func:`inverse_kinematics`.
+
+    Raises
+    ------
+    UnreachablePoseError
+        Naming ``field``, the first offending sample and the limb: ``not_finite``; or
+        ``unreachable`` when a forearm cannot reach its screw (``|w_i - r cos g_i| > l``) or
+        the elbow lies on the other branch of the IK (``D.n >= 0``: ``beta_i < 0``, a motor
+        set the robot, built on the ``+beta_i`` branch, cannot take without crossing the
+        serial singularity).
     """
     P = or_default(params)
-    m, single = as_samples(psi, "psi")
+    m, single = as_samples(psi, field)
     finite = np.isfinite(m).all(axis=1)
     if not finite.all():
         i = int(np.argmin(finite))
-        raise UnreachablePoseError(i, None, "not_finite", "motor angles are NaN or inf", "psi")
+        raise UnreachablePoseError(i, None, "not_finite", "motor angles are NaN or inf", field)
     d = m @ np.linalg.inv(drive_matrix(P)).T
     xc, yc = d[:, 0], d[:, 2]
     g1, g2 = d[:, 1], TWO_PI - d[:, 3]
     hs = []
     for limb, w, g in ((1, yc, g1), (2, xc, g2)):
-        ey, ez = P.r * np.cos(g), P.r * np.sin(g)
-        rad = P.l**2 - (w - ey) ** 2
+        c, s = np.cos(g), np.sin(g)
+        Dw = w - P.r * c
+        rad = P.l**2 - Dw**2
         if not np.all(rad >= 0.0):
             i = int(np.argmax(~(rad >= 0.0)))
             raise UnreachablePoseError(
-                i, limb, "unreachable", "forearm cannot reach the nut", "psi"
+                i, limb, "unreachable", "forearm cannot reach the nut", field
             )
-        root = np.sqrt(rad)
-        h_lo, h_hi = ez - root, ez + root
-        # keep the root whose IK elbow angle equals g (the IK branch); when both roots map to
-        # the same elbow (two assembly modes of the nut), the branch below the elbow
-        # (docs/model.md section 2.4)
-        g_lo, _, _ = _limb_geometry(w, h_lo, P)
-        g_hi, _, _ = _limb_geometry(w, h_hi, P)
-        err_lo = np.abs(np.angle(np.exp(1j * (g_lo - g))))
-        err_hi = np.abs(np.angle(np.exp(1j * (g_hi - g))))
-        hs.append(np.where(err_lo <= err_hi + 1e-9, h_lo, h_hi))
+        Dh = -np.sqrt(rad)  # the nut below its elbow
+        other = -Dw * s + Dh * c >= 0.0  # D.n = -k sin(beta) < 0 on the IK's branch
+        if other.any():
+            i = int(np.argmax(other))
+            raise UnreachablePoseError(
+                i,
+                limb,
+                "unreachable",
+                f"elbow {limb} is on the other branch of the IK (beta{limb} <= 0)",
+                field,
+            )
+        hs.append(P.r * s + Dh)
     h1, h2 = hs
     x = np.column_stack((xc, yc, 0.5 * (h1 + h2), np.pi * (h2 - h1) / P.q))
     return x[0] if single else x

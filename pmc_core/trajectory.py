@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 from .defaults import MIN_SAMPLES
 from .differentiation import GridDerivative
 from .errors import DimensionError, TrajectoryError
-from .kinematics import COS_BETA_MAX, joint_derivatives, validate_poses
+from .kinematics import COS_BETA_MAX, FOREARM_SIN_MIN, joint_derivatives, validate_poses
 from .params import DEFAULT_PARAMETERS, PMCParameters
 
 __all__ = ["MIN_SAMPLES", "PoseTrajectory", "JointProfiles", "adept_cycle", "adept_pose"]
@@ -77,6 +77,9 @@ class PoseTrajectory:
         Robot used for the workspace check and the joint profiles.
     check_workspace : bool
         Validate every pose (reachable, away from singularities); default True.
+    cos_beta_max, forearm_sin_min : float
+        Serial and parallel singularity margins of that check
+        (:func:`pmc_core.kinematics.validate_poses`).
 
     Raises
     ------
@@ -100,6 +103,7 @@ class PoseTrajectory:
         *,
         check_workspace: bool = True,
         cos_beta_max: float = COS_BETA_MAX,
+        forearm_sin_min: float = FOREARM_SIN_MIN,
     ):
         t = _check_times(times)
         x = np.asarray(poses, dtype=float)
@@ -107,7 +111,9 @@ class PoseTrajectory:
             raise DimensionError("poses", f"({t.shape[0]}, 4)", x.shape)
         self.params = DEFAULT_PARAMETERS if params is None else params
         if check_workspace:
-            validate_poses(x, self.params, cos_beta_max=cos_beta_max)
+            validate_poses(
+                x, self.params, cos_beta_max=cos_beta_max, forearm_sin_min=forearm_sin_min
+            )
         elif not np.isfinite(x).all():
             i = int(np.argmin(np.isfinite(x).all(axis=1)))
             raise TrajectoryError(f"poses[{i}]: NaN or inf", field="poses", index=i)

@@ -11,8 +11,8 @@ from enum import StrEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..defaults import COS_BETA_MAX
-from ..kinematics import TWO_PI, as_samples, validate_poses
+from ..defaults import COS_BETA_MAX, FOREARM_SIN_MIN
+from ..kinematics import TWO_PI, as_samples, forearm_inclination, validate_poses
 from ..params import PMCParameters, or_default
 from .inputs import broadcast_rows, wrench_force
 from .inverse import solve_pose_accelerations
@@ -67,13 +67,16 @@ class OpenLoopResult:
         return self.status != OpenLoopStatus.FAILED
 
 
-def _workspace_margin(x: Array, P: PMCParameters, cos_beta_max: float) -> float:
+def _workspace_margin(
+    x: Array, P: PMCParameters, cos_beta_max: float, forearm_sin_min: float
+) -> float:
     k = P.q / TWO_PI
     h = np.array([x[2] - k * x[3], x[2] + k * x[3]])
     w = np.array([x[1], x[0]])
     kk = np.sqrt(w * w + h * h)
     cb = (P.r**2 - P.l**2 + kk * kk) / (2.0 * P.r * kk)
-    return float(min(cos_beta_max - np.abs(cb).max(), x[0], x[1]))
+    incl = forearm_inclination(x, P)
+    return float(min(cos_beta_max - np.abs(cb).max(), incl.min() - forearm_sin_min, x[0], x[1]))
 
 
 def simulate(
@@ -90,6 +93,7 @@ def simulate(
     t_eval: ArrayLike | None = None,
     coulomb: float = 0.0,
     cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
 ) -> OpenLoopResult:
     """Integrate the forward dynamics from a pose-space state (:func:`scipy.integrate.solve_ivp`).
 
@@ -107,11 +111,13 @@ def simulate(
     -------
     OpenLoopResult
         ``status = "left_workspace"`` when the pose leaves the workspace
-        (``|cos beta_i| > cos_beta_max`` or the quadrant); the samples up to that time are
-        returned.
+        (``|cos beta_i| > cos_beta_max``, ``-D_h,i / l < forearm_sin_min`` or the quadrant);
+        the samples up to that time are returned.
     """
     P = or_default(params)
-    x0a = validate_poses(x0, P, cos_beta_max=cos_beta_max, field="x0")[0]
+    x0a = validate_poses(
+        x0, P, cos_beta_max=cos_beta_max, forearm_sin_min=forearm_sin_min, field="x0"
+    )[0]
     xd0 = broadcast_rows(xdot0, "xdot0", 1)[0]
     fext = wrench_force(wrench, 1)
 
@@ -121,7 +127,7 @@ def simulate(
         return np.concatenate((y[4:], solve_pose_accelerations(x, xd, tau, P, fext, coulomb)[0]))
 
     def leave(t: float, y: Array) -> float:
-        return _workspace_margin(y[:4], P, cos_beta_max)
+        return _workspace_margin(y[:4], P, cos_beta_max, forearm_sin_min)
 
     leave.terminal = True  # type: ignore[attr-defined]
     from scipy.integrate import solve_ivp  # only the simulator needs scipy's integrators

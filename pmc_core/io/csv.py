@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from ..defaults import COS_BETA_MAX
+from ..defaults import COS_BETA_MAX, FOREARM_SIN_MIN
 from ..errors import ParameterError, PmcError, TrajectoryError
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
@@ -178,6 +178,7 @@ def csv_trajectory(
     angle_unit: AngleUnit = "rad",
     params: PMCParameters | None = None,
     cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
     source: str = "csv",
 ) -> PoseTrajectory:
     """A validated :class:`PoseTrajectory` from CSV text.
@@ -195,7 +196,13 @@ def csv_trajectory(
         text, length_unit=length_unit, angle_unit=angle_unit, source=source
     )
     return rows_trajectory(
-        times, poses, lines, params=params, cos_beta_max=cos_beta_max, source=source
+        times,
+        poses,
+        lines,
+        params=params,
+        cos_beta_max=cos_beta_max,
+        forearm_sin_min=forearm_sin_min,
+        source=source,
     )
 
 
@@ -206,13 +213,16 @@ def rows_trajectory(
     *,
     params: PMCParameters | None = None,
     cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
     source: str = "csv",
 ) -> PoseTrajectory:
     """:class:`PoseTrajectory` of parsed rows (SI units), the library's errors re-raised as
     :class:`CsvError` with the line of the offending sample (``lines`` from
     :func:`parse_csv`)."""
     try:
-        return PoseTrajectory(times, poses, params, cos_beta_max=cos_beta_max)
+        return PoseTrajectory(
+            times, poses, params, cos_beta_max=cos_beta_max, forearm_sin_min=forearm_sin_min
+        )
     except PmcError as exc:
         idx = exc.index
         if idx is not None and 0 <= idx < len(lines):
@@ -229,6 +239,7 @@ def read_csv(
     angle_unit: AngleUnit = "rad",
     params: PMCParameters | None = None,
     cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
 ) -> PoseTrajectory:
     """Read and validate a CSV trajectory file (see :func:`csv_trajectory`).
 
@@ -250,6 +261,7 @@ def read_csv(
         angle_unit=angle_unit,
         params=params,
         cos_beta_max=cos_beta_max,
+        forearm_sin_min=forearm_sin_min,
         source=str(p),
     )
 

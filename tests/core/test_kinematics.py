@@ -1,10 +1,11 @@
 import numpy as np
 import pytest
 from _workspace import workspace_poses
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from pmc_core import (
+    FOREARM_SIN_MIN,
     DimensionError,
     PMCParameters,
     UnreachablePoseError,
@@ -14,6 +15,7 @@ from pmc_core import (
     jacobian,
     joint_coordinates,
     joint_derivatives,
+    validate_poses,
 )
 
 # PMC_MODEL.md section 2 check values (IK, default parameters, 6 decimals)
@@ -48,15 +50,94 @@ def test_drive_matrix_has_G_in_both_blocks():
     assert JC[0, 0] == pytest.approx(2 * np.pi / P.p)
 
 
-@settings(max_examples=300, deadline=None)
-@given(st.floats(0.05, 0.6), st.floats(0.05, 0.6), st.floats(-0.7, -0.15), st.floats(-7.0, 7.0))
-def test_fk_round_trip(xc, yc, zc, phi):
-    x = np.array([xc, yc, zc, phi])
+def _validated(x, **margins):
     try:
-        psi = inverse_kinematics(x)
+        validate_poses(x, **margins)
     except UnreachablePoseError:
-        return
-    np.testing.assert_allclose(forward_kinematics(psi), x, atol=1e-9, rtol=0)
+        return False
+    return True
+
+
+# the box reaches above the drive axes (zc > 0), where the IK's +beta branch puts a nut above
+# its elbow: those poses are rejected (assembly_mode) instead of breaking the round trip
+@settings(max_examples=400, deadline=None)
+@given(st.floats(0.05, 0.7), st.floats(0.05, 0.7), st.floats(-0.75, 0.35), st.floats(-7.0, 7.0))
+def test_fk_inverts_ik_on_the_whole_validated_workspace(xc, yc, zc, phi):
+    """docs/model.md 2.5: every pose validate_poses accepts comes back from FK(IK(x))."""
+    x = np.array([xc, yc, zc, phi])
+    assume(_validated(x))
+    psi = inverse_kinematics(x)
+    back = forward_kinematics(psi)
+    np.testing.assert_allclose(back, x, atol=1e-12, rtol=0)
+    np.testing.assert_allclose(inverse_kinematics(back), psi, atol=1e-10, rtol=0)
+
+
+def test_fk_round_trip_of_a_dense_batch_has_no_exception():
+    """The same without sampling luck: 20 000 poses, every validated one round-trips."""
+    rng = np.random.default_rng(7)
+    n = 20000
+    x = np.column_stack(
+        [
+            rng.uniform(0.05, 0.7, n),
+            rng.uniform(0.05, 0.7, n),
+            rng.uniform(-0.75, 0.35, n),
+            rng.uniform(-7, 7, n),
+        ]
+    )
+    ok = np.array([_validated(xi) for xi in x])
+    assert ok.sum() > 10000
+    np.testing.assert_allclose(forward_kinematics(inverse_kinematics(x[ok])), x[ok], atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "pose,limb,reason",
+    [
+        ([0.3, 0.05, 0.3, 0.0], 1, "assembly_mode"),  # nut 1 above the drive axis and elbow
+        ([0.05, 0.4, 0.2, 0.0], 2, "assembly_mode"),
+        ([0.3, 0.2, 0.14, 0.0], 1, "forearm_horizontal"),  # -D_h1 / l = 0.060
+        ([0.2, 0.3, 0.14, 0.0], 2, "forearm_horizontal"),
+    ],
+)
+def test_assembly_mode_and_parallel_singularity_are_rejected(pose, limb, reason):
+    good = [0.2, 0.3, -0.45, 0.0]
+    x = np.array([good, good, good, pose, good])
+    with pytest.raises(UnreachablePoseError, match=rf"poses\[3\], limb {limb}: {reason}") as err:
+        inverse_kinematics(x)
+    assert (err.value.index, err.value.limb, err.value.reason) == (3, limb, reason)
+    # the independent truth: the forearm's vertical extent D_h = h - z(E) of the IK elbow
+    P = PMCParameters()
+    d = joint_coordinates(np.array(pose), check=False)
+    g = d[1] if limb == 1 else 2 * np.pi - d[3]
+    h = pose[2] + (1 if limb == 2 else -1) * P.q * pose[3] / (2 * np.pi)
+    Dh = h - P.r * np.sin(g)
+    assert (Dh > 0) == (reason == "assembly_mode")
+    if reason == "forearm_horizontal":
+        assert 0 <= -Dh / P.l < FOREARM_SIN_MIN
+        inverse_kinematics(np.array(pose), forearm_sin_min=-Dh / P.l * 0.9)  # margin lowered
+
+
+@pytest.mark.parametrize("value", [0.0, -0.1, 1.0, np.nan])
+def test_forearm_margin_is_validated(value):
+    from pmc_core import ParameterError
+
+    with pytest.raises(ParameterError, match=r"forearm_sin_min: must be in \(0, 1\)") as err:
+        validate_poses([0.2, 0.3, -0.45, 0.0], forearm_sin_min=value)
+    assert err.value.field == "forearm_sin_min"
+
+
+def test_fk_rejects_the_other_elbow_branch_and_names_the_field():
+    psi = inverse_kinematics(np.array([c[0] for c in CHECK]))
+    # mirror elbow 1 about the line from the axis to the nut: same nut, beta1 -> -beta1
+    P = PMCParameters()
+    x = np.array(CHECK[1][0])
+    h1 = x[2] - P.q * x[3] / (2 * np.pi)
+    d = joint_coordinates(x)
+    alpha1 = np.arctan(h1 / x[1])
+    d[1] = 2 * alpha1 - d[1]
+    psi[1] = drive_matrix(P) @ d
+    with pytest.raises(UnreachablePoseError, match=r"motors\[1\], limb 1: unreachable") as err:
+        forward_kinematics(psi, field="motors")
+    assert (err.value.index, err.value.limb, err.value.field) == (1, 1, "motors")
 
 
 def test_fk_round_trip_other_robot_batch():
