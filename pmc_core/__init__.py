@@ -59,7 +59,8 @@ from .trajectory import JointProfiles, PoseTrajectory, adept_cycle
 __version__ = "0.1.0"
 
 
-# Heavy optional parts (casadi/IPOPT, toppra with its matplotlib, scipy.signal) load on first
+# Heavy optional parts (casadi/IPOPT, toppra with its matplotlib, scipy.signal,
+# scipy.interpolate for the setpoints) load on first
 # use, so that importing the library for kinematics or scheduling stays light.
 _LAZY: dict[str, str] = {
     "compare_toppra": "topp.compare",
@@ -68,6 +69,13 @@ _LAZY: dict[str, str] = {
     "CycleTimeEntry": "scheduling.minimum",
     "MinimumCycleTime": "scheduling.minimum",
     "optimal_schedule": "scheduling.optimal",
+    "Setpoints": "scheduling.setpoints",
+    "resample": "scheduling.setpoints",
+    "AxisCheck": "scheduling.axis_limits",
+    "AxisExceedance": "scheduling.axis_limits",
+    "AxisLimits": "scheduling.axis_limits",
+    "MOTOR_NAMES": "scheduling.axis_limits",
+    "check_axis_limits": "scheduling.axis_limits",
     "control_sweep": "control",
     "design_lqr": "control",
     "simulate_closed_loop": "control",
@@ -95,9 +103,13 @@ def __getattr__(name: str) -> Any:
 
 
 __all__ = [
+    "AxisCheck",
+    "AxisExceedance",
+    "AxisLimits",
     "COS_BETA_MAX",
     "DEFAULT_PARAMETERS",
     "FOREARM_SIN_MIN",
+    "MOTOR_NAMES",
     "PARAMETER_UNITS",
     "TABLE1_POINTS",
     "CycleTimeEntry",
@@ -111,12 +123,14 @@ __all__ = [
     "PoseTrajectory",
     "ScheduleResult",
     "SchedulingError",
+    "Setpoints",
     "ToppraComparison",
     "TrajectoryError",
     "UnreachablePoseError",
     "adept_cycle",
     "auto_critical_points",
     "bias_forces",
+    "check_axis_limits",
     "compare_toppra",
     "control_sweep",
     "ct",
@@ -137,6 +151,7 @@ __all__ = [
     "optimal_schedule",
     "path_coefficients",
     "pose_accelerations",
+    "resample",
     "rk4_step",
     "schedule",
     "simulate",

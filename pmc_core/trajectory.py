@@ -13,7 +13,13 @@ from numpy.typing import ArrayLike, NDArray
 from .defaults import MIN_SAMPLES
 from .differentiation import GridDerivative
 from .errors import DimensionError, TrajectoryError
-from .kinematics import COS_BETA_MAX, FOREARM_SIN_MIN, joint_derivatives, validate_poses
+from .kinematics import (
+    COS_BETA_MAX,
+    FOREARM_SIN_MIN,
+    forward_kinematics,
+    joint_derivatives,
+    validate_poses,
+)
 from .params import DEFAULT_PARAMETERS, PMCParameters
 
 __all__ = ["MIN_SAMPLES", "PoseTrajectory", "JointProfiles", "adept_cycle", "adept_pose"]
@@ -121,6 +127,58 @@ class PoseTrajectory:
         self.poses = x
         self.times.setflags(write=False)
         self.poses.setflags(write=False)
+
+    @classmethod
+    def from_motors(
+        cls,
+        times: ArrayLike,
+        psi: ArrayLike,
+        params: PMCParameters | None = None,
+        *,
+        cos_beta_max: float = COS_BETA_MAX,
+        forearm_sin_min: float = FOREARM_SIN_MIN,
+        field: str = "psi",
+    ) -> PoseTrajectory:
+        """A trajectory from motor angles (a PLC's motor-axis log), by the closed-form FK.
+
+        Parameters
+        ----------
+        times : array_like, shape (N,)
+            Strictly increasing sample times (s), N >= 5.
+        psi : array_like, shape (N, 4)
+            ``[psi_1L, psi_1R, psi_2L, psi_2R]`` (rad) at each time.
+        params : PMCParameters, optional
+            Robot of the FK and of the trajectory.
+        cos_beta_max, forearm_sin_min : float
+            Singularity margins of the check of the poses (as the constructor's).
+        field : str
+            Name of the motor angles in the errors (``psi``; the service's
+            ``trajectory.motors``).
+
+        Returns
+        -------
+        PoseTrajectory
+            The poses ``FK(psi)`` (docs/model.md section 2.5), validated like any other
+            trajectory: the same pipeline as pose input from here on.
+
+        Raises
+        ------
+        DimensionError, TrajectoryError
+            Shapes and times.
+        UnreachablePoseError
+            Naming ``field``, the first offending sample and the limb: a forearm that cannot
+            reach, an elbow on the other IK branch, or a pose that fails the workspace check.
+        """
+        t = _check_times(times)
+        m = np.asarray(psi, dtype=float)
+        if m.ndim != 2 or m.shape[1] != 4 or m.shape[0] != t.shape[0]:
+            raise DimensionError(field, f"({t.shape[0]}, 4)", m.shape)
+        P = DEFAULT_PARAMETERS if params is None else params
+        x = forward_kinematics(m, P, field=field)
+        validate_poses(
+            x, P, cos_beta_max=cos_beta_max, forearm_sin_min=forearm_sin_min, field=field
+        )
+        return cls(t, x, P, check_workspace=False)
 
     def __len__(self) -> int:
         return int(self.times.shape[0])

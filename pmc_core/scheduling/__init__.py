@@ -6,7 +6,10 @@ section 6), and the shortest cycle time that keeps the motor limits.
 - :mod:`.result`: :class:`ScheduleResult` with its peaks, RMS and limit checks;
 - :mod:`.eq2`: scheduling with eq. 2's points; :mod:`.schedule`: :func:`schedule`;
 - :mod:`.optimal`: the C_t that minimises the peak (casadi/IPOPT, loaded on first use);
-- :mod:`.cycle_time`: the C_t methods of the minimum cycle time.
+- :mod:`.cycle_time`: the C_t methods of the minimum cycle time;
+- :mod:`.setpoints`: :func:`resample`, fixed-period motor setpoints of a motion (loads
+  scipy.interpolate on first use); :mod:`.axis_limits`: :func:`check_axis_limits`, per-axis
+  velocity, acceleration, jerk and torque limits on setpoints or samples.
 """
 
 from typing import Any
@@ -18,9 +21,16 @@ from .eq2 import schedule_ct
 from .result import BASES, Basis, ScheduleResult, assemble_result, retime_profiles
 from .schedule import schedule
 
-# casadi (IPOPT) loads with these, on first access
+# casadi (IPOPT) or scipy.interpolate load with these, on first access
 _LAZY = {
     "optimal_schedule": "optimal",
+    "Setpoints": "setpoints",
+    "resample": "setpoints",
+    "AxisCheck": "axis_limits",
+    "AxisExceedance": "axis_limits",
+    "AxisLimits": "axis_limits",
+    "MOTOR_NAMES": "axis_limits",
+    "check_axis_limits": "axis_limits",
     "CycleTimeEntry": "minimum",
     "MinimumCycleTime": "minimum",
 }
@@ -40,19 +50,26 @@ __all__ = [
     "AUTO_GAIN",
     "AUTO_GAIN_TORQUE",
     "BASES",
+    "MOTOR_NAMES",
     "CYCLE_TIME_RTOL",
     "MERGE_GAP",
     "TABLE1_POINTS",
+    "AxisCheck",
+    "AxisExceedance",
+    "AxisLimits",
     "Basis",
     "CriticalPoint",
     "CycleTimeEntry",
     "MinimumCycleTime",
     "ScheduleResult",
+    "Setpoints",
     "assemble_result",
     "auto_critical_points",
+    "check_axis_limits",
     "ct",
     "ct_integral",
     "optimal_schedule",
+    "resample",
     "retime_profiles",
     "scale_steps",
     "schedule",

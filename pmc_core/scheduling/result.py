@@ -28,12 +28,40 @@ from .measures import (
 
 Array = NDArray[np.float64]
 
-__all__ = ["Basis", "BASES", "retime_profiles", "ScheduleResult", "assemble_result"]
+__all__ = ["Basis", "BASES", "retime_poses", "retime_profiles", "ScheduleResult", "assemble_result"]
 
 
 Basis = Literal["torque", "acceleration"]
 #: The signals a schedule can lower.
 BASES: tuple[str, ...] = ("torque", "acceleration")
+
+
+def _time_map(base: PoseTrajectory, new_times: Array) -> tuple[Array, Array, Array]:
+    """``1/s1``, ``s2/s1``, ``s3/s1`` as columns (N, 1) of the map ``t -> t'`` (checked)."""
+    s1, s2, s3 = base.derivative(new_times)
+    if not (s1 > 0.0).all():
+        k = int(np.argmin(s1 > 0.0))
+        raise SchedulingError(
+            f"critical_points: the time map is not resolved by the grid at sample {k} "
+            "(dt'/dt <= 0 there: C_t changes faster than the sample spacing); widen B_i or "
+            "use more samples",
+            field="critical_points",
+            index=k,
+        )
+    return (1.0 / s1)[:, None], (s2 / s1)[:, None], (s3 / s1)[:, None]
+
+
+def retime_poses(base: PoseTrajectory, new_times: Array) -> tuple[Array, Array]:
+    """Pose velocities and accelerations (N, 4) of the re-timed motion ``x(t(t'))``.
+
+    ``v' = v/s1``, ``a' = a/s1^2 - v s2/s1^3`` (see :func:`retime_profiles`).
+    """
+    i1, q2, _ = _time_map(base, new_times)
+    return _retimed_poses(base, i1, q2)
+
+
+def _retimed_poses(base: PoseTrajectory, i1: Array, q2: Array) -> tuple[Array, Array]:
+    return base.velocities * i1, (base.accelerations - base.velocities * q2) * (i1 * i1)
 
 
 def retime_profiles(
@@ -48,19 +76,7 @@ def retime_profiles(
     Returns ``(joints, pose velocities, pose accelerations)``; the pose terms are ``None``
     unless ``poses``.
     """
-    s1, s2, s3 = base.derivative(new_times)
-    if not (s1 > 0.0).all():
-        k = int(np.argmin(s1 > 0.0))
-        raise SchedulingError(
-            f"critical_points: the time map is not resolved by the grid at sample {k} "
-            "(dt'/dt <= 0 there: C_t changes faster than the sample spacing); widen B_i or "
-            "use more samples",
-            field="critical_points",
-            index=k,
-        )
-    i1 = (1.0 / s1)[:, None]
-    q2 = (s2 / s1)[:, None]
-    q3 = (s3 / s1)[:, None]
+    i1, q2, q3 = _time_map(base, new_times)
     i2 = i1 * i1
     J = base.joints
     v, a, j = J.psi_dot, J.psi_ddot, J.psi_dddot
@@ -69,8 +85,7 @@ def retime_profiles(
     pddd = (j - 3.0 * a * q2 - v * (q3 - 3.0 * q2 * q2)) * (i2 * i1)
     xv = xa = None
     if poses:
-        xv = base.velocities * i1
-        xa = (base.accelerations - base.velocities * q2) * i2
+        xv, xa = _retimed_poses(base, i1, q2)
     return JointProfiles(J.psi, pd, pdd, pddd), xv, xa
 
 
