@@ -11,8 +11,9 @@ from typing import Any
 import numpy as np
 
 from ..io import json as io_json
-from ..io.csv import to_csv
+from ..io.csv import read_motor_csv, to_csv
 from ..io.json import plain
+from ..io.setpoints import write_cam_csv
 from ..scheduling.result import ScheduleResult
 from ..scheduling.schedule import schedule
 from ..trajectory import PoseTrajectory, adept_cycle
@@ -79,7 +80,15 @@ def cmd_adept(args: argparse.Namespace) -> int:
 
 def _schedule_from_args(args: argparse.Namespace) -> tuple[ScheduleResult, PoseTrajectory]:
     params = robot_of(args)
-    tr, body = load_trajectory(args.input, units_of(args), params)
+    if getattr(args, "motors", False):
+        if args.input == "-" or args.input.lower().endswith(".json"):
+            raise CliError("--motors reads a CSV file (header t,psi1,psi2,psi3,psi4)")
+        if not Path(args.input).is_file():
+            raise CliError(f"{args.input}: no such file")
+        tr = read_motor_csv(args.input, angle_unit=units_of(args)["angle"], params=params)
+        body: dict[str, Any] = {}
+    else:
+        tr, body = load_trajectory(args.input, units_of(args), params)
     points: Any = parse_points(args.points) if args.points else body.get("critical_points", "auto")
     if isinstance(points, list) and points and isinstance(points[0], dict):
         points = [(p["t"], p["A"], p["B"]) for p in points]
@@ -92,8 +101,31 @@ def _schedule_from_args(args: argparse.Namespace) -> tuple[ScheduleResult, PoseT
     return res, tr
 
 
+def _write_cam_table(args: argparse.Namespace, res: ScheduleResult) -> None:
+    """``--csv``: the cam table of the scheduled motion at ``--period`` or ``--samples``."""
+    if args.period is None and args.samples is None:
+        raise CliError("--csv needs --period or --samples (the tick spacing)")
+    from ..scheduling.setpoints import resample  # loads scipy.interpolate
+
+    sp = resample(res, period=args.period, samples=args.samples)
+    units = units_of(args)
+    write_cam_csv(
+        args.csv,
+        sp,
+        fields=[f.strip() for f in args.fields.split(",") if f.strip()],
+        decimals=args.decimals,
+        length_unit=units["length"],
+        angle_unit=units["angle"],
+    )
+    say(args, f"wrote {args.csv}: cam table, {len(sp)} ticks at {sp.period:.6g} s")
+
+
 def cmd_schedule(args: argparse.Namespace) -> int:
     res, _ = _schedule_from_args(args)
+    if args.csv:
+        _write_cam_table(args, res)
+    elif args.period is not None or args.samples is not None:
+        raise CliError("--period and --samples set the ticks of --csv: give --csv too")
     if args.output:
         write_json(schedule_json(res), args.output)
         if args.output != "-":

@@ -75,6 +75,21 @@ def _schedule(command: Adder) -> None:
     p.add_argument("--gain", type=float, help="gain of the automatic rule (default: the library's)")
     p.add_argument("-o", "--output", help="result JSON (- for stdout): POST /v1/schedule's answer")
     p.add_argument(
+        "--motors",
+        action="store_true",
+        help="the input CSV is a motor-axis log, header t,psi1,psi2,psi3,psi4 (--angle-unit)",
+    )
+    p.add_argument("--csv", help="write the cam table (fixed-period setpoints) to this CSV file")
+    tick = p.add_mutually_exclusive_group()
+    tick.add_argument("--period", type=float, help="cam-table tick period (s); must divide T")
+    tick.add_argument("--samples", type=int, help="cam-table ticks M >= 2 (period T/(M-1))")
+    p.add_argument(
+        "--fields",
+        default="psi,psi_dot,torque",
+        help="cam-table columns: comma list of poses, psi, psi_dot, psi_ddot, torque",
+    )
+    p.add_argument("--decimals", type=int, help="round the cam table to this many decimals")
+    p.add_argument(
         "--plot-kind",
         choices=("torque", "acceleration", "ct"),
         help="figure of --plot (default torque, or acceleration without torques)",

@@ -1,12 +1,18 @@
-"""Reading and writing: CSV trajectories (:mod:`.csv`) and the one JSON encoding of every
-result (:mod:`.json`), which the service and the CLI both answer with."""
+"""Reading and writing: CSV trajectories (:mod:`.csv`, poses or motor axes), the one JSON
+encoding of every result (:mod:`.json`), which the service and the CLI both answer with, and
+the encodings of fixed-period setpoints (:mod:`.setpoints`: a JSON page, the cam-table CSV,
+the per-axis limits)."""
 
 from .csv import (
     CSV_HEADER,
+    MOTOR_CSV_HEADER,
     CsvError,
     csv_trajectory,
+    motor_csv_trajectory,
     parse_csv,
+    parse_motor_csv,
     read_csv,
+    read_motor_csv,
     rows_trajectory,
     to_csv,
     write_csv,
@@ -18,8 +24,28 @@ from .json import (
     schedule_json,
     simulation_json,
 )
+from .setpoints import (
+    DEFAULT_SETPOINT_FIELDS,
+    SETPOINT_FIELDS,
+    axis_limits_json,
+    cam_columns,
+    setpoints_json,
+    to_cam_csv,
+    write_cam_csv,
+)
 
 __all__ = [
+    "DEFAULT_SETPOINT_FIELDS",
+    "MOTOR_CSV_HEADER",
+    "SETPOINT_FIELDS",
+    "axis_limits_json",
+    "cam_columns",
+    "motor_csv_trajectory",
+    "parse_motor_csv",
+    "read_motor_csv",
+    "setpoints_json",
+    "to_cam_csv",
+    "write_cam_csv",
     "comparison_json",
     "cycle_time_json",
     "plain",

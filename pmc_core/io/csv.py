@@ -1,4 +1,5 @@
-"""Pose trajectories as CSV: the header ``t,x,y,z,phi``, one sample per line.
+"""Pose trajectories as CSV: the header ``t,x,y,z,phi``, one sample per line (and motor-axis
+logs, ``t,psi1,psi2,psi3,psi4``, read through the forward kinematics).
 
 The format a PLC log or a spreadsheet export produces::
 
@@ -17,7 +18,7 @@ not increase), whose sample index is translated back to its line.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 
 import numpy as np
@@ -31,11 +32,15 @@ from ..units import AngleUnit, LengthUnit, pose_scale
 
 __all__ = [
     "CSV_HEADER",
+    "MOTOR_CSV_HEADER",
     "CsvError",
     "parse_csv",
     "csv_trajectory",
     "rows_trajectory",
     "read_csv",
+    "parse_motor_csv",
+    "motor_csv_trajectory",
+    "read_motor_csv",
     "to_csv",
     "write_csv",
 ]
@@ -44,6 +49,8 @@ Array = NDArray[np.float64]
 
 #: The columns, in order.
 CSV_HEADER = ("t", "x", "y", "z", "phi")
+#: The columns of a motor-axis log: the motor angles in the order 1L, 1R, 2L, 2R.
+MOTOR_CSV_HEADER = ("t", "psi1", "psi2", "psi3", "psi4")
 
 
 class CsvError(TrajectoryError):
@@ -119,6 +126,15 @@ def parse_csv(
         not increase; the message names the line.
     """
     scale = _unit_scale(length_unit, angle_unit)
+    times, values, numbers = _parse_rows(text, CSV_HEADER, source)
+    return times, np.ascontiguousarray(values * scale), numbers
+
+
+def _parse_rows(
+    text: str | Iterable[str], header: tuple[str, ...], source: str
+) -> tuple[Array, Array, NDArray[np.int_]]:
+    """Times (N,), the other columns (N, len(header) - 1) as written, and each row's line."""
+    names_txt = ",".join(header)
     lines_in = text.splitlines() if isinstance(text, str) else text
     header_seen = False
     rows: list[list[float]] = []
@@ -132,20 +148,22 @@ def parse_csv(
         cells = [c.strip() for c in line.split(",")]
         if not header_seen:
             names = tuple(c.lower() for c in cells)
-            if names != CSV_HEADER:
+            if names != header:
                 raise CsvError(
-                    f"expected the header 't,x,y,z,phi', found {line[:60]!r}",
+                    f"expected the header '{names_txt}', found {line[:60]!r}",
                     line=n,
                     source=source,
                 )
             header_seen = True
             continue
-        if len(cells) != len(CSV_HEADER):
+        if len(cells) != len(header):
             raise CsvError(
-                f"expected 5 values (t,x,y,z,phi), found {len(cells)}", line=n, source=source
+                f"expected {len(header)} values ({names_txt}), found {len(cells)}",
+                line=n,
+                source=source,
             )
         values: list[float] = []
-        for name, cell in zip(CSV_HEADER, cells, strict=True):
+        for name, cell in zip(header, cells, strict=True):
             try:
                 v = float(cell)
             except ValueError:
@@ -165,10 +183,9 @@ def parse_csv(
         rows.append(values)
         numbers.append(n)
     if not header_seen:
-        raise CsvError("empty file: expected the header 't,x,y,z,phi'", line=1, source=source)
-    data = np.asarray(rows, dtype=float).reshape(-1, 5)
-    poses = data[:, 1:] * scale if data.size else data[:, 1:]
-    return data[:, 0].copy(), np.ascontiguousarray(poses), np.asarray(numbers, dtype=int)
+        raise CsvError(f"empty file: expected the header '{names_txt}'", line=1, source=source)
+    data = np.asarray(rows, dtype=float).reshape(-1, len(header))
+    return data[:, 0].copy(), data[:, 1:], np.asarray(numbers, dtype=int)
 
 
 def csv_trajectory(
@@ -219,10 +236,21 @@ def rows_trajectory(
     """:class:`PoseTrajectory` of parsed rows (SI units), the library's errors re-raised as
     :class:`CsvError` with the line of the offending sample (``lines`` from
     :func:`parse_csv`)."""
-    try:
-        return PoseTrajectory(
+    return _at_lines(
+        lambda: PoseTrajectory(
             times, poses, params, cos_beta_max=cos_beta_max, forearm_sin_min=forearm_sin_min
-        )
+        ),
+        lines,
+        source,
+    )
+
+
+def _at_lines(
+    build: Callable[[], PoseTrajectory], lines: NDArray[np.int_], source: str
+) -> PoseTrajectory:
+    """``build()``, its library error re-raised as :class:`CsvError` at the sample's line."""
+    try:
+        return build()
     except PmcError as exc:
         idx = exc.index
         if idx is not None and 0 <= idx < len(lines):
@@ -258,6 +286,70 @@ def read_csv(
     return csv_trajectory(
         text,
         length_unit=length_unit,
+        angle_unit=angle_unit,
+        params=params,
+        cos_beta_max=cos_beta_max,
+        forearm_sin_min=forearm_sin_min,
+        source=str(p),
+    )
+
+
+def parse_motor_csv(
+    text: str | Iterable[str], *, angle_unit: AngleUnit = "rad", source: str = "csv"
+) -> tuple[Array, Array, NDArray[np.int_]]:
+    """Parse a motor-axis CSV (header ``t,psi1,psi2,psi3,psi4``, motors 1L, 1R, 2L, 2R).
+
+    As :func:`parse_csv`: ``#`` comments and blank lines skipped, every error names the line.
+    Returns ``times`` (N,) s, ``psi`` (N, 4) rad (from ``angle_unit``) and each row's line.
+    """
+    factor = float(_unit_scale("m", angle_unit)[3])
+    times, psi, numbers = _parse_rows(text, MOTOR_CSV_HEADER, source)
+    return times, np.ascontiguousarray(psi * factor), numbers
+
+
+def motor_csv_trajectory(
+    text: str | Iterable[str],
+    *,
+    angle_unit: AngleUnit = "rad",
+    params: PMCParameters | None = None,
+    cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
+    source: str = "csv",
+) -> PoseTrajectory:
+    """A validated :class:`PoseTrajectory` from a motor-axis CSV, by the closed-form FK
+    (:meth:`PoseTrajectory.from_motors`); the library's errors re-raised as
+    :class:`CsvError` naming the line of the offending sample."""
+    times, psi, lines = parse_motor_csv(text, angle_unit=angle_unit, source=source)
+    return _at_lines(
+        lambda: PoseTrajectory.from_motors(
+            times,
+            psi,
+            params,
+            cos_beta_max=cos_beta_max,
+            forearm_sin_min=forearm_sin_min,
+            field="motors",
+        ),
+        lines,
+        source,
+    )
+
+
+def read_motor_csv(
+    path: str | Path,
+    *,
+    angle_unit: AngleUnit = "rad",
+    params: PMCParameters | None = None,
+    cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
+) -> PoseTrajectory:
+    """Read and validate a motor-axis CSV file (see :func:`motor_csv_trajectory`)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source=str(p)) from None
+    return motor_csv_trajectory(
+        text,
         angle_unit=angle_unit,
         params=params,
         cos_beta_max=cos_beta_max,

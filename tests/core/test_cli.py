@@ -351,3 +351,61 @@ def test_python_m_pmc_core_prints_the_summary_and_starts_no_server():
     ref = schedule(adept_cycle(), basis="torque").peaks["torque"]
     assert f"({100 * ref.reduction:.1f} % lower)" in lines[1]
     assert "python -m app" in proc.stdout
+
+
+# --------------------------------------------------------------------------- cam table
+
+
+def test_schedule_writes_the_cam_table_of_resample(tmp_path, cycle_csv):
+    from pmc_core import resample
+    from pmc_core.io import csv_trajectory
+
+    out = tmp_path / "cam.csv"
+    args = ["-q", "schedule", str(cycle_csv), "--period", "0.001", "--csv", str(out)]
+    assert main(args) == 0
+    lines = _lines(out)
+    header = next(i for i, line in enumerate(lines) if not line.startswith("#"))
+    assert lines[header] == ",".join(
+        ["t"] + [f"{f}{i}" for f in ("psi", "psi_dot", "torque") for i in range(1, 5)]
+    )
+    assert any("units: t s; psi rad; psi_dot rad/s; torque N*m" in c for c in lines[:header])
+    table = np.loadtxt(out, delimiter=",", comments="#", skiprows=header + 1)
+    ref = resample(
+        schedule(csv_trajectory(cycle_csv.read_text()), critical_points="auto"), period=0.001
+    )
+    assert table.shape == (501, 13)  # 2 Hz: T = 0.5 s, both ends
+    np.testing.assert_array_equal(table[:, 0], ref.times)
+    np.testing.assert_array_equal(table[:, 1:5], ref.psi)
+    np.testing.assert_array_equal(table[:, 9:13], ref.torque)
+    # --samples, another field, rounding (--angle-unit applies to the input too)
+    args = ["-q", "schedule", str(cycle_csv), "--samples", "11", "--csv", str(out)]
+    assert main([*args, "--fields", "psi_ddot", "--decimals", "3"]) == 0
+    table = np.loadtxt(out, delimiter=",", comments="#", skiprows=5)
+    np.testing.assert_array_equal(table[:, 1:], np.round(ref.psi_ddot[::50], 3))
+
+
+def test_schedule_takes_a_motor_axis_log(tmp_path, cycle_csv, capsys):
+    from pmc_core import inverse_kinematics
+
+    tr = csv_trajectory(cycle_csv.read_text())
+    motors = tmp_path / "motors.csv"
+    rows = np.column_stack([tr.times, inverse_kinematics(tr.poses)])
+    motors.write_text(
+        "t,psi1,psi2,psi3,psi4\n" + "\n".join(",".join(map(repr, r)) for r in rows.tolist())
+    )
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    assert main(["-q", "schedule", str(cycle_csv), "-o", str(a)]) == 0
+    assert main(["-q", "schedule", str(motors), "--motors", "-o", str(b)]) == 0
+    ja, jb = json.loads(a.read_text()), json.loads(b.read_text())
+    np.testing.assert_allclose(jb["times"], ja["times"], rtol=0, atol=1e-9)
+
+
+def test_cam_table_options_are_checked(tmp_path, cycle_csv, capsys):
+    out = tmp_path / "cam.csv"
+    assert main(["-q", "schedule", str(cycle_csv), "--csv", str(out)]) == 2
+    assert "--csv needs --period or --samples" in _error(capsys)
+    assert main(["-q", "schedule", str(cycle_csv), "--period", "0.0007", "--csv", str(out)]) == 2
+    assert "period: 0.0007 s does not divide the duration 0.5 s" in _error(capsys)
+    args = ["-q", "schedule", str(cycle_csv), "--period", "0.001", "--csv", str(out)]
+    assert main([*args, "--fields", "psi,speed"]) == 2
+    assert "fields: 'speed' is not one of" in _error(capsys)
