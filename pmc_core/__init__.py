@@ -5,7 +5,8 @@ The model is described in ``docs/model.md``; equation numbers in docstrings are 
 
 Layers, each importing only those before it (an import-linter contract holds the line):
 ``errors, params, defaults, units, differentiation`` -> ``kinematics`` -> ``trajectory`` ->
-``dynamics`` -> ``scheduling`` -> ``topp`` -> ``control`` -> ``io`` -> ``plots`` -> ``cli``.
+``dynamics`` -> ``scheduling`` -> ``topp`` -> ``control`` -> ``identification`` -> ``io`` ->
+``plots`` -> ``cli``.
 """
 
 import warnings
@@ -70,6 +71,10 @@ _LAZY: dict[str, str] = {
     "control_sweep": "control",
     "design_lqr": "control",
     "simulate_closed_loop": "control",
+    "identify": "identification",
+    "Identification": "identification",
+    "excitation_trajectory": "identification",
+    "base_parameters": "identification",
 }
 
 
@@ -100,6 +105,7 @@ __all__ = [
     "TABLE1_POINTS",
     "CycleTimeEntry",
     "DimensionError",
+    "Identification",
     "JointProfiles",
     "MinimumCycleTime",
     "OpenLoopResult",
@@ -114,6 +120,7 @@ __all__ = [
     "UnreachablePoseError",
     "adept_cycle",
     "auto_critical_points",
+    "base_parameters",
     "bias_forces",
     "compare_toppra",
     "control_sweep",
@@ -122,8 +129,10 @@ __all__ = [
     "design_lqr",
     "drive_matrix",
     "energy",
+    "excitation_trajectory",
     "forward_dynamics",
     "forward_kinematics",
+    "identify",
     "inverse_dynamics",
     "inverse_kinematics",
     "jacobian",

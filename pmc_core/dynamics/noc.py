@@ -26,13 +26,47 @@ from ..params import PMCParameters
 
 Array = NDArray[np.float64]
 
-__all__ = ["COULOMB_SPEED", "LIMB_SIGN", "noc_torques"]
+__all__ = ["COULOMB_SPEED", "LIMB_SIGN", "LUMPED_NAMES", "lumped_parameters", "noc_torques"]
 
 
 #: Speed (rad/s) of the tanh smoothing of the optional Coulomb friction:
 #: ``tau_c = coulomb * tanh(psi_dot / COULOMB_SPEED)``.
 COULOMB_SPEED = 1.0e-2
 LIMB_SIGN = np.array([[1.0], [-1.0]])  # theta_i_dot = sign_i * g_i_dot (theta2 = 2 pi - g2)
+
+#: The constants the torque is linear in (docs/model.md section 3.5), the order of
+#: :func:`lumped_parameters`: ``c_arm`` enters only through the arm's first moment
+#: ``mc_arm = m_arm c_arm`` and its inertia about the drive axis ``I_arm_axis = I_arm +
+#: m_arm c_arm^2``; ``m_pm`` and ``payload`` only through ``m_platform``.
+LUMPED_NAMES: tuple[str, ...] = (
+    "J_screw",
+    "m_arm",
+    "mc_arm",
+    "I_arm_axis",
+    "m_forearm",
+    "m_nut",
+    "m_platform",
+    "I_pm",
+    "b_motor",
+)
+
+
+def lumped_parameters(P: PMCParameters) -> Array:
+    """The values (9,) of :data:`LUMPED_NAMES` for a parameter set."""
+    ma, ca = P.m_arm, P.c_arm
+    return np.array(
+        [
+            P.J_screw,
+            ma,
+            ma * ca,
+            P.I_arm + ma * ca * ca,
+            P.m_forearm,
+            P.m_nut,
+            P.m_platform,
+            P.I_pm,
+            P.b_motor,
+        ]
+    )
 
 
 def noc_torques(
@@ -44,11 +78,19 @@ def noc_torques(
     fext: Array | None,
     friction: bool,
     coulomb: float,
+    lumped: Array | None = None,
 ) -> Array:
-    """Motor torques (N, 4) by the projected-acceleration form of the NOC (module doc)."""
+    """Motor torques (N, 4) by the projected-acceleration form of the NOC (module doc).
+
+    The inertial and friction constants are read from ``lumped`` (the (9,) values of
+    :data:`LUMPED_NAMES`, default those of ``P``): the torque is linear in them, which the
+    regressor of :mod:`pmc_core.identification` uses; ``P`` then gives only the geometry.
+    """
     k = P.q / TWO_PI
-    r, ca, l2 = P.r, P.c_arm, P.l * P.l
-    ma, mf, mn, mp = P.m_arm, P.m_forearm, P.m_nut, P.m_platform
+    r, l2 = P.r, P.l * P.l
+    J, ma, mca, Iax, mf, mn, mp, Ipm, b = (
+        lumped_parameters(P) if lumped is None else np.asarray(lumped, dtype=float)
+    )
     If = mf * l2 / 12.0
     A, B = TWO_PI / P.p, P.G
     X, Xd, Xdd = x.T, xd.T, xdd.T
@@ -66,17 +108,12 @@ def noc_torques(
     fh = (0.5 * mf) * (hdd + r * gdd * c - rg2 * s) + mf * grav  # m_f (a_h + g)
     tf = (If / (l2 * l2)) * (Dw * L.Dh_dd - Dh * L.Dw_dd)  # I_f rho_dd / l^2
     # generalized force on the elbow angle g: arm (about the drive axis) + forearm
-    Qg = (
-        (P.I_arm + ma * ca * ca) * gdd
-        + (ma * ca) * grav * c
-        + (0.5 * r) * (c * fh - s * fw)
-        - (r * tf) * (Dw * c + Dh * s)
-    )
+    Qg = Iax * gdd + mca * grav * c + (0.5 * r) * (c * fh - s * fw) - (r * tf) * (Dw * c + Dh * s)
     # on the nut coordinates (w, h) of the limb: forearm, nut, peppermill
     Qw = 0.5 * fw - Dh * tf
     Qh = 0.5 * fh + Dw * tf + mn * (hdd + grav)
     Fz = mp * (Xdd[2] + grav)
-    Fphi = P.I_pm * Xdd[3]
+    Fphi = Ipm * Xdd[3]
     Fu = (ma + mf + 2.0 * mn + mp) * Xdd[:2]  # axial/translation
     if fext is not None:
         Fe = fext.T
@@ -94,13 +131,13 @@ def noc_torques(
     Qt = LIMB_SIGN * (Qg + r * Dn * Fh_Dh)
     # tau = J_C^-T Q_d + J_screw psi_ddot + b psi_dot: per drive psi_L,R = +-A u + B theta
     udd, tdd = Xdd[:2], LIMB_SIGN * gdd
-    Dl = Qu / (2.0 * A) + (P.J_screw * A) * udd
-    S = Qt / (2.0 * B) + (P.J_screw * B) * tdd
-    if friction and (P.b_motor != 0.0 or coulomb != 0.0):
+    Dl = Qu / (2.0 * A) + (J * A) * udd
+    S = Qt / (2.0 * B) + (J * B) * tdd
+    if friction and (b != 0.0 or coulomb != 0.0):
         ud, td = Xd[:2], LIMB_SIGN * gd
-        if P.b_motor != 0.0:
-            Dl = Dl + (P.b_motor * A) * ud
-            S = S + (P.b_motor * B) * td
+        if b != 0.0:
+            Dl = Dl + (b * A) * ud
+            S = S + (b * B) * td
         if coulomb != 0.0:
             tl = coulomb * np.tanh((A * ud + B * td) / COULOMB_SPEED)
             tr = coulomb * np.tanh((B * td - A * ud) / COULOMB_SPEED)
