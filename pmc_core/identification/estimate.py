@@ -55,8 +55,11 @@ EDGE_CUTOFF_PERIODS = 2.0
 #: Fewest samples left for the fit after trimming and decimating.
 MIN_FIT_SAMPLES = 20
 #: A base parameter is not determined by the log when its pivoted-QR diagonal (columns scaled
-#: by the prior's values, rows weighted) is below this fraction of the largest.
-RANK_RTOL = 1e-6
+#: by the prior's values: each a torque contribution) is below this fraction of the largest:
+#: the part of its torque no other parameter explains is then under 1e-4 of the dominant one,
+#: below any torque sensor's noise, and filtering a motion that lacks a coordinate leaves a
+#: residue of about 1e-6 in its column.
+RANK_RTOL = 1e-4
 
 #: What no motion tells apart (docs/model.md section 3.5), by the member that keeps the
 #: prior's value.
