@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -10,8 +11,9 @@ from typing import Any
 
 import numpy as np
 
+from ..identification.estimate import identify
 from ..io import json as io_json
-from ..io.csv import to_csv
+from ..io.csv import read_log_csv, to_csv
 from ..io.json import plain
 from ..scheduling.result import ScheduleResult
 from ..scheduling.schedule import schedule
@@ -40,7 +42,12 @@ __all__ = [
     "run_sweep",
     "cmd_sweep",
     "cmd_figures",
+    "cmd_identify",
+    "ROBOT_NAME",
 ]
+
+#: A robot profile's name (the service's rule): 1-64 characters of ``[A-Za-z0-9._-]``.
+ROBOT_NAME = re.compile(r"[A-Za-z0-9._-]{1,64}")
 
 
 def schedule_json(result: ScheduleResult) -> dict[str, Any]:
@@ -241,3 +248,46 @@ def cmd_figures(args: argparse.Namespace) -> int:
             print(p)
     say(args, f"{len(written)} of {len(plots.PAPER_FIGURES)} figures in {out}/")
     return EXIT_OK if not failed else EXIT_FAILED
+
+
+def _identify_robot(args: argparse.Namespace) -> tuple[str | None, argparse.Namespace]:
+    """Split ``--robot``: ``NAME=VALUE`` items are the prior's overrides, one bare item is
+    the profile's name (as ``--name``, which wins)."""
+    items = list(args.robot or [])
+    names = [i for i in items if "=" not in i]
+    if len(names) > 1:
+        raise CliError(f"--robot: one profile name at most, got {', '.join(names)}")
+    name = args.name or (names[0] if names else None)
+    if name is not None and not ROBOT_NAME.fullmatch(name):
+        raise CliError(f"--name {name!r}: expected 1-64 characters of A-Z a-z 0-9 . _ -")
+    prior_args = argparse.Namespace(robot=[i for i in items if "=" in i], payload=args.payload)
+    return name, prior_args
+
+
+def cmd_identify(args: argparse.Namespace) -> int:
+    name, prior_args = _identify_robot(args)
+    prior = robot_of(prior_args)
+    t, psi, tau = read_log_csv(args.input, angle_unit=args.angle_unit)
+    res = identify(t, psi, tau, params=prior, cutoff_hz=args.cutoff)
+    source = Path(args.input).name
+    description = (
+        f"identified from {source} ({len(t)} samples at {1.0 / res.period:.6g} Hz, "
+        f"cutoff {res.cutoff_hz:.6g} Hz, condition number {res.condition_number:.4g})"
+    )
+    out = {
+        "identification": io_json.identification_json(res),
+        "robot": {
+            "name": name,
+            "put": f"/v1/robots/{name}" if name else None,
+            "body": io_json.profile_body(res.parameters, description),
+        },
+    }
+    write_json(out, args.output)
+    rel = res.relative_std_errors
+    for k, v in res.base.items():
+        say(args, f"{k:>10} = {v:.6g} +- {100 * rel[k]:.2g} %")
+    for k in res.unidentifiable:
+        say(args, f"{k:>10}: not identifiable from the log, the prior's value kept")
+    if args.output not in (None, "-"):
+        say(args, f"wrote {args.output}: {res.status.value}, {res.samples} samples in the fit")
+    return EXIT_OK

@@ -12,6 +12,7 @@ from .commands import (
     cmd_adept,
     cmd_compare,
     cmd_figures,
+    cmd_identify,
     cmd_schedule,
     cmd_simulate,
     cmd_sweep,
@@ -134,8 +135,28 @@ def _figures(command: Adder) -> None:
     p.set_defaults(func=cmd_figures)
 
 
+def _identify(command: Adder) -> None:
+    p = command("identify", help="identify the robot's base parameters from a motor log")
+    p.add_argument("input", help="log CSV: t,psi1,psi2,psi3,psi4,tau1,tau2,tau3,tau4")
+    p.add_argument(
+        "--robot",
+        action="append",
+        metavar="NAME=VALUE | PROFILE",
+        help="the prior: override a robot parameter (repeatable); a bare name (no '=') is "
+        "the profile's name, as --name",
+    )
+    p.add_argument("--payload", type=float, help="payload at C while logging (kg)")
+    p.add_argument("--name", help="profile name for the PUT /v1/robots/{name} body")
+    p.add_argument("--cutoff", type=float, help="low-pass cutoff (Hz; default the library's)")
+    p.add_argument(
+        "--angle-unit", choices=("rad", "deg"), default="rad", help="unit of psi (default rad)"
+    )
+    p.add_argument("-o", "--output", help="report JSON (- or default: stdout)")
+    p.set_defaults(func=cmd_identify)
+
+
 #: The subcommands, in the order ``pmc --help`` lists them.
-COMMANDS = (_adept, _schedule, _compare, _simulate, _sweep, _figures)
+COMMANDS = (_adept, _schedule, _compare, _simulate, _sweep, _figures, _identify)
 
 
 def build_parser() -> argparse.ArgumentParser:

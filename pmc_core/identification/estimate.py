@@ -15,7 +15,6 @@ from enum import StrEnum
 import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
-from scipy.signal import butter, sosfiltfilt
 
 from ..dynamics.inputs import wrench_force
 from ..dynamics.noc import LUMPED_NAMES, noc_torques
@@ -266,6 +265,8 @@ def identify(
             field="times",
         )
     fext = wrench_force(wrench, n)
+    from scipy.signal import butter, sosfiltfilt  # heavy: loaded by the first identification
+
     sos = butter(FILTER_ORDER, fc, fs=1.0 / period, output="sos")
     qf = sosfiltfilt(sos, q, axis=0)
     tauf = sosfiltfilt(sos, tau, axis=0)[sel]

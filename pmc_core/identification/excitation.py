@@ -9,7 +9,6 @@ import math
 
 import numpy as np
 import scipy.linalg
-import scipy.optimize
 from numpy.typing import NDArray
 
 from ..dynamics.inverse import inverse_dynamics
@@ -221,6 +220,8 @@ def excitation_trajectory(
     def fun(z: Array) -> tuple[float, Array]:
         f = _objectives(np.vstack((z, z + eye)), *args)
         return float(f[0]), (f[1:] - f[0]) / _FD_STEP
+
+    import scipy.optimize  # heavy: loaded by the first excitation motion
 
     sol = scipy.optimize.minimize(
         fun, z0, jac=True, method="L-BFGS-B", options={"maxiter": _MAXITER}

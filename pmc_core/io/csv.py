@@ -25,13 +25,17 @@ from numpy.typing import NDArray
 
 from ..defaults import COS_BETA_MAX
 from ..errors import ParameterError, PmcError, TrajectoryError
+from ..identification.estimate import check_log
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
-from ..units import AngleUnit, LengthUnit, pose_scale
+from ..units import ANGLE_TO_RAD, AngleUnit, LengthUnit, pose_scale
 
 __all__ = [
     "CSV_HEADER",
     "CsvError",
+    "LOG_CSV_HEADER",
+    "parse_log_csv",
+    "read_log_csv",
     "parse_csv",
     "csv_trajectory",
     "rows_trajectory",
@@ -285,3 +289,97 @@ def write_csv(
         to_csv(trajectory.times, trajectory.poses, length_unit=length_unit, angle_unit=angle_unit),
         encoding="utf-8",
     )
+
+
+#: The columns of a motor log (:func:`parse_log_csv`), in order.
+LOG_CSV_HEADER = ("t", "psi1", "psi2", "psi3", "psi4", "tau1", "tau2", "tau3", "tau4")
+
+
+def parse_log_csv(
+    text: str | Iterable[str], *, angle_unit: AngleUnit = "rad", source: str = "csv"
+) -> tuple[Array, Array, Array]:
+    """A motor log: header ``t,psi1,psi2,psi3,psi4,tau1,tau2,tau3,tau4``, one sample a line.
+
+    ``t`` in s, the motor angles in ``angle_unit`` (rad or deg), the motor torques in N m
+    (motor order ``1L, 1R, 2L, 2R``). Blank and ``#`` lines are skipped. The log's own checks
+    (:func:`pmc_core.identification.check_log`: finite values, a fixed period, enough
+    samples) run here, so every error names the line of the file.
+
+    Returns
+    -------
+    times (N,), psi (N, 4) in rad, torque (N, 4)
+
+    Raises
+    ------
+    CsvError
+        The message starts with ``<source> line <n>:``.
+    """
+    if angle_unit not in ANGLE_TO_RAD:
+        raise CsvError(f"angle_unit: expected rad or deg, got {angle_unit!r}", line=None)
+    lines_in = text.splitlines() if isinstance(text, str) else text
+    width = len(LOG_CSV_HEADER)
+    header_seen = False
+    rows: list[list[float]] = []
+    numbers: list[int] = []
+    for n, raw in enumerate(lines_in, start=1):
+        line = raw.strip().lstrip("\ufeff") if n == 1 else raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        cells = [c.strip() for c in line.split(",")]
+        if not header_seen:
+            if tuple(c.lower() for c in cells) != LOG_CSV_HEADER:
+                raise CsvError(
+                    f"expected the header {','.join(LOG_CSV_HEADER)!r}, found {line[:60]!r}",
+                    line=n,
+                    source=source,
+                )
+            header_seen = True
+            continue
+        if len(cells) != width:
+            raise CsvError(
+                f"expected {width} values ({','.join(LOG_CSV_HEADER)}), found {len(cells)}",
+                line=n,
+                source=source,
+            )
+        values = []
+        for name, cell in zip(LOG_CSV_HEADER, cells, strict=True):
+            try:
+                v = float(cell)
+            except ValueError:
+                raise CsvError(
+                    f"column {name}: {cell[:30]!r} is not a number", line=n, source=source
+                ) from None
+            if not math.isfinite(v):
+                raise CsvError(f"column {name}: {cell!r} is not finite", line=n, source=source)
+            values.append(v)
+        rows.append(values)
+        numbers.append(n)
+    if not header_seen:
+        raise CsvError(
+            f"empty file: expected the header {','.join(LOG_CSV_HEADER)!r}", line=1, source=source
+        )
+    data = np.array(rows, dtype=float).reshape(-1, width)
+    lines = np.array(numbers, dtype=int)
+    try:
+        t, psi, tau, _ = check_log(data[:, 0], data[:, 1:5] * ANGLE_TO_RAD[angle_unit], data[:, 5:])
+    except PmcError as exc:
+        idx = exc.index
+        line_no = (
+            int(lines[idx])
+            if idx is not None and 0 <= idx < len(lines)
+            else (int(lines[-1]) if len(lines) else None)
+        )
+        raise CsvError(
+            exc.message, line=line_no, source=source, field=exc.field, index=idx
+        ) from exc
+    return t, psi, tau
+
+
+def read_log_csv(path: str | Path, *, angle_unit: AngleUnit = "rad") -> tuple[Array, Array, Array]:
+    """:func:`parse_log_csv` of a file (errors start with ``<path> line <n>:``)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source=str(p)) from None
+    return parse_log_csv(text, angle_unit=angle_unit, source=str(p))

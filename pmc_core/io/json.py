@@ -16,6 +16,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..identification.estimate import Identification
+from ..identification.regressor import BASE_UNITS
+from ..params import DEFAULT_PARAMETERS, PMCParameters
 from ..scheduling.measures import LimitCheck, Limits, OptimizerInfo, PeakStats, RmsStats
 from ..scheduling.result import ScheduleResult
 from ..units import pose_scale
@@ -30,6 +33,8 @@ __all__ = [
     "SIMULATION_SERIES",
     "comparison_json",
     "cycle_time_json",
+    "identification_json",
+    "profile_body",
     "optimizer_json",
     "plain",
     "schedule_json",
@@ -291,6 +296,44 @@ def simulation_json(
         for name in SIMULATION_SERIES
     }
     return body
+
+
+def identification_json(result: Identification) -> dict[str, Any]:
+    """An :class:`~pmc_core.identification.Identification`: each base parameter with its
+    value, standard error and unit, the fit's figures, what the log cannot tell apart and the
+    full parameter set (SI)."""
+    return {
+        "status": result.status.value,
+        "message": result.message,
+        "base": {
+            k: {"value": v, "std_error": result.std_errors[k], "unit": BASE_UNITS[k]}
+            for k, v in result.base.items()
+        },
+        "condition_number": _finite_or_none(result.condition_number),
+        "residual_rms": result.residual_rms,
+        "weights": result.weights,
+        "unidentifiable": dict(result.unidentifiable),
+        "parameters": result.parameters.to_dict(),
+        "cutoff_hz": result.cutoff_hz,
+        "period": result.period,
+        "samples": result.samples,
+    }
+
+
+def profile_body(
+    params: PMCParameters, description: str, defaults: PMCParameters = DEFAULT_PARAMETERS
+) -> dict[str, Any]:
+    """The body of ``PUT /v1/robots/{name}``: the parameters that differ from ``defaults``
+    (overrides, by the names of docs/model.md section 4) and a description."""
+    base, new = defaults.to_dict(), params.to_dict()
+    return {
+        "parameters": {k: v for k, v in new.items() if v != base[k]},
+        "description": description,
+    }
+
+
+def _finite_or_none(v: float) -> float | None:
+    return v if math.isfinite(v) else None
 
 
 def plain(obj: Any) -> Any:

@@ -351,3 +351,64 @@ def test_python_m_pmc_core_prints_the_summary_and_starts_no_server():
     ref = schedule(adept_cycle(), basis="torque").peaks["torque"]
     assert f"({100 * ref.reduction:.1f} % lower)" in lines[1]
     assert "python -m app" in proc.stdout
+
+
+def _log_csv(path, params, deg=False, noise=0.0):
+    """A motor log of the excitation motion with the torques of robot ``params``."""
+    from pmc_core import excitation_trajectory, motor_torques
+
+    tr = excitation_trajectory(6.0, period=2e-3)
+    tau = motor_torques(tr, params=params)
+    tau = tau + noise * np.random.default_rng(0).normal(size=tau.shape)
+    psi = np.degrees(tr.joints.psi) if deg else tr.joints.psi
+    lines = ["t,psi1,psi2,psi3,psi4,tau1,tau2,tau3,tau4"]
+    rows = zip(tr.times, psi, tau, strict=True)
+    lines += [",".join(f"{v:.17g}" for v in (t, *p, *q)) for t, p, q in rows]
+    path.write_text("\n".join(lines) + "\n")
+    return tr
+
+
+def test_identify_writes_the_report_and_a_robot_profile_body(tmp_path, capsys):
+    from pmc_core import PMCParameters, base_parameters
+
+    truth = PMCParameters(m_pm=2.0, b_motor=3e-4, payload=0.5)
+    log = tmp_path / "log.csv"
+    _log_csv(log, truth, deg=True)
+    out = tmp_path / "id.json"
+    argv = ["identify", str(log), "--robot", "cell-7", "--robot", "payload=0.5"]
+    assert main([*argv, "--angle-unit", "deg", "-o", str(out), "-q"]) == 0
+    body = json.loads(out.read_text())
+    rep = body["identification"]
+    for k, v in base_parameters(truth).items():
+        assert rep["base"][k]["value"] == pytest.approx(v, rel=1e-2), k
+    assert body["robot"]["name"] == "cell-7" and body["robot"]["put"] == "/v1/robots/cell-7"
+    put = body["robot"]["body"]
+    assert put["description"].startswith("identified from log.csv")
+    assert put["parameters"]["payload"] == 0.5  # the prior's, kept
+    assert put["parameters"]["m_pm"] == pytest.approx(2.0, rel=1e-2)
+    assert "tau_max" not in put["parameters"]  # only what differs from the defaults
+    assert set(rep["unidentifiable"]) >= {"I_arm", "m_nut", "payload"}
+    # --name wins over a bare --robot; without a name the body is still there
+    assert main(["identify", str(log), "--angle-unit", "deg", "--name", "x.y", "-q"]) == 0
+    assert json.loads(capsys.readouterr().out)["robot"]["name"] == "x.y"
+
+
+def test_identify_bad_log_names_the_line(tmp_path, capsys):
+    from pmc_core import PMCParameters
+
+    log = tmp_path / "log.csv"
+    _log_csv(log, PMCParameters())
+    lines = log.read_text().splitlines()
+    lines[41] = lines[41].replace(lines[41].split(",")[3], "nan", 1)
+    log.write_text("\n".join(lines))
+    assert main(["identify", str(log)]) == 2
+    assert "log.csv line 42: column psi3: 'nan' is not finite" in capsys.readouterr().err
+    _log_csv(log, PMCParameters())
+    lines = log.read_text().splitlines()
+    t, rest = lines[101].split(",", 1)
+    lines[101] = f"{float(t) + 1e-3!r},{rest}"  # one step of 3 ms among 2 ms ones
+    log.write_text("\n".join(lines))
+    assert main(["identify", str(log)]) == 2
+    assert "log.csv line 102: times[100]" in capsys.readouterr().err
+    assert main(["identify", str(log), "--robot", "a", "--robot", "b"]) == 2
+    assert main(["identify", str(log), "--name", "bad name"]) == 2
