@@ -5,7 +5,8 @@ The model is described in ``docs/model.md``; equation numbers in docstrings are 
 
 Layers, each importing only those before it (an import-linter contract holds the line):
 ``errors, params, defaults, units, differentiation`` -> ``kinematics`` -> ``trajectory`` ->
-``dynamics`` -> ``scheduling`` -> ``topp`` -> ``control`` -> ``io`` -> ``plots`` -> ``cli``.
+``dynamics`` -> ``scheduling`` -> ``topp`` -> ``control`` -> ``identification`` -> ``io`` ->
+``plots`` -> ``cli``.
 """
 
 import warnings
@@ -79,6 +80,10 @@ _LAZY: dict[str, str] = {
     "control_sweep": "control",
     "design_lqr": "control",
     "simulate_closed_loop": "control",
+    "identify": "identification",
+    "Identification": "identification",
+    "excitation_trajectory": "identification",
+    "base_parameters": "identification",
 }
 
 
@@ -114,6 +119,7 @@ __all__ = [
     "TABLE1_POINTS",
     "CycleTimeEntry",
     "DimensionError",
+    "Identification",
     "JointProfiles",
     "MinimumCycleTime",
     "OpenLoopResult",
@@ -129,6 +135,7 @@ __all__ = [
     "UnreachablePoseError",
     "adept_cycle",
     "auto_critical_points",
+    "base_parameters",
     "bias_forces",
     "check_axis_limits",
     "compare_toppra",
@@ -138,8 +145,10 @@ __all__ = [
     "design_lqr",
     "drive_matrix",
     "energy",
+    "excitation_trajectory",
     "forward_dynamics",
     "forward_kinematics",
+    "identify",
     "inverse_dynamics",
     "inverse_kinematics",
     "jacobian",
