@@ -60,12 +60,11 @@ def main() -> None:
         row += f"{np.abs(motor_torques(tr)).max() / bound:>9.3f}"
         row += f"{peak(schedule(tr), tr.poses) / bound:>9.3f}"
         for cap in CAPS:
-            res = optimal_schedule(tr, max_jerk_ratio=cap)
-            s = res.optimizer.compute_s
+            s, res = timed(lambda: optimal_schedule(tr, max_jerk_ratio=cap), 1)
             flag = "" if res.status == "optimal" else "*"
             row += f"{peak(res, tr.poses) / bound:>9.3f}{flag:1}({s:4.2f})  "
         print(row)
-    print("* = not 'optimal' (improved within the time limit, or auto kept)")
+    print("* = not 'optimal' (improved within the iteration budget, or auto kept)")
 
     print("\nminimum cycle time, default motors (10 N m, 628 rad/s)")
     for cap in (None, 2.0):
@@ -75,7 +74,7 @@ def main() -> None:
         for name, e in mct.methods.items():
             print(f"    {name:<22}{e.status:<14}T = {e.cycle_time:.5f} s  "
                   f"({e.frequency:.3f} Hz)  binding {e.binding}  within {e.within_limits}  "
-                  f"{e.compute_ms:7.0f} ms")  # fmt: skip
+                  f"{mct.method_ms[name]:7.0f} ms")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -48,8 +48,8 @@ def main() -> None:
         f"whole comparison, 1 Hz, gridpoints={DEFAULT_GRIDPOINTS}: {t_all * 1e3:.0f} ms "
         f"(target <= 2000 ms)"
     )
-    for k, m in r.methods.items():  # of the last run
-        print(f"  {k:22s} {m.compute_ms:7.1f} ms")
+    for k, ms in r.method_ms.items():  # of the last run
+        print(f"  {k:22s} {ms:7.1f} ms")
 
     path, _ = segment_path(tr, 0, 500)
     grid = np.linspace(0.0, 1.0, 1000)

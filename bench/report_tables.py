@@ -57,7 +57,7 @@ def section_toppra() -> None:
             print(
                 f"{f:>3.0f} {name:<22} {m.status:<8} {m.duration or float('nan'):>10.6f} "
                 f"{dense:>9} {mx(m.peak_torque_grid):>9} {mx(m.peak_speed):>7} "
-                f"{mx(m.peak_jerk):>9} {m.compute_ms:>6.0f}"
+                f"{mx(m.peak_jerk):>9} {c.method_ms.get(name, float('nan')):>6.0f}"
             )
         print(f"    ct_auto / bound = {c.ct_auto_over_bound:.3f}   (* = the bound's value)")
 
@@ -91,7 +91,7 @@ def section_cycle() -> None:
         ct = f"{e.cycle_time:.5f}" if e.cycle_time else "-"
         print(
             f"  {name:<22} {e.status:<14} T = {ct:>8} s  binding {e.binding}  "
-            f"({e.compute_ms:.0f} ms) {e.message[:60]}"
+            f"({m.method_ms.get(name, float('nan')):.0f} ms) {e.message[:60]}"
         )
 
 

@@ -13,10 +13,11 @@ __all__ = [
     "MIN_SAMPLES",
     "AUTO_GAIN",
     "AUTO_GAIN_TORQUE",
-    "DEFAULT_TIME_LIMIT",
+    "DEFAULT_MAX_ITERATIONS",
+    "MAX_ITERATIONS_LIMIT",
     "DEFAULT_KNOTS",
     "CT_MIN",
-    "CYCLE_TIME_LIMIT",
+    "CYCLE_TIME_MAX_ITERATIONS",
     "DEFAULT_GRIDPOINTS",
     "MIN_SEGMENT_INTERVALS",
     "MAX_GRIDPOINTS",
@@ -53,18 +54,24 @@ AUTO_GAIN_TORQUE = 0.35
 
 # --- optimal C_t (pmc_core.scheduling.optimal)
 
-#: Compute budget of one optimisation (s): IPOPT's ``max_wall_time`` and ``max_cpu_time``.
-DEFAULT_TIME_LIMIT = 2.0
+#: Iteration budget of one optimal C_t solve: IPOPT's ``max_iter``. The solve stops on it,
+#: never on the wall clock, so an answer does not depend on the machine's load. The Adept
+#: cycle converges in 40-50 iterations at 1-4 Hz, with or without a jerk cap
+#: (bench/bench_optimal.py); 200 leaves four times that.
+DEFAULT_MAX_ITERATIONS = 200
+#: Largest accepted ``max_iterations`` (of the optimal C_t and of the minimum cycle time).
+MAX_ITERATIONS_LIMIT = 3000
 #: Coefficients of the spline form (uniform knots). 40 brings the Adept cycle within 2 %
-#: of the TOPP-RA bound at 1-4 Hz in well under the time limit (bench/bench_optimal.py).
+#: of the TOPP-RA bound at 1-4 Hz (bench/bench_optimal.py).
 DEFAULT_KNOTS = 40
 #: Default lower bound on C_t: the scheduled steps stay positive (``C_t > 0``).
 CT_MIN = 1e-2
 
 # --- minimum cycle time (pmc_core.topp.cycle_time)
 
-#: Default compute budget of the ``ct_optimal`` solve (s).
-CYCLE_TIME_LIMIT = 5.0
+#: Iteration budget of the ``ct_optimal`` solve (IPOPT's ``max_iter``); the Adept cycle
+#: converges in 40-75 iterations at 1-4 Hz, with or without a jerk cap.
+CYCLE_TIME_MAX_ITERATIONS = 300
 
 # --- TOPP-RA comparison (pmc_core.topp)
 
@@ -75,7 +82,8 @@ DEFAULT_GRIDPOINTS = 1000
 MIN_SEGMENT_INTERVALS = 20
 #: Largest accepted ``gridpoints``.
 MAX_GRIDPOINTS = 20000
-#: Default compute budget per comparison (s).
+#: Default wall-clock budget per comparison (s). It only aborts (ComputeLimitError, HTTP 504):
+#: every answered comparison stops on iteration counts, never on the clock.
 DEFAULT_COMPUTE_LIMIT = 10.0
 #: Default discretisation scheme of toppra: constraints at the start of each grid interval.
 DEFAULT_DISCRETIZATION: Final = "collocation"

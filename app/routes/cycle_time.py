@@ -25,6 +25,7 @@ router = APIRouter(tags=["cycle time"], route_class=FastJSONRoute)
     responses={
         413: {"model": ErrorBody, "description": "body or sample count over the limit"},
         422: {"model": ErrorBody, "description": "invalid trajectory, pose or option"},
+        504: {"model": ErrorBody, "description": "the TOPP-RA solve's compute budget ran out"},
     },
 )
 async def minimum_cycle_time_route(

@@ -57,7 +57,9 @@ class CompareToppraRequest(ScheduleRequest):
         DEFAULT_COMPUTE_LIMIT,
         gt=0.0,
         le=MAX_COMPUTE_LIMIT,
-        description="compute budget (s); exceeding it answers 504",
+        description="wall-clock budget (s); exceeding it answers 504. It never changes an "
+        "answered comparison: every method stops on an iteration count (max_iterations for "
+        "'optimal')",
     )
 
 
@@ -83,7 +85,6 @@ class CompareMethod(BaseModel):
         description="peak |motor jerk| per motor (units.angle per s^3); for TOPP-RA "
         "(piecewise-constant sdd) a difference quotient at the dense sampling",
     )
-    compute_ms: float
     value: float | None = Field(None, description="min_peak_bound: the bound (N*m)")
     optimal_duration: float | None = Field(
         None, description="time-optimal duration under the limits (s), where computed"
@@ -118,7 +119,6 @@ class CompareToppraResponse(BaseModel):
     )
     friction: str = Field(..., description="how viscous friction is treated")
     discretization: str
-    compute_ms: float
     methods: dict[str, CompareMethod] = Field(
         ...,
         description="ct_auto, ct_given (when points are given), toppra_time_optimal, "

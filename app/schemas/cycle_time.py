@@ -8,19 +8,20 @@ from __future__ import annotations
 
 from pydantic import BaseModel, Field
 
-from pmc_core.defaults import COS_BETA_MAX, CYCLE_TIME_LIMIT, DEFAULT_KNOTS
+from pmc_core.defaults import (
+    COS_BETA_MAX,
+    CYCLE_TIME_MAX_ITERATIONS,
+    DEFAULT_KNOTS,
+    MAX_ITERATIONS_LIMIT,
+)
 
 from .common import MotorLimits, RequestModel, Trajectory, Units, Vec6
 
 __all__ = [
-    "MAX_TIME_LIMIT",
     "CycleTimeMethod",
     "MinimumCycleTimeRequest",
     "MinimumCycleTimeResponse",
 ]
-
-#: Largest compute budget of the optimal solve a request may ask for (s).
-MAX_TIME_LIMIT = 30.0
 
 
 class MinimumCycleTimeRequest(RequestModel):
@@ -57,9 +58,12 @@ class MinimumCycleTimeRequest(RequestModel):
         DEFAULT_KNOTS, ge=4, le=400,
         description="spline coefficients of the optimal C_t",
     )  # fmt: skip
-    time_limit: float = Field(
-        CYCLE_TIME_LIMIT, gt=0.0, le=MAX_TIME_LIMIT,
-        description="compute budget of the optimal solve (s)",
+    max_iterations: int = Field(
+        CYCLE_TIME_MAX_ITERATIONS, ge=1, le=MAX_ITERATIONS_LIMIT,
+        description="iteration budget of the optimal C_t solve (IPOPT's max_iter), "
+        f"default {CYCLE_TIME_MAX_ITERATIONS}, 1-{MAX_ITERATIONS_LIMIT}; when it runs out "
+        "ct_optimal is not_converged. The solve never stops on the wall clock, so the same "
+        "request gives the same numbers on an idle and on a loaded server",
     )  # fmt: skip
     toppra: bool = Field(True, description="include TOPP-RA's time-optimal duration")
 
@@ -77,7 +81,6 @@ class CycleTimeMethod(BaseModel):
     )
     binding: str | None = Field(None, description="the limit reached: torque, speed or both")
     within_limits: bool | None = None
-    compute_ms: float
 
 
 class MinimumCycleTimeResponse(BaseModel):
@@ -88,5 +91,4 @@ class MinimumCycleTimeResponse(BaseModel):
     )
     torque_limit: list[float] = Field(..., description="N*m, per motor")
     velocity_limit: list[float] = Field(..., description="rad/s, per motor")
-    compute_ms: float
     units: Units

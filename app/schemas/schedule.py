@@ -11,6 +11,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, Field
 
 from pmc_core import PoseTrajectory, schedule
+from pmc_core.defaults import MAX_ITERATIONS_LIMIT
 
 from .common import (
     EXAMPLE_TRAJECTORY,
@@ -67,6 +68,15 @@ class ScheduleRequest(RequestModel):
         gt=0.0,
         description="'optimal' only: cap on the peak motor jerk relative to the unscheduled "
         "trajectory's",
+    )
+    max_iterations: int = Field(
+        SCHEDULE_DEFAULTS["max_iterations"],
+        ge=1,
+        le=MAX_ITERATIONS_LIMIT,
+        description="'optimal' only: iteration budget of the solve (IPOPT's max_iter), default "
+        f"{SCHEDULE_DEFAULTS['max_iterations']}, 1-{MAX_ITERATIONS_LIMIT}; when it runs out "
+        "the status is 'improved' or 'not_improved'. The solve never stops on the wall clock, "
+        "so the same request gives the same numbers on an idle and on a loaded server",
     )
     basis: Basis = Field(SCHEDULE_DEFAULTS["basis"], description="signal the automatic rule lowers")
     robot: dict[str, float] = Field(

@@ -50,6 +50,7 @@ def compare_request(req: CompareToppraRequest, *, max_samples: int) -> ToppraCom
         basis=req.basis,
         gain=req.gain,
         max_jerk_ratio=req.max_jerk_ratio,
+        max_iterations=req.max_iterations,
     )
 
 

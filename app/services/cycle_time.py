@@ -34,7 +34,8 @@ def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) ->
     r = minimum_cycle_time(
         trajectory, params=params, wrench=optional_array(req.wrench),
         torque_limit=req.torque_limit, velocity_limit=req.velocity_limit,
-        max_jerk_ratio=req.max_jerk_ratio, knots=req.knots, time_limit=req.time_limit,
+        max_jerk_ratio=req.max_jerk_ratio, knots=req.knots,
+        max_iterations=req.max_iterations,
         toppra=req.toppra,
     )  # fmt: skip
     return encode(encode_cycle_time(r, req))

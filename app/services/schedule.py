@@ -39,6 +39,7 @@ def schedule_request(req: ScheduleRequest, *, max_samples: int) -> ScheduleResul
         wrench=optional_array(req.wrench),
         gain=req.gain,
         max_jerk_ratio=req.max_jerk_ratio,
+        max_iterations=req.max_iterations,
     )
 
 

@@ -1,7 +1,10 @@
 """The one JSON encoding of every result: what the service answers and the CLI writes.
 
 Each function turns a library result into plain containers (dict, list, float, int, str, bool,
-``None``) and numpy arrays, with the field names of the service's answers. Quantities are SI;
+``None``) and numpy arrays, with the field names of the service's answers. No wall-clock time
+is encoded: an answer's numbers are the same on an idle and on a loaded machine (the service
+puts the timings, e.g. :attr:`~pmc_core.topp.ToppraComparison.method_ms`, in its ``meta``).
+Quantities are SI;
 angles (motor angles and their rates, pose angles) are in ``angle_unit``. The service adds
 only its envelope (the request's own poses echoed back) and encodes with orjson; the CLI
 turns the arrays into lists (:func:`plain`) and writes with :mod:`json`.
@@ -174,7 +177,6 @@ def _method(m: MethodResult, a: float) -> dict[str, Any]:
         "peak_torque_grid": m.peak_torque_grid,
         "peak_speed": None if m.peak_speed is None else m.peak_speed * a,
         "peak_jerk": None if m.peak_jerk is None else m.peak_jerk * a,
-        "compute_ms": m.compute_ms,
         "value": m.value,
         "optimal_duration": m.optimal_duration,
         "limit_exceedance": m.limit_exceedance,
@@ -189,7 +191,8 @@ def comparison_json(
     cmp: ToppraComparison, *, length_unit: str = "m", angle_unit: str = "rad"
 ) -> dict[str, Any]:
     """The answer of ``POST /v1/compare/toppra`` for ``cmp`` (speeds and jerks per
-    ``angle_unit``; limits as given, in SI)."""
+    ``angle_unit``; limits as given, in SI); without timings (``cmp.method_ms`` and
+    ``cmp.compute_ms`` are the caller's to report, e.g. in the service's ``meta``)."""
     a = _per_angle(angle_unit)
     return {
         "cycle_time": cmp.cycle_time,
@@ -200,7 +203,6 @@ def comparison_json(
         "ct_auto_over_bound": cmp.ct_auto_over_bound,
         "friction": cmp.friction,
         "discretization": cmp.discretization,
-        "compute_ms": cmp.compute_ms,
         "methods": {k: _method(m, a) for k, m in cmp.methods.items()},
         "units": _units(length_unit, angle_unit),
     }
@@ -216,7 +218,6 @@ def _entry(e: CycleTimeEntry, a: float) -> dict[str, Any]:
         "peak_speed": None if e.peak_speed is None else e.peak_speed * a,
         "binding": e.binding,
         "within_limits": e.within_limits,
-        "compute_ms": e.compute_ms,
     }
 
 
@@ -229,7 +230,6 @@ def cycle_time_json(
         "methods": {k: _entry(e, a) for k, e in mct.methods.items()},
         "torque_limit": mct.torque_limit,
         "velocity_limit": mct.velocity_limit,
-        "compute_ms": mct.compute_ms,
         "units": _units(length_unit, angle_unit),
     }
 

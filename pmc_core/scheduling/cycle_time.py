@@ -16,13 +16,17 @@ Four ways to time the same pose path, side by side:
     One NLP with the spline form of :mod:`pmc_core.scheduling.optimal` without the cycle-time
     equality: ``min T = sum_k C_k dt_k`` subject to ``|tau_km| <= tau_max_m``, ``|psi_dot_km / s1_k|
     <= omega_max_m`` (and optionally the jerk cap, relative to the unscheduled trajectory at
-    the same ``T``), warm-started from the unscheduled minimum (which is feasible).
+    the same ``T``), warm-started from the unscheduled minimum (which is feasible); it stops
+    on its iteration budget (``max_iterations``, IPOPT's ``max_iter``), never on the clock:
+    ``not_converged`` when the budget runs out at a feasible point.
 ``toppra_time_optimal``
     TOPP-RA's time-optimal duration under the same limits
     (:func:`pmc_core.topp.compare.time_optimal`, one solve): the physical limit of any re-timing.
 
 Every entry is measured again on its own re-timed trajectory (peak torque and speed at every
-sample) and says whether it keeps the limits.
+sample) and says whether it keeps the limits. Every method stops on a count (bisection
+steps, IPOPT iterations), so the entries are the same on an idle and on a loaded machine;
+the compute time of each is reported apart from them (``method_ms``).
 """
 
 from __future__ import annotations
@@ -44,6 +48,7 @@ from .minimum import CycleTimeEntry, CycleTimeStatus
 from .nlp import (
     IPOPT_SUCCESS,
     casadi_sparse,
+    ipopt_outcome,
     motor_jerk_expr,
     motor_torque_expr,
     retiming_coefficients,
@@ -118,8 +123,6 @@ def _auto(
     trajectory: PoseTrajectory, P: PMCParameters, wrench: Any, tau_lim: Array, w_lim: Array,
     t_hi: float,
 ) -> CycleTimeEntry:  # fmt: skip
-    t0 = time.perf_counter()
-
     def run(T: float) -> tuple[bool, ScheduleResult]:
         res = schedule_ct(
             trajectory,
@@ -157,17 +160,15 @@ def _auto(
     return _entry_from(
         best, tau_lim, w_lim, status=CycleTimeStatus.OK,
         message=f"bisection on T with the automatic critical points ({evals} schedules)",
-        compute_ms=1e3 * (time.perf_counter() - t0),
         critical_points=[list(p) for p in best.critical_points],
     )  # fmt: skip
 
 
 def _optimal(
     base: PoseTrajectory, P: PMCParameters, wrench: Any, abcf: tuple[Array, ...],
-    tau_lim: Array, w_lim: Array, t_start: float, knots: int, max_jerk_ratio: float | None,
-    time_limit: float,
+    tau_lim: Array, w_lim: Array, knots: int, max_jerk_ratio: float | None,
+    max_iterations: int,
 ) -> CycleTimeEntry:  # fmt: skip
-    t0 = time.perf_counter()
     a, b, c, f = abcf
     t = base.times
     T0 = base.duration
@@ -205,24 +206,24 @@ def _optimal(
         x0, lbx, ubx = np.r_[x0, 1.0 / u0], np.r_[lbx, 0.0], np.r_[ubx, np.inf]
         ubg.append(np.zeros(1))
         lbg = np.r_[lbg, 0.0]
-    remaining = max(time_limit - (time.perf_counter() - t_start), 1e-3)
     solver = ca.nlpsol(
         "min_cycle_time", "ipopt", {"x": w, "f": Tn, "g": ca.vertcat(*g)},
         {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-9,
-         "ipopt.acceptable_tol": 1e-6, "ipopt.max_iter": 1000,
-         "ipopt.max_wall_time": remaining, "ipopt.max_cpu_time": remaining},
+         "ipopt.acceptable_tol": 1e-6, "ipopt.max_iter": max_iterations},
     )  # fmt: skip
     sol = solver(
         x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=np.concatenate(ubg),
     )  # fmt: skip
     st = solver.stats()
     ret = str(st.get("return_status", "unknown"))
+    iterations = int(st.get("iter_count", -1))
     ws = np.asarray(sol["x"]).ravel()[:knots]
     factor = Bm @ ws
     T_opt = float(factor @ dt)
     if not (np.isfinite(T_opt) and T_opt > 0 and (factor > 0).all()):
         return CycleTimeEntry(
-            status=CycleTimeStatus.FAILED, message=f"IPOPT {ret}: no usable solution"
+            status=CycleTimeStatus.FAILED,
+            message=f"{ipopt_outcome(ret, iterations, max_iterations)}: no usable solution",
         )
     res = schedule_from_factors(
         retimed_uniformly(base, P, T_opt), P, wrench, "torque", T_opt, factor, [],
@@ -231,10 +232,9 @@ def _optimal(
     status = CycleTimeStatus.OK if ret in IPOPT_SUCCESS else CycleTimeStatus.NOT_CONVERGED
     entry = _entry_from(
         res, tau_lim, w_lim, status=status,
-        message=f"IPOPT {ret} after {st.get('iter_count')} iterations (spline C_t, {knots} "
+        message=f"{ipopt_outcome(ret, iterations, max_iterations)} (spline C_t, {knots} "
         "coefficients)",
-        compute_ms=1e3 * (time.perf_counter() - t0),
-        coefficients=(ws * (T0 / T_opt)).tolist(), iterations=int(st.get("iter_count", -1)),
+        coefficients=(ws * (T0 / T_opt)).tolist(), iterations=iterations,
         times=res.times,
     )  # fmt: skip
     if not entry.within_limits:
@@ -259,15 +259,17 @@ def ct_cycle_times(
     w_lim: Array,
     max_jerk_ratio: float | None,
     knots: int,
-    time_limit: float,
-) -> dict[str, CycleTimeEntry]:
+    max_iterations: int,
+) -> tuple[dict[str, CycleTimeEntry], dict[str, float]]:
     """The minimum cycle times of ``unscheduled``, ``ct_auto`` and ``ct_optimal`` (module doc),
-    for limits and options already checked (:func:`pmc_core.topp.minimum_cycle_time`)."""
+    for limits and options already checked (:func:`pmc_core.topp.minimum_cycle_time`), and
+    the compute time of each (ms), kept apart from the entries."""
+    t0 = time.perf_counter()
     base = retimed_uniformly(trajectory, P, trajectory.duration)
     abcf = retiming_coefficients(base, P, wrench, "torque")
     methods: dict[str, CycleTimeEntry] = {}
+    method_ms: dict[str, float] = {}
 
-    t0 = time.perf_counter()
     u, why = _unscheduled(base, abcf, tau_lim, w_lim)
     if u <= 0:
         for name in ("unscheduled", "ct_auto", "ct_optimal"):
@@ -280,11 +282,15 @@ def ct_cycle_times(
         methods["unscheduled"] = _entry_from(
             res, tau_lim, w_lim, status=CycleTimeStatus.OK,
             message="uniform time scaling, first crossing of a limit in closed form",
-            compute_ms=1e3 * (time.perf_counter() - t0),
         )  # fmt: skip
+        method_ms["unscheduled"] = 1e3 * (time.perf_counter() - t0)
+        t0 = time.perf_counter()
         methods["ct_auto"] = _auto(trajectory, P, wrench, tau_lim, w_lim, T_u)
+        method_ms["ct_auto"] = 1e3 * (time.perf_counter() - t0)
+        t0 = time.perf_counter()
         methods["ct_optimal"] = _optimal(
-            base, P, wrench, abcf, tau_lim, w_lim, time.perf_counter(), int(knots),
-            max_jerk_ratio, float(time_limit),
+            base, P, wrench, abcf, tau_lim, w_lim, int(knots), max_jerk_ratio,
+            int(max_iterations),
         )  # fmt: skip
-    return methods
+        method_ms["ct_optimal"] = 1e3 * (time.perf_counter() - t0)
+    return methods, method_ms

@@ -40,8 +40,10 @@ class ScheduleStatus(StrEnum):
 SCHEDULE_MESSAGES: dict[ScheduleStatus, str] = {
     ScheduleStatus.OK: "scheduled with eq. 2's critical points (automatic or given)",
     ScheduleStatus.OPTIMAL: "the optimiser converged to the C_t of the lowest peak",
-    ScheduleStatus.IMPROVED: "the optimiser stopped early at a C_t better than the automatic one",
-    ScheduleStatus.NOT_IMPROVED: "the optimiser found nothing better: the automatic schedule",
+    ScheduleStatus.IMPROVED: "the optimiser stopped early (e.g. its iteration budget "
+    "max_iterations ran out) at a C_t better than the automatic one",
+    ScheduleStatus.NOT_IMPROVED: "the optimiser found nothing better within its iteration "
+    "budget: the automatic schedule",
 }
 
 
@@ -99,22 +101,22 @@ class OptimizerInfo:
 
     ``coefficients``, ``knots`` (uniform, in t/T) and ``degree`` describe the spline form;
     ``critical_points`` the eq. 2 form; ``peak`` and ``jerk_ratio`` are measured on the
-    candidate's grid when the optimiser returned one (``None`` otherwise).
+    candidate's grid when the optimiser returned one (``None`` otherwise). ``iterations``
+    reaching ``max_iterations`` (``return_status`` ``Maximum_Iterations_Exceeded``) means the
+    budget ran out. No wall-clock time: the report is the same on any machine and load.
     """
 
     form: str
     solver: str
     return_status: str
     iterations: int
-    time_limit_s: float
-    solve_s: float
+    max_iterations: int
     max_jerk_ratio: float | None
     ct_bounds: tuple[float, float | None]
     model_peak: float
     auto_peak: float
     auto_jerk_ratio: float
     basis: str
-    compute_s: float
     coefficients: list[float] | None = None
     knots: list[float] | None = None
     degree: int | None = None

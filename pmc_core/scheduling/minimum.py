@@ -6,7 +6,7 @@ loading casadi, which :mod:`pmc_core.scheduling.cycle_time` needs for its optima
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import StrEnum
 
 import numpy as np
@@ -30,7 +30,8 @@ class CycleTimeStatus(StrEnum):
 CYCLE_TIME_MESSAGES: dict[CycleTimeStatus, str] = {
     CycleTimeStatus.OK: "the shortest cycle time keeping the limits",
     CycleTimeStatus.INFEASIBLE: "no cycle time keeps the limits: a static load exceeds them",
-    CycleTimeStatus.NOT_CONVERGED: "a feasible cycle time, not proven minimal",
+    CycleTimeStatus.NOT_CONVERGED: "a feasible cycle time, not proven minimal (e.g. the "
+    "iteration budget max_iterations ran out)",
     CycleTimeStatus.FAILED: "the method gave no usable cycle time",
 }
 
@@ -43,8 +44,8 @@ class CycleTimeEntry:
     ----------
     status : CycleTimeStatus
         ``ok``, ``infeasible`` (no cycle time keeps the limits: the static load exceeds
-        the torque limit), ``not_converged`` (the result is feasible but not proven minimal)
-        or ``failed`` (:data:`CYCLE_TIME_MESSAGES`).
+        the torque limit), ``not_converged`` (the result is feasible but not proven minimal,
+        e.g. the iteration budget ran out) or ``failed`` (:data:`CYCLE_TIME_MESSAGES`).
     cycle_time : float or None
         Shortest cycle time found (s).
     peak_torque, peak_speed : ndarray (4,) or None
@@ -52,7 +53,6 @@ class CycleTimeEntry:
     binding : str or None
         ``"torque"``, ``"speed"`` or ``"torque+speed"``: which limit is reached.
     within_limits : bool or None
-    compute_ms : float
     message : str
     critical_points : list of (t/T, A, B/T) or None
         ``ct_auto``: the automatic points at the shortest cycle time.
@@ -74,7 +74,6 @@ class CycleTimeEntry:
     peak_speed: Array | None = None
     binding: str | None = None
     within_limits: bool | None = None
-    compute_ms: float = 0.0
     message: str = ""
     critical_points: list[list[float]] | None = None
     times: Array | None = None
@@ -92,9 +91,14 @@ class CycleTimeEntry:
 @dataclass(frozen=True)
 class MinimumCycleTime:
     """Outcome of :func:`minimum_cycle_time`: ``methods`` keyed ``unscheduled``, ``ct_auto``,
-    ``ct_optimal``, ``toppra_time_optimal``; the limits used (4,) and the total compute time."""
+    ``ct_optimal``, ``toppra_time_optimal``; the limits used (4,).
+
+    The wall-clock times are kept apart from the answer's numbers (which do not depend on
+    the machine's load): ``method_ms`` per method and ``compute_ms`` in total (ms).
+    """
 
     methods: dict[str, CycleTimeEntry]
     torque_limit: Array
     velocity_limit: Array
     compute_ms: float
+    method_ms: dict[str, float] = field(default_factory=dict)

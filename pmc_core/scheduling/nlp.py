@@ -31,6 +31,8 @@ Array = NDArray[np.float64]
 __all__ = [
     "SPLINE_DEGREE",
     "IPOPT_SUCCESS",
+    "IPOPT_BUDGET",
+    "ipopt_outcome",
     "casadi_sparse",
     "spline_basis",
     "retiming_coefficients",
@@ -42,6 +44,16 @@ __all__ = [
 #: Degree of the spline form (cubic: C_t is C^2, the motor jerk stays continuous).
 SPLINE_DEGREE = 3
 IPOPT_SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+#: IPOPT's return status when its iteration budget (``max_iter``) ran out.
+IPOPT_BUDGET = "Maximum_Iterations_Exceeded"
+
+
+def ipopt_outcome(ret: str, iterations: int, max_iterations: int) -> str:
+    """``"IPOPT <status> after <n> iterations"``, naming the budget when it ran out."""
+    msg = f"IPOPT {ret} after {iterations} iterations"
+    if ret == IPOPT_BUDGET:
+        msg += f" (the iteration budget max_iterations={max_iterations} ran out)"
+    return msg
 
 
 def casadi_sparse(m: sparse.spmatrix) -> ca.DM:

@@ -34,16 +34,18 @@ Two forms of ``C``:
     grid as :func:`~pmc_core.scheduling.scale_steps` does; warm start: the automatic points.
 
 The result is a normal :class:`~pmc_core.scheduling.ScheduleResult` with ``status``:
-``"optimal"`` (IPOPT converged), ``"improved"`` (stopped early, e.g. by the time limit, at a
-feasible point better than the automatic schedule) or ``"not_improved"`` (the automatic
-schedule is returned, the message says why); ``optimizer`` holds the details
-(:class:`~pmc_core.scheduling.measures.OptimizerInfo`).
-Deterministic: the same input gives the same result, unless the time limit cuts the solve.
+``"optimal"`` (IPOPT converged), ``"improved"`` (stopped early, e.g. when the iteration budget
+``max_iterations`` ran out, at a feasible point better than the automatic schedule) or
+``"not_improved"`` (the automatic schedule is returned, the message says why); ``optimizer``
+holds the details (:class:`~pmc_core.scheduling.measures.OptimizerInfo`).
+
+Deterministic: the solve stops on its iteration budget (IPOPT's ``max_iter``), never on the
+wall clock, so the same input gives bit-identical numbers on an idle and on a loaded machine.
+A caller that needs a wall-clock limit aborts around the call (the service answers 504).
 """
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, replace
 from typing import Any, Literal
 
@@ -52,7 +54,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 
-from ..defaults import CT_MIN, DEFAULT_KNOTS, DEFAULT_TIME_LIMIT
+from ..defaults import CT_MIN, DEFAULT_KNOTS, DEFAULT_MAX_ITERATIONS, MAX_ITERATIONS_LIMIT
 from ..errors import SchedulingError
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
@@ -63,6 +65,7 @@ from .nlp import (
     IPOPT_SUCCESS,
     SPLINE_DEGREE,
     casadi_sparse,
+    ipopt_outcome,
     motor_jerk_expr,
     motor_torque_expr,
     retiming_coefficients,
@@ -96,7 +99,7 @@ def _check_options(
     bumps: int | None,
     max_jerk_ratio: float | None,
     ct_bounds: tuple[float | None, float | None],
-    time_limit: float,
+    max_iterations: int,
 ) -> tuple[float, float]:
     if form not in ("spline", "eq2"):
         raise SchedulingError(f"form: expected 'spline' or 'eq2', got {form!r}", field="form")
@@ -110,8 +113,16 @@ def _check_options(
         raise SchedulingError(
             f"max_jerk_ratio: must be > 0, got {max_jerk_ratio}", field="max_jerk_ratio"
         )
-    if not (np.isfinite(time_limit) and time_limit > 0):
-        raise SchedulingError(f"time_limit: must be > 0 s, got {time_limit}", field="time_limit")
+    if (
+        isinstance(max_iterations, bool)
+        or int(max_iterations) != max_iterations
+        or not 1 <= max_iterations <= MAX_ITERATIONS_LIMIT
+    ):
+        raise SchedulingError(
+            f"max_iterations: expected an integer in [1, {MAX_ITERATIONS_LIMIT}], "
+            f"got {max_iterations}",
+            field="max_iterations",
+        )
     lo = CT_MIN if ct_bounds[0] is None else float(ct_bounds[0])
     hi = np.inf if ct_bounds[1] is None else float(ct_bounds[1])
     if not (np.isfinite(lo) and lo > 0 and lo < hi):
@@ -149,7 +160,7 @@ def optimal_schedule(
     bumps: int | None = None,
     max_jerk_ratio: float | None = None,
     ct_bounds: tuple[float | None, float | None] = (None, None),
-    time_limit: float = DEFAULT_TIME_LIMIT,
+    max_iterations: int = DEFAULT_MAX_ITERATIONS,
 ) -> ScheduleResult:
     """The ``C_t`` that minimises the peak motor torque at the cycle time (module doc).
 
@@ -170,8 +181,12 @@ def optimal_schedule(
     ct_bounds : (lower, upper)
         Bounds on ``C_t`` (each ``None`` for the default :data:`CT_MIN` / none); must
         contain 1.
-    time_limit : float
-        Compute budget of the solve (s), default :data:`DEFAULT_TIME_LIMIT`.
+    max_iterations : int
+        Iteration budget of the solve (IPOPT's ``max_iter``), 1 to
+        :data:`~pmc_core.defaults.MAX_ITERATIONS_LIMIT`; default
+        :data:`~pmc_core.defaults.DEFAULT_MAX_ITERATIONS` (200). When it runs out the status
+        is ``"improved"`` (a better C_t than the automatic one) or ``"not_improved"``; the
+        wall clock never stops the solve.
 
     Returns
     -------
@@ -179,8 +194,7 @@ def optimal_schedule(
         ``status`` ``"optimal"``, ``"improved"`` or ``"not_improved"`` (then the automatic
         schedule), ``optimizer`` with the solver's report.
     """
-    t_start = time.perf_counter()
-    lo, hi = _check_options(form, knots, bumps, max_jerk_ratio, ct_bounds, time_limit)
+    lo, hi = _check_options(form, knots, bumps, max_jerk_ratio, ct_bounds, max_iterations)
     auto = schedule_ct(
         trajectory, critical_points="auto", basis=basis, params=params, cycle_time=cycle_time,
         wrench=wrench, gain=gain,
@@ -207,14 +221,14 @@ def optimal_schedule(
     y = motor_torque_expr(retiming_coefficients(base, P, wrench, basis), *problem.s[:2], ref)
     cap = max_jerk_ratio
     jerk = motor_jerk_expr(J, jerk0, *problem.s) if cap is not None and jerk0 > 0 else None
-    xs, ret, iterations, solve_s = _solve(problem, y, jerk, cap, time_limit, t_start)
+    xs, ret, iterations = _solve(problem, y, jerk, cap, int(max_iterations))
     model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
     factor, points, form_info = _factor_of(problem, xs[:-1], t, T)
     info = OptimizerInfo(
         form=form, solver="ipopt", return_status=ret, iterations=iterations,
-        time_limit_s=float(time_limit), solve_s=solve_s, max_jerk_ratio=cap,
+        max_iterations=int(max_iterations), max_jerk_ratio=cap,
         ct_bounds=(lo, None if not np.isfinite(hi) else hi), model_peak=model_peak,
-        auto_peak=peak_auto, auto_jerk_ratio=jerk_auto, basis=basis, compute_s=0.0,
+        auto_peak=peak_auto, auto_jerk_ratio=jerk_auto, basis=basis,
         **form_info,
     )  # fmt: skip
     cand, reason = _candidate(base, P, wrench, basis, T, factor, points, auto.torque_original)
@@ -233,15 +247,13 @@ def optimal_schedule(
             reason = "its C_t leaves ct_bounds"
         elif not (peak < peak_auto * (1.0 - IMPROVEMENT_RTOL) or auto_breaks_cap):
             reason = f"its peak {peak:.6g} does not beat the automatic {peak_auto:.6g}"
-    info = replace(info, compute_s=time.perf_counter() - t_start)
     if cand is not None and reason is None:
         status = ScheduleStatus.OPTIMAL if ret in IPOPT_SUCCESS else ScheduleStatus.IMPROVED
-        msg = (
-            f"IPOPT {ret} after {iterations} iterations: peak "
-            f"{info.peak:.6g} vs automatic {peak_auto:.6g}"
-        )
+        outcome = ipopt_outcome(ret, iterations, int(max_iterations))
+        msg = f"{outcome}: peak {info.peak:.6g} vs automatic {peak_auto:.6g}"
         return replace(cand, status=status, message=msg, optimizer=info)
-    msg = f"IPOPT {ret}; the automatic schedule is kept: {reason}"
+    outcome = ipopt_outcome(ret, iterations, int(max_iterations))
+    msg = f"{outcome}; the automatic schedule is kept: {reason}"
     if cap is not None and jerk_auto > cap * (1.0 + JERK_RTOL):
         msg += f" (the automatic schedule's peak jerk is {jerk_auto:.4g} x, above the cap)"
     return replace(auto, status=ScheduleStatus.NOT_IMPROVED, message=msg, optimizer=info)
@@ -322,11 +334,10 @@ def _solve(
     y: Any,
     jerk: Any | None,
     cap: float | None,
-    time_limit: float,
-    t_start: float,
-) -> tuple[Array, str, int, float]:
-    """IPOPT on ``min Z`` s.t. ``y^2 <= Z`` (and the jerk cap): ``(x, status, iterations,
-    solve seconds)``, ``x`` ending with ``Z``."""
+    max_iterations: int,
+) -> tuple[Array, str, int]:
+    """IPOPT on ``min Z`` s.t. ``y^2 <= Z`` (and the jerk cap): ``(x, status, iterations)``,
+    ``x`` ending with ``Z``; stops on ``max_iterations``, never on the clock."""
     n4 = y.shape[0] * y.shape[1]
     Z = ca.MX.sym("Z")
     g = [ca.vec(y**2) - Z]
@@ -341,22 +352,18 @@ def _solve(
     lbg.append(np.array(problem.lbg))
     ubg.append(np.array(problem.ubg))
     nlp = {"x": ca.vertcat(problem.x, Z), "f": Z, "g": ca.vertcat(*g)}
-    remaining = max(time_limit - (time.perf_counter() - t_start), 1e-3)
     opts = {
         "print_time": False,
         "ipopt.print_level": 0,
         "ipopt.sb": "yes",
         "ipopt.tol": 1e-8,
         "ipopt.acceptable_tol": 1e-6,
-        "ipopt.max_iter": 1000,
-        "ipopt.max_wall_time": remaining,
-        "ipopt.max_cpu_time": remaining,
+        "ipopt.max_iter": max_iterations,
     }
     solver = ca.nlpsol("optimal_ct", "ipopt", nlp, opts)  # type: ignore[arg-type]
     # a feasible start for Z: the warm start's own peak (the cap may make it infeasible)
     fz = ca.Function("fz", [problem.x], [ca.mmax(y**2)])
     z0 = float(fz(problem.x0)) * 1.01
-    t_solve = time.perf_counter()
     sol = solver(
         x0=np.r_[problem.x0, z0],
         lbx=np.r_[problem.lbx, 0.0],
@@ -365,9 +372,8 @@ def _solve(
         ubg=np.concatenate(ubg),
     )
     stats = solver.stats()
-    solve_s = time.perf_counter() - t_solve
     ret = str(stats.get("return_status", "unknown"))
-    return np.asarray(sol["x"]).ravel(), ret, int(stats.get("iter_count", -1)), solve_s
+    return np.asarray(sol["x"]).ravel(), ret, int(stats.get("iter_count", -1))
 
 
 def _factor_of(

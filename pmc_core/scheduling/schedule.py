@@ -12,6 +12,7 @@ from collections.abc import Sequence
 
 from numpy.typing import ArrayLike
 
+from ..defaults import DEFAULT_MAX_ITERATIONS
 from ..errors import SchedulingError
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
@@ -32,6 +33,7 @@ def schedule(
     wrench: ArrayLike | None = None,
     gain: float | None = None,
     max_jerk_ratio: float | None = None,
+    max_iterations: int = DEFAULT_MAX_ITERATIONS,
 ) -> ScheduleResult:
     """Schedule the velocity along a trajectory with ``C_t`` (eq. 1-2).
 
@@ -57,6 +59,11 @@ def schedule(
         torques, :data:`~pmc_core.defaults.AUTO_GAIN` on accelerations.
     max_jerk_ratio : float, optional
         ``"optimal"`` only: cap on the peak motor jerk relative to the unscheduled one.
+    max_iterations : int
+        ``"optimal"`` only: the solve's iteration budget (IPOPT's ``max_iter``, 1 to
+        :data:`~pmc_core.defaults.MAX_ITERATIONS_LIMIT`, default
+        :data:`~pmc_core.defaults.DEFAULT_MAX_ITERATIONS`); the solve never stops on the wall
+        clock, so the result does not depend on the machine's load.
 
     Returns
     -------
@@ -77,7 +84,7 @@ def schedule(
 
         return optimal_schedule(
             trajectory, basis=basis, params=params, cycle_time=cycle_time, wrench=wrench,
-            gain=gain, max_jerk_ratio=max_jerk_ratio,
+            gain=gain, max_jerk_ratio=max_jerk_ratio, max_iterations=max_iterations,
         )  # fmt: skip
     if max_jerk_ratio is not None:
         raise SchedulingError(

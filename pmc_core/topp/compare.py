@@ -43,6 +43,12 @@ instants, so it grows as the sampling is refined.
 Failures are results: ``status`` is ``"ok"``, ``"infeasible"`` (a limit below the static
 load), ``"duration_unreachable"`` (with ``optimal_duration``) or ``"failed"`` (with toppra's
 return code). Only a spent compute budget raises (:class:`ComputeLimitError`).
+
+*Determinism.* Every method stops on a count: the friction fixed point on
+:data:`~pmc_core.topp.solve.FRICTION_MAX_ITERATIONS`, the optimal C_t on ``max_iterations``,
+the bound's root search on its tolerance. The wall clock (``compute_limit``) only aborts, so
+an answered comparison has the same numbers on an idle and on a loaded machine; the compute
+time of each method is kept apart from them, in :attr:`ToppraComparison.method_ms`.
 """
 
 from __future__ import annotations
@@ -58,6 +64,7 @@ from ..defaults import (
     DEFAULT_COMPUTE_LIMIT,
     DEFAULT_DISCRETIZATION,
     DEFAULT_GRIDPOINTS,
+    DEFAULT_MAX_ITERATIONS,
     MAX_GRIDPOINTS,
     MIN_SEGMENT_INTERVALS,
 )
@@ -96,10 +103,10 @@ def _ct_entry(
     speed_limit: Array,
     kw: dict[str, Any],
 ) -> MethodResult:
-    t0 = time.perf_counter()
     options = {} if kw["gain"] is None else {"gain": kw["gain"]}
     if isinstance(points, str) and points == "optimal":
         options["max_jerk_ratio"] = kw.get("max_jerk_ratio")
+        options["max_iterations"] = kw["max_iterations"]
     res = schedule(
         trajectory,
         critical_points=points,
@@ -131,7 +138,6 @@ def _ct_entry(
         peak_torque_dense=dense,
         peak_speed=speed,
         peak_jerk=np.abs(res.scheduled.psi_dddot).max(axis=0),
-        compute_ms=1e3 * (time.perf_counter() - t0),
         limit_exceedance=verdict.torque_exceedance,
         within_limits=verdict.within,
         critical_points=[list(p) for p in res.critical_points],
@@ -154,6 +160,7 @@ def compare_toppra(
     basis: Basis = "torque",
     gain: float | None = None,
     max_jerk_ratio: float | None = None,
+    max_iterations: int = DEFAULT_MAX_ITERATIONS,
 ) -> ToppraComparison:
     """Re-time one path by C_t and by TOPP-RA and bound the peak torque (module docstring).
 
@@ -177,17 +184,22 @@ def compare_toppra(
         TOPP-RA gridpoints over the cycle (default :data:`DEFAULT_GRIDPOINTS`), shared among
         the segments in proportion to their motor-space path length.
     compute_limit : float
-        Budget (s); exceeding it raises :class:`ComputeLimitError`.
+        Wall-clock budget (s); exceeding it raises :class:`ComputeLimitError`. It never
+        changes a number: every method stops on a count (module doc, *Determinism*).
     discretization : {"collocation", "interpolation"}
         toppra's scheme: constraints at the start of each grid interval (collocation, the
         default: a relaxation, so the bound is a lower bound of the grid's) or at both ends
         (interpolation: far smaller dense excess, about the same cost).
     basis, gain : as :func:`pmc_core.scheduling.schedule`, for the C_t entries (``gain=None``:
         schedule's default).
+    max_jerk_ratio, max_iterations : as :func:`pmc_core.scheduling.schedule`, for
+        ``ct_optimal`` only (its jerk cap, and its iteration budget, default
+        :data:`~pmc_core.defaults.DEFAULT_MAX_ITERATIONS`).
 
     Returns
     -------
     ToppraComparison
+        With the compute time of each method apart from the numbers (``method_ms``).
 
     Raises
     ------
@@ -208,31 +220,43 @@ def compare_toppra(
     w_lim = limit_vector(velocity_limit, P.omega_max, "velocity_limit")
     deadline = Deadline(float(compute_limit))
 
-    methods: dict[str, MethodResult] = {}
-    ct_kw = {"basis": basis, "gain": gain, "wrench": wrench, "max_jerk_ratio": max_jerk_ratio}
-    methods["ct_auto"] = _ct_entry(trajectory, "auto", P, T, tau_lim, w_lim, ct_kw)
-    if not isinstance(critical_points, str):
-        methods["ct_given"] = _ct_entry(trajectory, critical_points, P, T, tau_lim, w_lim, ct_kw)
-    elif critical_points == "optimal":
-        methods["ct_optimal"] = _ct_entry(trajectory, "optimal", P, T, tau_lim, w_lim, ct_kw)
-    elif critical_points != "auto":
+    if isinstance(critical_points, str) and critical_points not in ("auto", "optimal"):
         raise ParameterError(
             f"critical_points: expected 'auto' or a list of (t/T, A, B/T), got {critical_points!r}",
             field="critical_points",
         )
+    methods: dict[str, MethodResult] = {}
+    method_ms: dict[str, float] = {}
+    ct_kw = {
+        "basis": basis, "gain": gain, "wrench": wrench, "max_jerk_ratio": max_jerk_ratio,
+        "max_iterations": max_iterations,
+    }  # fmt: skip
+    t0 = time.perf_counter()
+    methods["ct_auto"] = _ct_entry(trajectory, "auto", P, T, tau_lim, w_lim, ct_kw)
+    method_ms["ct_auto"] = 1e3 * (time.perf_counter() - t0)
+    if not isinstance(critical_points, str) or critical_points == "optimal":
+        name = "ct_optimal" if isinstance(critical_points, str) else "ct_given"
+        t0 = time.perf_counter()
+        methods[name] = _ct_entry(trajectory, critical_points, P, T, tau_lim, w_lim, ct_kw)
+        method_ms[name] = 1e3 * (time.perf_counter() - t0)
     deadline.check("C_t schedules")
 
+    t0 = time.perf_counter()
     ranges, segs = build_segments(
         trajectory, P, wrench, tau_lim, w_lim, gridpoints=gridpoints,
         interpolation=discretization == "interpolation",
     )  # fmt: skip
     deadline.check("path coefficients")
     methods["toppra_time_optimal"], opt = time_optimal(segs, P, wrench, tau_lim, w_lim, deadline)
+    method_ms["toppra_time_optimal"] = 1e3 * (time.perf_counter() - t0)  # with the segments
+    t0 = time.perf_counter()
     methods["toppra_fixed_duration"] = _fixed_duration(
         segs, opt, methods["toppra_time_optimal"], P, wrench, tau_lim, w_lim, T, deadline
     )
+    method_ms["toppra_fixed_duration"] = 1e3 * (time.perf_counter() - t0)
     t0 = time.perf_counter()
     methods["min_peak_bound"] = min_peak_bound(segs, P, wrench, T, w_lim, deadline, t0)
+    method_ms["min_peak_bound"] = 1e3 * (time.perf_counter() - t0)
     for seg in segs:
         seg.torque.set_limit(tau_lim)
 
@@ -254,6 +278,7 @@ def compare_toppra(
         friction=FRICTION_NOTE,
         discretization=discretization,
         compute_ms=1e3 * (time.perf_counter() - t_start),
+        method_ms=method_ms,
     )
 
 
@@ -299,13 +324,12 @@ def time_optimal(
 ) -> tuple[MethodResult, list[Solution] | str | None]:
     """TOPP-RA's time-optimal re-timing under the limits, and its solutions (a message when
     a segment failed, ``None`` when a static load makes the path infeasible)."""
-    t0 = time.perf_counter()
     static = static_check(segs, tau_lim)
     if static is not None:
         return MethodResult(status=CompareStatus.INFEASIBLE, message=static), None
     opt = solve_segments(segs, P.b_motor, deadline, "toppra_time_optimal")
     entry = toppra_entry(
-        segs, opt, P, wrench, tau_lim, w_lim, t0,
+        segs, opt, P, wrench, tau_lim, w_lim, None,
         "time-optimal under the torque and speed limits",
         optimal_duration=None if isinstance(opt, str) else float(sum(s.duration for s in opt)),
     )  # fmt: skip
@@ -325,7 +349,6 @@ def _fixed_duration(
 ) -> MethodResult:
     """TOPP-RA at the cycle time (``TOPPRAsd``), ``T`` shared among the segments in
     proportion to their time-optimal durations."""
-    t0 = time.perf_counter()
     if opt is None:
         return MethodResult(status=CompareStatus.INFEASIBLE, message=fastest.message)
     if isinstance(opt, str):
@@ -339,7 +362,6 @@ def _fixed_duration(
             optimal_duration=d_opt,
             message=f"cycle_time {T:.6g} s is shorter than the time-optimal duration "
             f"{d_opt:.6g} s under these limits",
-            compute_ms=1e3 * (time.perf_counter() - t0),
         )
     desired = [T * s.duration / d_opt for s in opt]
     start = [s.sd * (s.duration / d) for s, d in zip(opt, desired, strict=True)]
@@ -347,7 +369,7 @@ def _fixed_duration(
         segs, P.b_motor, deadline, "toppra_fixed_duration", desired=desired, start=start
     )
     return toppra_entry(
-        segs, fixed, P, wrench, tau_lim, w_lim, t0,
+        segs, fixed, P, wrench, tau_lim, w_lim, None,
         "TOPPRAsd at the cycle time, shared among segments in proportion to their "
         "time-optimal durations",
         optimal_duration=d_opt,

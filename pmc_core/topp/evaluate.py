@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from typing import Any
 
 import numpy as np
@@ -91,16 +90,19 @@ def toppra_entry(
     wrench: Any,
     torque_limit: Array,
     speed_limit: Array,
-    t0: float,
+    t0: float | None,
     message: str,
     **kw: Any,
 ) -> MethodResult:
-    """The :class:`MethodResult` of TOPP-RA solutions (a message: the solve failed)."""
+    """The :class:`MethodResult` of TOPP-RA solutions (a message: the solve failed).
+
+    ``t0`` is unused (the caller times the method, :attr:`ToppraComparison.method_ms`); it
+    stays in the signature for callers that still pass a start time.
+    """
     if isinstance(sols, str):
         return MethodResult(
             status=CompareStatus.FAILED,
             message=sols,
-            compute_ms=1e3 * (time.perf_counter() - t0),
             **kw,
         )
     ev = evaluate_toppra(segs, sols, P, wrench, torque_limit, speed_limit)
@@ -108,7 +110,6 @@ def toppra_entry(
     return MethodResult(
         status=CompareStatus.OK,
         message=message,
-        compute_ms=1e3 * (time.perf_counter() - t0),
         segment_durations=[s.duration for s in sols],
         grid=[seg.grid for seg in segs],
         sd=[s.sd for s in sols],

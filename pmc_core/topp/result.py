@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import InitVar, dataclass, field
 from enum import StrEnum
 
 import numpy as np
@@ -62,7 +62,6 @@ class MethodResult:
     peak_speed, peak_jerk : ndarray (4,) or None
         Peak |motor speed| (rad/s) and |motor jerk| (rad/s^3) per motor (see module docstring
         for the jerk of a TOPP-RA output).
-    compute_ms : float
     value : float or None
         ``min_peak_bound`` only: the bound (N m).
     optimal_duration : float or None
@@ -81,6 +80,10 @@ class MethodResult:
         TOPP-RA entries: per segment, the gridpoints in ``s`` and the path velocity there.
     profile : Profile or None
         The motor torques against time that the peaks were measured on.
+
+    No wall-clock time: a method's numbers are the same on any machine and load; its compute
+    time is in :attr:`ToppraComparison.method_ms`. (``compute_ms`` is still accepted by the
+    constructor, for callers not yet updated, and discarded.)
     """
 
     status: CompareStatus
@@ -90,7 +93,7 @@ class MethodResult:
     peak_torque_grid: Array | None = None
     peak_speed: Array | None = None
     peak_jerk: Array | None = None
-    compute_ms: float = 0.0
+    compute_ms: InitVar[float | None] = None
     value: float | None = None
     optimal_duration: float | None = None
     limit_exceedance: float | None = None
@@ -101,6 +104,9 @@ class MethodResult:
     grid: list[Array] | None = None
     sd: list[Array] | None = None
     profile: Profile | None = None
+
+    def __post_init__(self, compute_ms: float | None) -> None:
+        del compute_ms  # timings live in ToppraComparison.method_ms, not in the numbers
 
 
 @dataclass(frozen=True)
@@ -125,6 +131,10 @@ class ToppraComparison:
     discretization : str
         ``"collocation"`` or ``"interpolation"``.
     compute_ms : float
+        Wall-clock time of the whole comparison (ms).
+    method_ms : dict of str to float
+        Wall-clock time of each method (ms), keyed like ``methods``. The only timings of a
+        comparison, kept apart from its numbers (which stop on counts, never on the clock).
     """
 
     methods: dict[str, MethodResult]
@@ -137,3 +147,4 @@ class ToppraComparison:
     friction: str
     discretization: str
     compute_ms: float
+    method_ms: dict[str, float] = field(default_factory=dict)

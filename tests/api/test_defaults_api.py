@@ -82,7 +82,7 @@ def test_cycle_time_request_defaults_equal_library_signature():
     from pmc_core.topp.cycle_time import minimum_cycle_time
 
     names = (
-        "wrench", "torque_limit", "velocity_limit", "max_jerk_ratio", "knots", "time_limit",
+        "wrench", "torque_limit", "velocity_limit", "max_jerk_ratio", "knots", "max_iterations",
         "toppra",
     )  # fmt: skip
     api = _api_defaults(MinimumCycleTimeRequest, {n: n for n in names})

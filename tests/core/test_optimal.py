@@ -96,7 +96,7 @@ def test_optimal_peak_against_the_bound_and_an_independent_evaluation(
         jerk0 = float(np.abs(cycle.joints.psi_dddot).max())
         assert jerk_ind <= cap * jerk0 * (1.0 + INDEPENDENT_RTOL)
     info = res.optimizer
-    assert info.compute_s <= info.time_limit_s + 1.0  # the budget bounds the solve
+    assert 0 < info.iterations <= info.max_iterations  # the budget bounds the solve
 
 
 def test_the_jerk_cap_costs_peak_torque(free, capped):
@@ -110,13 +110,23 @@ def test_deterministic():
     np.testing.assert_array_equal(r1.times, r2.times)
 
 
-def test_out_of_time_returns_the_automatic_schedule(cycle):
-    res = optimal_schedule(cycle, time_limit=1e-4)
+def test_a_spent_iteration_budget_is_a_status_not_a_timeout(cycle):
+    res = optimal_schedule(cycle, max_iterations=1)
+    info = res.optimizer
+    assert (info.return_status, info.iterations, info.max_iterations) == (
+        "Maximum_Iterations_Exceeded", 1, 1,
+    )  # fmt: skip
+    assert res.status in ("improved", "not_improved")
+    assert "max_iterations=1 ran out" in res.message
     auto = schedule(cycle)
-    assert res.status == "not_improved"
-    assert "automatic" in res.message
-    np.testing.assert_array_equal(res.times, auto.times)
-    assert res.critical_points == auto.critical_points
+    if res.status == "not_improved":  # the automatic schedule, unchanged
+        assert "automatic" in res.message
+        np.testing.assert_array_equal(res.times, auto.times)
+        assert res.critical_points == auto.critical_points
+    else:  # a better C_t than the automatic one, not proven optimal
+        assert res.peaks["torque"].scheduled.max() < auto.peaks["torque"].scheduled.max()
+    # the same budget gives the same numbers (it counts iterations, not seconds)
+    np.testing.assert_array_equal(optimal_schedule(cycle, max_iterations=1).times, res.times)
 
 
 def test_ct_bounds_hold():
@@ -171,7 +181,8 @@ def test_schedule_dispatches_optimal_and_guards_the_jerk_cap():
         ({"knots": 2}, "knots"),
         ({"max_jerk_ratio": 0.0}, "max_jerk_ratio"),
         ({"ct_bounds": (1.2, 2.0)}, "ct_bounds"),
-        ({"time_limit": -1.0}, "time_limit"),
+        ({"max_iterations": 0}, "max_iterations"),
+        ({"max_iterations": 2.5}, "max_iterations"),
         ({"bumps": 0}, "bumps"),
     ],
 )

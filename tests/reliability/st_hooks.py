@@ -97,13 +97,13 @@ COST_CAPS = (
     ("compute_limit", 0.5, 60.0),
     ("gridpoints", 100, 20000),
     ("knots", 40, 400),
-    ("time_limit", 1.0, 30.0),
+    ("max_iterations", 100, 3000),
 )
 #: Routes whose absent knobs get the cheap value too (their defaults: 10 s, 1000 points).
 DEFAULTS_OF = {
     "/v1/compare/toppra": ("compute_limit", "gridpoints"),
     "/v1/compare/toppra/plot": ("compute_limit", "gridpoints"),
-    "/v1/cycle-time/minimum": ("time_limit", "knots"),
+    "/v1/cycle-time/minimum": ("max_iterations", "knots"),
 }
 
 
