@@ -6,12 +6,22 @@
    at 1, 2, 3 and 4 Hz (each peak re-evaluated on the trajectory rebuilt from the grid).
 3. The minimum cycle time of every method for the default motors.
 
-Run: ``.venv/bin/python bench/bench_optimal.py``.
+4. Peak / bound and compute time per frequency (1-4 Hz), free and at ``max_jerk_ratio`` 2
+   (issue 17's targets: <= 1.01 in <= 0.2 s free, <= 1.04 in <= 0.4 s at jerk ratio 2),
+   for this tree and, with ``--base DIR`` (e.g. ``git archive <commit> | tar -x -C DIR``),
+   for that tree in the same run: the same table, same bounds, same machine load.
+
+Run: ``.venv/bin/python bench/bench_optimal.py [--base DIR] [--table-only]``.
 """
 
 from __future__ import annotations
 
+import argparse
+import json
+import os
 import statistics
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -77,5 +87,50 @@ def main() -> None:
                   f"{mct.method_ms[name]:7.0f} ms")  # fmt: skip
 
 
+def ratio_table(bounds: dict[str, float], repeats: int = 3) -> dict[str, list[float]]:
+    """``{"f-cap": [peak / bound, median s, iterations]}``; only APIs every tree has."""
+    out = {}
+    for f in FREQUENCIES:
+        tr = adept_cycle(f)
+        for cap in (None, 2.0):
+            t, res = timed(lambda: optimal_schedule(tr, max_jerk_ratio=cap), repeats)
+            out[f"{f:g}-{cap}"] = [peak(res, tr.poses) / bounds[f"{f:g}"], t,
+                                   res.optimizer.iterations, str(res.status)]  # fmt: skip
+    return out
+
+
+def print_ratio_tables(base: str | None) -> None:
+    bounds = {f"{f:g}": compare_toppra(adept_cycle(f)).methods["min_peak_bound"].value
+              for f in FREQUENCIES}  # fmt: skip
+    tables = {"this tree": ratio_table(bounds)}
+    if base:
+        env = dict(os.environ, PYTHONPATH=os.path.abspath(base))
+        done = subprocess.run(
+            [sys.executable, os.path.abspath(__file__), "--table-only", json.dumps(bounds)],
+            env=env, cwd=os.path.abspath(base), capture_output=True, text=True, check=True,
+        )  # fmt: skip
+        tables = {f"base {base}": json.loads(done.stdout.splitlines()[-1]), **tables}
+    print("\noptimal C_t peak / min_peak_bound, median s of 3 (targets: free <= 1.01 in "
+          "<= 0.2 s; jerk ratio 2 <= 1.04 in <= 0.4 s)")  # fmt: skip
+    print(f"{'':<26}" + "".join(f"{f:>5g} Hz free   " for f in FREQUENCIES)
+          + "".join(f"{f:>5g} Hz jerk 2 " for f in FREQUENCIES))  # fmt: skip
+    for name, tab in tables.items():
+        row = f"{name[-26:]:<26}"
+        for cap in (None, 2.0):
+            for f in FREQUENCIES:
+                r, t, _, status = tab[f"{f:g}-{cap}"]
+                row += f"{r:6.4f} {t:4.2f}s{'*' if status != 'optimal' else ' '}  "
+        print(row)
+    print("* = not 'optimal'")
+
+
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--base", help="another tree to measure in the same run (before/after)")
+    ap.add_argument("--table-only", metavar="BOUNDS_JSON", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.table_only:
+        print(json.dumps(ratio_table(json.loads(args.table_only))))
+    else:
+        main()
+        print_ratio_tables(args.base)

@@ -85,11 +85,14 @@ def retiming_coefficients(
     return a, b, c, P.b_motor * J.psi_dot
 
 
-def motor_torque_expr(abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any) -> Any:
+def motor_torque_expr(
+    abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any, rows: Array | None = None
+) -> Any:
     """Casadi ``tau / scale`` (n, 4) on the re-timed grid: with ``d/dt' = (1/s1) d/dt``,
     ``tau = a (-s2 / s1^3) + b / s1^2 + c + f / s1`` (``a..f`` the path coefficients on the
-    original grid, ``f`` the viscous term)."""
-    a, b, c, f = abcf
+    original grid, ``f`` the viscous term); only at the samples ``rows`` when given (then
+    ``s1, s2`` are those rows')."""
+    a, b, c, f = abcf if rows is None else (v[rows] for v in abcf)
     i1 = 1.0 / s1
     I1 = ca.repmat(i1, 1, 4)
     return (
@@ -97,14 +100,17 @@ def motor_torque_expr(abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any) -> 
     ) / scale
 
 
-def motor_jerk_expr(J: Any, jerk0: float, s1: Any, s2: Any, s3: Any) -> Any:
+def motor_jerk_expr(
+    J: Any, jerk0: float, s1: Any, s2: Any, s3: Any, rows: Array | None = None
+) -> Any:
     """Casadi motor jerk / ``jerk0`` (n, 4) on the re-timed grid (the chain rule of
-    :func:`pmc_core.scheduling.retime_profiles`)."""
+    :func:`pmc_core.scheduling.retime_profiles`); only at the samples ``rows`` when given."""
+    sel = slice(None) if rows is None else rows
     i1 = 1.0 / s1
     q2 = ca.repmat(s2 * i1, 1, 4)
     q3 = ca.repmat(s3 * i1, 1, 4)
     return (
-        ca.DM(J.psi_dddot / jerk0)
-        - 3.0 * ca.DM(J.psi_ddot / jerk0) * q2
-        - ca.DM(J.psi_dot / jerk0) * (q3 - 3.0 * q2**2)
+        ca.DM(J.psi_dddot[sel] / jerk0)
+        - 3.0 * ca.DM(J.psi_ddot[sel] / jerk0) * q2
+        - ca.DM(J.psi_dot[sel] / jerk0) * (q3 - 3.0 * q2**2)
     ) * ca.repmat(i1, 1, 4) ** 3

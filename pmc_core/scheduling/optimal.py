@@ -87,6 +87,9 @@ Form = Literal["spline", "eq2"]
 IMPROVEMENT_RTOL = 1e-6
 #: Tolerance on the jerk cap, checked on the full grid after the solve.
 JERK_RTOL = 1e-4
+#: ``s1 = dt'/dt >= S1_MIN_FRACTION * ct_min`` at every constrained sample: without it the
+#: one-sided stencil at an end could fold (``s1 <= 0``), and such a C_t cannot be applied.
+S1_MIN_FRACTION = 0.5
 #: Bounds of the eq. 2 parameters in the optimiser: t/T, A, B/T. The lower bound of A is
 #: divided by the number of bumps, so ``1 + sum A_i exp(..) >= 0.05``: C_t > 0 without a
 #: constraint per sample (those are added only for explicit ``ct_bounds``).
@@ -217,11 +220,11 @@ def optimal_schedule(
         problem = _spline_problem(t, T, knots, lo, hi, auto.ct, tmap)
     else:
         problem = _eq2_problem(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, tmap)
-    # ---- epigraph of the peak (module doc)
-    y = motor_torque_expr(retiming_coefficients(base, P, wrench, basis), *problem.s[:2], ref)
-    cap = max_jerk_ratio
-    jerk = motor_jerk_expr(J, jerk0, *problem.s) if cap is not None and jerk0 > 0 else None
-    xs, ret, iterations = _solve(problem, y, jerk, cap, int(max_iterations))
+    # ---- epigraph of the peak (module doc), on the active samples
+    cap = max_jerk_ratio if max_jerk_ratio is not None and jerk0 > 0 else None
+    model = _Model(problem, retiming_coefficients(base, P, wrench, basis), ref, J, jerk0, cap,
+                   S1_MIN_FRACTION * lo)  # fmt: skip
+    xs, ret, iterations = _solve(model, problem.x0, int(max_iterations))
     model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
     factor, points, form_info = _factor_of(problem, xs[:-1], t, T)
     info = OptimizerInfo(
@@ -266,7 +269,8 @@ class _Problem:
 
     form: str
     x: Any
-    s: tuple[Any, Any, Any]
+    lin: Any  # the scheduled steps are linear in it: s_n = maps[n] @ lin
+    maps: list[sparse.csr_matrix]
     g: list[Any]
     lbg: list[float]
     ubg: list[float]
@@ -287,10 +291,10 @@ def _spline_problem(
     w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
     x = ca.MX.sym("w", knots)
     Bh = sparse.csr_matrix(Bm * dt[:, None])
-    s1, s2, s3 = (ca.mtimes(casadi_sparse(D @ Bh), x) for D in tmap.D)
+    maps = [sparse.csr_matrix(D @ Bh) for D in tmap.D]
     g = [ca.mtimes(ca.DM(dt @ Bm).T, x) - T]
     return _Problem(
-        "spline", x, (s1, s2, s3), g, [0.0], [0.0], w0, np.full(knots, lo), np.full(knots, hi),
+        "spline", x, x, maps, g, [0.0], [0.0], w0, np.full(knots, lo), np.full(knots, hi),
         design=Bm,
     )  # fmt: skip
 
@@ -319,35 +323,62 @@ def _eq2_problem(
         raw = raw + Ai * ca.exp(-3.0 * ((tau - ti) / Bi) ** 2)
     fac = raw * (T / ca.dot(raw, ca.DM(dt)))
     h: Any = fac * ca.DM(dt)
-    s1, s2, s3 = (ca.mtimes(casadi_sparse(D), h) for D in tmap.D)
     explicit = ct_bounds != (None, None)
     g = [fac] if explicit else []
     g_lb, g_ub = ([lo] * (n - 1), [hi] * (n - 1)) if explicit else ([], [])
     bounds = (_EQ2_BOUNDS[0], (_EQ2_BOUNDS[1][0] / nb, _EQ2_BOUNDS[1][1]), _EQ2_BOUNDS[2])
     bl = np.array([b_[0] for b_ in bounds] * nb)
     bu = np.array([b_[1] for b_ in bounds] * nb)
-    return _Problem("eq2", x, (s1, s2, s3), g, g_lb, g_ub, np.clip(p0, bl, bu), bl, bu)
+    maps = [sparse.csr_matrix(D) for D in tmap.D]
+    return _Problem("eq2", x, h, maps, g, g_lb, g_ub, np.clip(p0, bl, bu), bl, bu)
 
 
-def _solve(
-    problem: _Problem,
-    y: Any,
-    jerk: Any | None,
-    cap: float | None,
-    max_iterations: int,
-) -> tuple[Array, str, int]:
-    """IPOPT on ``min Z`` s.t. ``y^2 <= Z`` (and the jerk cap): ``(x, status, iterations)``,
-    ``x`` ending with ``Z``; stops on ``max_iterations``, never on the clock."""
+@dataclass(frozen=True)
+class _Model:
+    """The minimax of one problem: its torque (or acceleration) coefficients, scale, jerk
+    cap and the floor of the time map's derivative ``s1``."""
+
+    problem: _Problem
+    abcf: tuple[Array, ...]
+    ref: float
+    J: Any
+    jerk0: float
+    cap: float | None
+    s1_min: float
+
+    def s(self, rows: Array | None) -> list[Any]:
+        """``[s1, s2, s3]`` at ``rows`` (every sample for ``None``) as casadi expressions."""
+        sel = slice(None) if rows is None else rows
+        return [ca.mtimes(casadi_sparse(M[sel]), self.problem.lin) for M in self.problem.maps]
+
+    def rows_g(self, rows: Array | None) -> tuple[Any, Any | None, Any]:
+        """``(y, jerk or None, s1)`` at ``rows``: the scaled signal (n, 4), the jerk ratio
+        (n, 4) and ``s1`` (n,)."""
+        s1, s2, s3 = self.s(rows)
+        y = motor_torque_expr(self.abcf, s1, s2, self.ref, rows)
+        jerk = None
+        if self.cap is not None:
+            jerk = motor_jerk_expr(self.J, self.jerk0, s1, s2, s3, rows)
+        return y, jerk, s1
+
+
+def _solve(model: _Model, x0: Array, max_iterations: int) -> tuple[Array, str, int]:
+    """IPOPT on ``min Z`` s.t. ``y^2 <= Z``, the jerk cap and ``s1 >= s1_min`` at every
+    sample: ``(x, status, iterations)``, ``x`` ending with ``Z``; stops on
+    ``max_iterations``, never on the clock."""
+    problem = model.problem
+    y, jerk, s1 = model.rows_g(None)
+    n = y.shape[0]
     n4 = y.shape[0] * y.shape[1]
     Z = ca.MX.sym("Z")
-    g = [ca.vec(y**2) - Z]
-    lbg: list[Any] = [np.full(n4, -np.inf)]
-    ubg: list[Any] = [np.zeros(n4)]
+    g = [ca.vec(y**2) - Z, s1]
+    lbg: list[Any] = [np.full(n4, -np.inf), np.full(n, model.s1_min)]
+    ubg: list[Any] = [np.zeros(n4), np.full(n, np.inf)]
     if jerk is not None:
-        assert cap is not None
+        assert model.cap is not None
         g.append(ca.vec(jerk**2))
         lbg.append(np.full(n4, -np.inf))
-        ubg.append(np.full(n4, cap * cap))
+        ubg.append(np.full(n4, model.cap**2))
     g += problem.g
     lbg.append(np.array(problem.lbg))
     ubg.append(np.array(problem.ubg))
@@ -361,11 +392,11 @@ def _solve(
         "ipopt.max_iter": max_iterations,
     }
     solver = ca.nlpsol("optimal_ct", "ipopt", nlp, opts)  # type: ignore[arg-type]
-    # a feasible start for Z: the warm start's own peak (the cap may make it infeasible)
+    # a feasible start for Z: the start's own peak (the cap may make it infeasible)
     fz = ca.Function("fz", [problem.x], [ca.mmax(y**2)])
-    z0 = float(fz(problem.x0)) * 1.01
+    z0 = float(fz(x0)) * 1.01
     sol = solver(
-        x0=np.r_[problem.x0, z0],
+        x0=np.r_[x0, z0],
         lbx=np.r_[problem.lbx, 0.0],
         ubx=np.r_[problem.ubx, np.inf],
         lbg=np.concatenate(lbg),

@@ -129,6 +129,17 @@ def test_a_spent_iteration_budget_is_a_status_not_a_timeout(cycle):
     np.testing.assert_array_equal(optimal_schedule(cycle, max_iterations=1).times, res.times)
 
 
+@pytest.mark.parametrize("samples", [501, 601])
+def test_the_time_map_stays_increasing_on_every_grid(samples):
+    # without s1 = dt'/dt > 0 in the NLP the one-sided stencil at sample 0 folded: IPOPT
+    # converged to a C_t the grid cannot apply, and the automatic schedule came back
+    res = optimal_schedule(adept_cycle(1.0, samples=samples))
+    assert res.status == "optimal", res.message
+    assert (np.diff(res.times) > 0).all()
+    auto = schedule(adept_cycle(1.0, samples=samples))
+    assert res.peaks["torque"].scheduled.max() < 0.8 * auto.peaks["torque"].scheduled.max()
+
+
 def test_ct_bounds_hold():
     tr = adept_cycle(2.0, samples=401)
     res = optimal_schedule(tr, ct_bounds=(0.8, 1.3))
@@ -234,16 +245,3 @@ def test_minimum_cycle_time_below_the_static_load_is_infeasible(cycle):
     for name in ("unscheduled", "ct_auto", "ct_optimal"):
         assert res.methods[name].status == "infeasible"
         assert "static load" in res.methods[name].message
-
-
-def test_a_candidate_the_grid_cannot_resolve_is_not_improved_not_an_error():
-    """At N = 501 the optimiser's spline C_t at 1 Hz is not resolved by the grid at the first
-    sample: the automatic schedule comes back with the reason (it was a 422 blaming
-    critical_points, which the caller never gave)."""
-    tr = adept_cycle(1.0, 501)
-    res = optimal_schedule(tr)
-    auto = schedule(tr)
-    assert res.status == "not_improved"
-    assert "cannot be applied on this grid" in res.message
-    np.testing.assert_array_equal(res.times, auto.times)
-    assert res.optimizer is not None and res.optimizer.peak is None
