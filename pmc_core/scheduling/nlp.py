@@ -31,6 +31,8 @@ Array = NDArray[np.float64]
 __all__ = [
     "SPLINE_DEGREE",
     "IPOPT_SUCCESS",
+    "IPOPT_BUDGET",
+    "ipopt_outcome",
     "casadi_sparse",
     "spline_basis",
     "retiming_coefficients",
@@ -42,6 +44,16 @@ __all__ = [
 #: Degree of the spline form (cubic: C_t is C^2, the motor jerk stays continuous).
 SPLINE_DEGREE = 3
 IPOPT_SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+#: IPOPT's return status when its iteration budget (``max_iter``) ran out.
+IPOPT_BUDGET = "Maximum_Iterations_Exceeded"
+
+
+def ipopt_outcome(ret: str, iterations: int, max_iterations: int) -> str:
+    """``"IPOPT <status> after <n> iterations"``, naming the budget when it ran out."""
+    msg = f"IPOPT {ret} after {iterations} iterations"
+    if ret == IPOPT_BUDGET:
+        msg += f" (the iteration budget max_iterations={max_iterations} ran out)"
+    return msg
 
 
 def casadi_sparse(m: sparse.spmatrix) -> ca.DM:
@@ -73,11 +85,14 @@ def retiming_coefficients(
     return a, b, c, P.b_motor * J.psi_dot
 
 
-def motor_torque_expr(abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any) -> Any:
+def motor_torque_expr(
+    abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any, rows: Array | None = None
+) -> Any:
     """Casadi ``tau / scale`` (n, 4) on the re-timed grid: with ``d/dt' = (1/s1) d/dt``,
     ``tau = a (-s2 / s1^3) + b / s1^2 + c + f / s1`` (``a..f`` the path coefficients on the
-    original grid, ``f`` the viscous term)."""
-    a, b, c, f = abcf
+    original grid, ``f`` the viscous term); only at the samples ``rows`` when given (then
+    ``s1, s2`` are those rows')."""
+    a, b, c, f = abcf if rows is None else (v[rows] for v in abcf)
     i1 = 1.0 / s1
     I1 = ca.repmat(i1, 1, 4)
     return (
@@ -85,14 +100,17 @@ def motor_torque_expr(abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any) -> 
     ) / scale
 
 
-def motor_jerk_expr(J: Any, jerk0: float, s1: Any, s2: Any, s3: Any) -> Any:
+def motor_jerk_expr(
+    J: Any, jerk0: float, s1: Any, s2: Any, s3: Any, rows: Array | None = None
+) -> Any:
     """Casadi motor jerk / ``jerk0`` (n, 4) on the re-timed grid (the chain rule of
-    :func:`pmc_core.scheduling.retime_profiles`)."""
+    :func:`pmc_core.scheduling.retime_profiles`); only at the samples ``rows`` when given."""
+    sel = slice(None) if rows is None else rows
     i1 = 1.0 / s1
     q2 = ca.repmat(s2 * i1, 1, 4)
     q3 = ca.repmat(s3 * i1, 1, 4)
     return (
-        ca.DM(J.psi_dddot / jerk0)
-        - 3.0 * ca.DM(J.psi_ddot / jerk0) * q2
-        - ca.DM(J.psi_dot / jerk0) * (q3 - 3.0 * q2**2)
+        ca.DM(J.psi_dddot[sel] / jerk0)
+        - 3.0 * ca.DM(J.psi_ddot[sel] / jerk0) * q2
+        - ca.DM(J.psi_dot[sel] / jerk0) * (q3 - 3.0 * q2**2)
     ) * ca.repmat(i1, 1, 4) ** 3

@@ -34,16 +34,18 @@ Two forms of ``C``:
     grid as :func:`~pmc_core.scheduling.scale_steps` does; warm start: the automatic points.
 
 The result is a normal :class:`~pmc_core.scheduling.ScheduleResult` with ``status``:
-``"optimal"`` (IPOPT converged), ``"improved"`` (stopped early, e.g. by the time limit, at a
-feasible point better than the automatic schedule) or ``"not_improved"`` (the automatic
-schedule is returned, the message says why); ``optimizer`` holds the details
-(:class:`~pmc_core.scheduling.measures.OptimizerInfo`).
-Deterministic: the same input gives the same result, unless the time limit cuts the solve.
+``"optimal"`` (IPOPT converged), ``"improved"`` (stopped early, e.g. when the iteration budget
+``max_iterations`` ran out, at a feasible point better than the automatic schedule) or
+``"not_improved"`` (the automatic schedule is returned, the message says why); ``optimizer``
+holds the details (:class:`~pmc_core.scheduling.measures.OptimizerInfo`).
+
+Deterministic: the solve stops on its iteration budget (IPOPT's ``max_iter``), never on the
+wall clock, so the same input gives bit-identical numbers on an idle and on a loaded machine.
+A caller that needs a wall-clock limit aborts around the call (the service answers 504).
 """
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, replace
 from typing import Any, Literal
 
@@ -52,7 +54,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 
-from ..defaults import CT_MIN, DEFAULT_KNOTS, DEFAULT_TIME_LIMIT
+from ..defaults import CT_MIN, DEFAULT_KNOTS, DEFAULT_MAX_ITERATIONS, MAX_ITERATIONS_LIMIT
 from ..errors import SchedulingError
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
@@ -63,6 +65,7 @@ from .nlp import (
     IPOPT_SUCCESS,
     SPLINE_DEGREE,
     casadi_sparse,
+    ipopt_outcome,
     motor_jerk_expr,
     motor_torque_expr,
     retiming_coefficients,
@@ -84,6 +87,9 @@ Form = Literal["spline", "eq2"]
 IMPROVEMENT_RTOL = 1e-6
 #: Tolerance on the jerk cap, checked on the full grid after the solve.
 JERK_RTOL = 1e-4
+#: ``s1 = dt'/dt >= S1_MIN_FRACTION * ct_min`` at every constrained sample: without it the
+#: one-sided stencil at an end could fold (``s1 <= 0``), and such a C_t cannot be applied.
+S1_MIN_FRACTION = 0.5
 #: Bounds of the eq. 2 parameters in the optimiser: t/T, A, B/T. The lower bound of A is
 #: divided by the number of bumps, so ``1 + sum A_i exp(..) >= 0.05``: C_t > 0 without a
 #: constraint per sample (those are added only for explicit ``ct_bounds``).
@@ -96,7 +102,7 @@ def _check_options(
     bumps: int | None,
     max_jerk_ratio: float | None,
     ct_bounds: tuple[float | None, float | None],
-    time_limit: float,
+    max_iterations: int,
 ) -> tuple[float, float]:
     if form not in ("spline", "eq2"):
         raise SchedulingError(f"form: expected 'spline' or 'eq2', got {form!r}", field="form")
@@ -110,8 +116,16 @@ def _check_options(
         raise SchedulingError(
             f"max_jerk_ratio: must be > 0, got {max_jerk_ratio}", field="max_jerk_ratio"
         )
-    if not (np.isfinite(time_limit) and time_limit > 0):
-        raise SchedulingError(f"time_limit: must be > 0 s, got {time_limit}", field="time_limit")
+    if (
+        isinstance(max_iterations, bool)
+        or int(max_iterations) != max_iterations
+        or not 1 <= max_iterations <= MAX_ITERATIONS_LIMIT
+    ):
+        raise SchedulingError(
+            f"max_iterations: expected an integer in [1, {MAX_ITERATIONS_LIMIT}], "
+            f"got {max_iterations}",
+            field="max_iterations",
+        )
     lo = CT_MIN if ct_bounds[0] is None else float(ct_bounds[0])
     hi = np.inf if ct_bounds[1] is None else float(ct_bounds[1])
     if not (np.isfinite(lo) and lo > 0 and lo < hi):
@@ -149,7 +163,7 @@ def optimal_schedule(
     bumps: int | None = None,
     max_jerk_ratio: float | None = None,
     ct_bounds: tuple[float | None, float | None] = (None, None),
-    time_limit: float = DEFAULT_TIME_LIMIT,
+    max_iterations: int = DEFAULT_MAX_ITERATIONS,
 ) -> ScheduleResult:
     """The ``C_t`` that minimises the peak motor torque at the cycle time (module doc).
 
@@ -170,8 +184,12 @@ def optimal_schedule(
     ct_bounds : (lower, upper)
         Bounds on ``C_t`` (each ``None`` for the default :data:`CT_MIN` / none); must
         contain 1.
-    time_limit : float
-        Compute budget of the solve (s), default :data:`DEFAULT_TIME_LIMIT`.
+    max_iterations : int
+        Iteration budget of the solve (IPOPT's ``max_iter``), 1 to
+        :data:`~pmc_core.defaults.MAX_ITERATIONS_LIMIT`; default
+        :data:`~pmc_core.defaults.DEFAULT_MAX_ITERATIONS` (200). When it runs out the status
+        is ``"improved"`` (a better C_t than the automatic one) or ``"not_improved"``; the
+        wall clock never stops the solve.
 
     Returns
     -------
@@ -179,8 +197,7 @@ def optimal_schedule(
         ``status`` ``"optimal"``, ``"improved"`` or ``"not_improved"`` (then the automatic
         schedule), ``optimizer`` with the solver's report.
     """
-    t_start = time.perf_counter()
-    lo, hi = _check_options(form, knots, bumps, max_jerk_ratio, ct_bounds, time_limit)
+    lo, hi = _check_options(form, knots, bumps, max_jerk_ratio, ct_bounds, max_iterations)
     auto = schedule_ct(
         trajectory, critical_points="auto", basis=basis, params=params, cycle_time=cycle_time,
         wrench=wrench, gain=gain,
@@ -203,18 +220,18 @@ def optimal_schedule(
         problem = _spline_problem(t, T, knots, lo, hi, auto.ct, tmap)
     else:
         problem = _eq2_problem(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, tmap)
-    # ---- epigraph of the peak (module doc)
-    y = motor_torque_expr(retiming_coefficients(base, P, wrench, basis), *problem.s[:2], ref)
-    cap = max_jerk_ratio
-    jerk = motor_jerk_expr(J, jerk0, *problem.s) if cap is not None and jerk0 > 0 else None
-    xs, ret, iterations, solve_s = _solve(problem, y, jerk, cap, time_limit, t_start)
+    # ---- epigraph of the peak (module doc), on the active samples
+    cap = max_jerk_ratio if max_jerk_ratio is not None and jerk0 > 0 else None
+    model = _Model(problem, retiming_coefficients(base, P, wrench, basis), ref, J, jerk0, cap,
+                   S1_MIN_FRACTION * lo)  # fmt: skip
+    xs, ret, iterations = _solve(model, problem.x0, int(max_iterations))
     model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
     factor, points, form_info = _factor_of(problem, xs[:-1], t, T)
     info = OptimizerInfo(
         form=form, solver="ipopt", return_status=ret, iterations=iterations,
-        time_limit_s=float(time_limit), solve_s=solve_s, max_jerk_ratio=cap,
+        max_iterations=int(max_iterations), max_jerk_ratio=cap,
         ct_bounds=(lo, None if not np.isfinite(hi) else hi), model_peak=model_peak,
-        auto_peak=peak_auto, auto_jerk_ratio=jerk_auto, basis=basis, compute_s=0.0,
+        auto_peak=peak_auto, auto_jerk_ratio=jerk_auto, basis=basis,
         **form_info,
     )  # fmt: skip
     cand, reason = _candidate(base, P, wrench, basis, T, factor, points, auto.torque_original)
@@ -233,15 +250,13 @@ def optimal_schedule(
             reason = "its C_t leaves ct_bounds"
         elif not (peak < peak_auto * (1.0 - IMPROVEMENT_RTOL) or auto_breaks_cap):
             reason = f"its peak {peak:.6g} does not beat the automatic {peak_auto:.6g}"
-    info = replace(info, compute_s=time.perf_counter() - t_start)
     if cand is not None and reason is None:
         status = ScheduleStatus.OPTIMAL if ret in IPOPT_SUCCESS else ScheduleStatus.IMPROVED
-        msg = (
-            f"IPOPT {ret} after {iterations} iterations: peak "
-            f"{info.peak:.6g} vs automatic {peak_auto:.6g}"
-        )
+        outcome = ipopt_outcome(ret, iterations, int(max_iterations))
+        msg = f"{outcome}: peak {info.peak:.6g} vs automatic {peak_auto:.6g}"
         return replace(cand, status=status, message=msg, optimizer=info)
-    msg = f"IPOPT {ret}; the automatic schedule is kept: {reason}"
+    outcome = ipopt_outcome(ret, iterations, int(max_iterations))
+    msg = f"{outcome}; the automatic schedule is kept: {reason}"
     if cap is not None and jerk_auto > cap * (1.0 + JERK_RTOL):
         msg += f" (the automatic schedule's peak jerk is {jerk_auto:.4g} x, above the cap)"
     return replace(auto, status=ScheduleStatus.NOT_IMPROVED, message=msg, optimizer=info)
@@ -254,7 +269,8 @@ class _Problem:
 
     form: str
     x: Any
-    s: tuple[Any, Any, Any]
+    lin: Any  # the scheduled steps are linear in it: s_n = maps[n] @ lin
+    maps: list[sparse.csr_matrix]
     g: list[Any]
     lbg: list[float]
     ubg: list[float]
@@ -275,10 +291,10 @@ def _spline_problem(
     w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
     x = ca.MX.sym("w", knots)
     Bh = sparse.csr_matrix(Bm * dt[:, None])
-    s1, s2, s3 = (ca.mtimes(casadi_sparse(D @ Bh), x) for D in tmap.D)
+    maps = [sparse.csr_matrix(D @ Bh) for D in tmap.D]
     g = [ca.mtimes(ca.DM(dt @ Bm).T, x) - T]
     return _Problem(
-        "spline", x, (s1, s2, s3), g, [0.0], [0.0], w0, np.full(knots, lo), np.full(knots, hi),
+        "spline", x, x, maps, g, [0.0], [0.0], w0, np.full(knots, lo), np.full(knots, hi),
         design=Bm,
     )  # fmt: skip
 
@@ -307,67 +323,88 @@ def _eq2_problem(
         raw = raw + Ai * ca.exp(-3.0 * ((tau - ti) / Bi) ** 2)
     fac = raw * (T / ca.dot(raw, ca.DM(dt)))
     h: Any = fac * ca.DM(dt)
-    s1, s2, s3 = (ca.mtimes(casadi_sparse(D), h) for D in tmap.D)
     explicit = ct_bounds != (None, None)
     g = [fac] if explicit else []
     g_lb, g_ub = ([lo] * (n - 1), [hi] * (n - 1)) if explicit else ([], [])
     bounds = (_EQ2_BOUNDS[0], (_EQ2_BOUNDS[1][0] / nb, _EQ2_BOUNDS[1][1]), _EQ2_BOUNDS[2])
     bl = np.array([b_[0] for b_ in bounds] * nb)
     bu = np.array([b_[1] for b_ in bounds] * nb)
-    return _Problem("eq2", x, (s1, s2, s3), g, g_lb, g_ub, np.clip(p0, bl, bu), bl, bu)
+    maps = [sparse.csr_matrix(D) for D in tmap.D]
+    return _Problem("eq2", x, h, maps, g, g_lb, g_ub, np.clip(p0, bl, bu), bl, bu)
 
 
-def _solve(
-    problem: _Problem,
-    y: Any,
-    jerk: Any | None,
-    cap: float | None,
-    time_limit: float,
-    t_start: float,
-) -> tuple[Array, str, int, float]:
-    """IPOPT on ``min Z`` s.t. ``y^2 <= Z`` (and the jerk cap): ``(x, status, iterations,
-    solve seconds)``, ``x`` ending with ``Z``."""
+@dataclass(frozen=True)
+class _Model:
+    """The minimax of one problem: its torque (or acceleration) coefficients, scale, jerk
+    cap and the floor of the time map's derivative ``s1``."""
+
+    problem: _Problem
+    abcf: tuple[Array, ...]
+    ref: float
+    J: Any
+    jerk0: float
+    cap: float | None
+    s1_min: float
+
+    def s(self, rows: Array | None) -> list[Any]:
+        """``[s1, s2, s3]`` at ``rows`` (every sample for ``None``) as casadi expressions."""
+        sel = slice(None) if rows is None else rows
+        return [ca.mtimes(casadi_sparse(M[sel]), self.problem.lin) for M in self.problem.maps]
+
+    def rows_g(self, rows: Array | None) -> tuple[Any, Any | None, Any]:
+        """``(y, jerk or None, s1)`` at ``rows``: the scaled signal (n, 4), the jerk ratio
+        (n, 4) and ``s1`` (n,)."""
+        s1, s2, s3 = self.s(rows)
+        y = motor_torque_expr(self.abcf, s1, s2, self.ref, rows)
+        jerk = None
+        if self.cap is not None:
+            jerk = motor_jerk_expr(self.J, self.jerk0, s1, s2, s3, rows)
+        return y, jerk, s1
+
+
+def _solve(model: _Model, x0: Array, max_iterations: int) -> tuple[Array, str, int]:
+    """IPOPT on ``min Z`` s.t. ``y^2 <= Z``, the jerk cap and ``s1 >= s1_min`` at every
+    sample: ``(x, status, iterations)``, ``x`` ending with ``Z``; stops on
+    ``max_iterations``, never on the clock."""
+    problem = model.problem
+    y, jerk, s1 = model.rows_g(None)
+    n = y.shape[0]
     n4 = y.shape[0] * y.shape[1]
     Z = ca.MX.sym("Z")
-    g = [ca.vec(y**2) - Z]
-    lbg: list[Any] = [np.full(n4, -np.inf)]
-    ubg: list[Any] = [np.zeros(n4)]
+    g = [ca.vec(y**2) - Z, s1]
+    lbg: list[Any] = [np.full(n4, -np.inf), np.full(n, model.s1_min)]
+    ubg: list[Any] = [np.zeros(n4), np.full(n, np.inf)]
     if jerk is not None:
-        assert cap is not None
+        assert model.cap is not None
         g.append(ca.vec(jerk**2))
         lbg.append(np.full(n4, -np.inf))
-        ubg.append(np.full(n4, cap * cap))
+        ubg.append(np.full(n4, model.cap**2))
     g += problem.g
     lbg.append(np.array(problem.lbg))
     ubg.append(np.array(problem.ubg))
     nlp = {"x": ca.vertcat(problem.x, Z), "f": Z, "g": ca.vertcat(*g)}
-    remaining = max(time_limit - (time.perf_counter() - t_start), 1e-3)
     opts = {
         "print_time": False,
         "ipopt.print_level": 0,
         "ipopt.sb": "yes",
         "ipopt.tol": 1e-8,
         "ipopt.acceptable_tol": 1e-6,
-        "ipopt.max_iter": 1000,
-        "ipopt.max_wall_time": remaining,
-        "ipopt.max_cpu_time": remaining,
+        "ipopt.max_iter": max_iterations,
     }
     solver = ca.nlpsol("optimal_ct", "ipopt", nlp, opts)  # type: ignore[arg-type]
-    # a feasible start for Z: the warm start's own peak (the cap may make it infeasible)
+    # a feasible start for Z: the start's own peak (the cap may make it infeasible)
     fz = ca.Function("fz", [problem.x], [ca.mmax(y**2)])
-    z0 = float(fz(problem.x0)) * 1.01
-    t_solve = time.perf_counter()
+    z0 = float(fz(x0)) * 1.01
     sol = solver(
-        x0=np.r_[problem.x0, z0],
+        x0=np.r_[x0, z0],
         lbx=np.r_[problem.lbx, 0.0],
         ubx=np.r_[problem.ubx, np.inf],
         lbg=np.concatenate(lbg),
         ubg=np.concatenate(ubg),
     )
     stats = solver.stats()
-    solve_s = time.perf_counter() - t_solve
     ret = str(stats.get("return_status", "unknown"))
-    return np.asarray(sol["x"]).ravel(), ret, int(stats.get("iter_count", -1)), solve_s
+    return np.asarray(sol["x"]).ravel(), ret, int(stats.get("iter_count", -1))
 
 
 def _factor_of(

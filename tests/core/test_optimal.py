@@ -96,7 +96,7 @@ def test_optimal_peak_against_the_bound_and_an_independent_evaluation(
         jerk0 = float(np.abs(cycle.joints.psi_dddot).max())
         assert jerk_ind <= cap * jerk0 * (1.0 + INDEPENDENT_RTOL)
     info = res.optimizer
-    assert info.compute_s <= info.time_limit_s + 1.0  # the budget bounds the solve
+    assert 0 < info.iterations <= info.max_iterations  # the budget bounds the solve
 
 
 def test_the_jerk_cap_costs_peak_torque(free, capped):
@@ -110,13 +110,34 @@ def test_deterministic():
     np.testing.assert_array_equal(r1.times, r2.times)
 
 
-def test_out_of_time_returns_the_automatic_schedule(cycle):
-    res = optimal_schedule(cycle, time_limit=1e-4)
+def test_a_spent_iteration_budget_is_a_status_not_a_timeout(cycle):
+    res = optimal_schedule(cycle, max_iterations=1)
+    info = res.optimizer
+    assert (info.return_status, info.iterations, info.max_iterations) == (
+        "Maximum_Iterations_Exceeded", 1, 1,
+    )  # fmt: skip
+    assert res.status in ("improved", "not_improved")
+    assert "max_iterations=1 ran out" in res.message
     auto = schedule(cycle)
-    assert res.status == "not_improved"
-    assert "automatic" in res.message
-    np.testing.assert_array_equal(res.times, auto.times)
-    assert res.critical_points == auto.critical_points
+    if res.status == "not_improved":  # the automatic schedule, unchanged
+        assert "automatic" in res.message
+        np.testing.assert_array_equal(res.times, auto.times)
+        assert res.critical_points == auto.critical_points
+    else:  # a better C_t than the automatic one, not proven optimal
+        assert res.peaks["torque"].scheduled.max() < auto.peaks["torque"].scheduled.max()
+    # the same budget gives the same numbers (it counts iterations, not seconds)
+    np.testing.assert_array_equal(optimal_schedule(cycle, max_iterations=1).times, res.times)
+
+
+@pytest.mark.parametrize("samples", [501, 601])
+def test_the_time_map_stays_increasing_on_every_grid(samples):
+    # without s1 = dt'/dt > 0 in the NLP the one-sided stencil at sample 0 folded: IPOPT
+    # converged to a C_t the grid cannot apply, and the automatic schedule came back
+    res = optimal_schedule(adept_cycle(1.0, samples=samples))
+    assert res.status == "optimal", res.message
+    assert (np.diff(res.times) > 0).all()
+    auto = schedule(adept_cycle(1.0, samples=samples))
+    assert res.peaks["torque"].scheduled.max() < 0.8 * auto.peaks["torque"].scheduled.max()
 
 
 def test_ct_bounds_hold():
@@ -171,7 +192,8 @@ def test_schedule_dispatches_optimal_and_guards_the_jerk_cap():
         ({"knots": 2}, "knots"),
         ({"max_jerk_ratio": 0.0}, "max_jerk_ratio"),
         ({"ct_bounds": (1.2, 2.0)}, "ct_bounds"),
-        ({"time_limit": -1.0}, "time_limit"),
+        ({"max_iterations": 0}, "max_iterations"),
+        ({"max_iterations": 2.5}, "max_iterations"),
         ({"bumps": 0}, "bumps"),
     ],
 )
@@ -223,16 +245,3 @@ def test_minimum_cycle_time_below_the_static_load_is_infeasible(cycle):
     for name in ("unscheduled", "ct_auto", "ct_optimal"):
         assert res.methods[name].status == "infeasible"
         assert "static load" in res.methods[name].message
-
-
-def test_a_candidate_the_grid_cannot_resolve_is_not_improved_not_an_error():
-    """At N = 501 the optimiser's spline C_t at 1 Hz is not resolved by the grid at the first
-    sample: the automatic schedule comes back with the reason (it was a 422 blaming
-    critical_points, which the caller never gave)."""
-    tr = adept_cycle(1.0, 501)
-    res = optimal_schedule(tr)
-    auto = schedule(tr)
-    assert res.status == "not_improved"
-    assert "cannot be applied on this grid" in res.message
-    np.testing.assert_array_equal(res.times, auto.times)
-    assert res.optimizer is not None and res.optimizer.peak is None
