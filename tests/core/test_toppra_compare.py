@@ -2,7 +2,8 @@
 
 Independent references: the trajectory's own velocities (path tangent), the full inverse
 dynamics evaluated here (grid and dense torques), toppra's own ``ParametrizeConstAccel``
-(durations), and the bound's defining property (time-optimal duration at the bound = T).
+(durations), the bound's defining property (time-optimal duration at the bound = T), and
+the bound's two methods against each other (one conic program, a bisection over TOPP-RA).
 """
 
 from __future__ import annotations
@@ -17,12 +18,16 @@ from pmc_core import PmcError, adept_cycle
 from pmc_core.dynamics import inverse_dynamics
 from pmc_core.errors import ParameterError
 from pmc_core.kinematics import jacobian
+from pmc_core.params import limit_vector
 from pmc_core.topp import (
     ComputeLimitError,
     compare_toppra,
     rest_segments,
     segment_path,
 )
+from pmc_core.topp.bound import BOUND_METHODS, min_peak_bound
+from pmc_core.topp.convex import solve_convex_bound
+from pmc_core.topp.solve import Deadline, build_segments
 
 GRID = 400  # small grid: the checks below hold on any grid; keeps the tests fast
 
@@ -203,16 +208,97 @@ def test_invalid_options_name_the_argument(cycle, kw, field):
 
 
 def test_bound_search_failure_is_a_result_not_an_exception(monkeypatch):
-    """A lost bracket in the bound's root search comes back as status 'failed' (no 500)."""
-    import pmc_core.topp as tc
+    """A lost bracket in the bisection's root search comes back as status 'failed' (no 500)."""
     import pmc_core.topp.bound as tb
 
     def broken(*args, **kwargs):
         raise ValueError("f(a) and f(b) must have different signs")
 
     monkeypatch.setattr(tb, "brentq", broken)
-    c = tc.compare_toppra(adept_cycle(samples=201), gridpoints=200)
-    bound = c.methods["min_peak_bound"]
+    P, segs = _segments(adept_cycle(samples=201), 200)
+    bound = min_peak_bound(segs, P, None, 1.0, P.omega_max * np.ones(4), Deadline(60.0), 0.0,
+                           method="bisection")  # fmt: skip
     assert bound.status == "failed"
     assert "lost its bracket" in bound.message
+
+
+def test_convex_solver_failure_is_a_result_not_an_exception(monkeypatch):
+    """Clarabel stopping without a solution comes back as status 'failed' in the comparison."""
+    import clarabel
+
+    real = clarabel.DefaultSettings
+
+    def few_iterations():
+        s = real()
+        s.max_iter = 2
+        return s
+
+    monkeypatch.setattr(clarabel, "DefaultSettings", few_iterations)
+    c = compare_toppra(adept_cycle(samples=201), gridpoints=200)
+    bound = c.methods["min_peak_bound"]
+    assert bound.status == "failed"
+    assert "convex bound program was not solved" in bound.message
     assert c.methods["toppra_time_optimal"].status == "ok"
+
+
+def _segments(cycle, gridpoints, wrench=None, interpolation=False, velocity_limit=None):
+    P = cycle.params
+    w_lim = limit_vector(velocity_limit, P.omega_max, "velocity_limit")
+    tau_lim = limit_vector(None, P.tau_max, "torque_limit")
+    _, segs = build_segments(cycle, P, wrench, tau_lim, w_lim, gridpoints=gridpoints,
+                             interpolation=interpolation)  # fmt: skip
+    return P, segs
+
+
+@pytest.mark.parametrize(
+    ("frequency", "gridpoints", "wrench", "interpolation"),
+    [
+        (1.0, 200, None, False),
+        (1.0, 1000, None, False),
+        (4.0, 200, [0.0, 0.0, 0.5, 0.0, 0.0, -30.0], False),
+        (1.0, 200, None, True),
+        pytest.param(1.0, 4000, None, False, marks=pytest.mark.slow),
+    ],
+)
+def test_convex_bound_equals_the_bisection(frequency, gridpoints, wrench, interpolation):
+    """The one conic program and the root search over TOPP-RA solves (an independent method:
+    toppra's own solver, the friction as a fixed point) give the same bound and profile."""
+    cycle = adept_cycle(frequency)
+    P, segs = _segments(cycle, gridpoints, wrench, interpolation)
+    w_lim = np.full(4, P.omega_max)
+    T = cycle.duration
+    got = {
+        m: min_peak_bound(segs, P, wrench, T, w_lim, Deadline(120.0), 0.0, method=m)
+        for m in BOUND_METHODS
+    }
+    convex, bisection = got["convex"], got["bisection"]
+    assert convex.status == bisection.status == "ok"
+    assert convex.value == pytest.approx(bisection.value, rel=1e-4)  # the issue asks 0.2 %
+    assert convex.duration == pytest.approx(T, rel=1e-5)
+    # the fastest profile at the peak is TOPP-RA's time-optimal one at the bound
+    for a, b in zip(convex.sd, bisection.sd, strict=True):
+        assert np.abs(a - b).max() <= 1e-3 * b.max()
+    # the grid torque, friction included, keeps the bound and reaches it
+    assert convex.peak_torque_grid.max() == pytest.approx(convex.value, rel=1e-6)
+
+
+def test_convex_friction_forms_agree_and_the_exact_one_is_one_solve(cycle):
+    P, segs = _segments(cycle, 300)
+    exact = solve_convex_bound(segs, P.b_motor, 1.0, Deadline(60.0), interpolation=False)
+    fixed = solve_convex_bound(segs, P.b_motor, 1.0, Deadline(60.0), interpolation=False,
+                               friction="fixed_point")  # fmt: skip
+    assert exact.friction == "exact" and exact.solves == 1
+    assert fixed.friction == "fixed_point" and fixed.solves > 1
+    assert exact.value == pytest.approx(fixed.value, rel=1e-5)
+
+
+def test_convex_bound_unreachable_duration_has_the_closed_form_optimum(cycle):
+    """Speed limits alone: x = x_max inside, rest at the ends; TOPP-RA at an unlimited
+    torque gets the same duration."""
+    P, segs = _segments(cycle, 200, velocity_limit=5.0)
+    w_lim = np.full(4, 5.0)
+    convex = min_peak_bound(segs, P, None, 1.0, w_lim, Deadline(60.0), 0.0)
+    bisection = min_peak_bound(segs, P, None, 1.0, w_lim, Deadline(60.0), 0.0,
+                               method="bisection")  # fmt: skip
+    assert convex.status == bisection.status == "duration_unreachable"
+    assert convex.optimal_duration == pytest.approx(bisection.optimal_duration, rel=1e-6)
