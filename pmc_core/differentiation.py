@@ -27,27 +27,25 @@ def _lagrange_weights(T: list[Array], te: Array) -> Array:
     elementary symmetric polynomials ``e_m`` from Newton's identities.
     """
     n = len(T)
-    a = [te - Tj for Tj in T]
-    s1 = a[0] + a[1] + a[2] + a[3] + a[4]
-    sq = [ai * ai for ai in a]
-    p2 = sq[0] + sq[1] + sq[2] + sq[3] + sq[4]
-    p3 = sq[0] * a[0] + sq[1] * a[1] + sq[2] * a[2] + sq[3] * a[3] + sq[4] * a[4]
+    Ts = np.stack(T)  # (5, M)
+    a = te[None, :] - Ts
+    s1 = a.sum(axis=0)
+    sq = a * a
+    p2 = sq.sum(axis=0)
+    p3 = (sq * a).sum(axis=0)
     e2 = 0.5 * (s1 * s1 - p2)
     e3 = (s1 * (s1 * s1 - 3.0 * p2) + 2.0 * p3) / 6.0
-    d = {(i, j): T[i] - T[j] for i in range(n) for j in range(i + 1, n)}
+    # den_j = prod_{i != j} (T_j - T_i): the (5, 5, M) differences, the diagonal set to 1
+    diff = Ts[:, None, :] - Ts[None, :, :]
+    diff[np.arange(n), np.arange(n)] = 1.0
+    inv = 1.0 / diff.prod(axis=1)  # (5, M)
+    e1j = s1 - a
+    e2j = e2 - a * e1j
+    e3j = e3 - a * e2j
     W = np.empty((3, te.shape[0], n))
-    for j in range(n):
-        den = np.ones_like(te)
-        for i in range(n):
-            if i != j:
-                den = den * (d[(j, i)] if j < i else -d[(i, j)])
-        inv = 1.0 / den
-        e1j = s1 - a[j]
-        e2j = e2 - a[j] * e1j
-        e3j = e3 - a[j] * e2j
-        W[0, :, j] = e3j * inv
-        W[1, :, j] = 2.0 * e2j * inv
-        W[2, :, j] = 6.0 * e1j * inv
+    W[0] = (e3j * inv).T
+    W[1] = (2.0 * e2j * inv).T
+    W[2] = (6.0 * e1j * inv).T
     return W
 
 

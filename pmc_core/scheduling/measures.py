@@ -131,8 +131,11 @@ def peak_stats(original: Array, scheduled: Array) -> PeakStats:
 
 
 def _rms(times: Array, y: Array) -> Array:
+    """Trapezoidal RMS per column: one product with the interval widths (np.trapezoid's
+    generic broadcasting cost more than the sum itself)."""
     T = float(times[-1] - times[0])
-    return np.sqrt(np.trapezoid(y * y, times, axis=0) / T)
+    y2 = y * y
+    return np.sqrt(0.5 * (np.diff(times) @ (y2[1:] + y2[:-1])) / T)
 
 
 def rms_stats(times: Array, original: Array, new_times: Array, scheduled: Array) -> RmsStats:
