@@ -36,6 +36,7 @@ from .routes import (
 )
 from .schemas.common import ErrorBody
 from .services.health import warm_up
+from .store import RobotStore
 
 __all__ = ["create_app"]
 
@@ -52,6 +53,12 @@ When the service runs with `PMC_API_KEY`, every `/v1` route needs header `X-API-
 
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    log = logging.getLogger("app")
+    store: RobotStore = app.state.store
+    try:  # the schema; a database down now is retried by /readyz (503 until it answers)
+        await run_in_threadpool(store.open)
+    except Exception as exc:
+        log.error("robot profile database %s unreachable: %s", store.url.render_as_string(), exc)
     app.state.checks = await run_in_threadpool(warm_up)
     # Everything alive now (modules, numpy/scipy/casadi state) lives as long as the process:
     # move it out of the collector's generations, so that a full collection, which the
@@ -59,11 +66,11 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
     # objects (a 25 ms pause, the p99 latency otherwise).
     gc.collect()
     gc.freeze()
-    log = logging.getLogger("app")
     for basis, state in app.state.checks.items():
         if state != "ok":
             log.error("warm-up of basis %s %s", basis, state)
     yield
+    store.dispose()
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -81,6 +88,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.metrics = Metrics()
     app.state.checks = {}
     app.state.core_version = core_version
+    app.state.store = RobotStore(settings.database)  # connects at startup (lifespan)
 
     v1 = APIRouter(
         prefix="/v1",
@@ -106,8 +114,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         app.add_middleware(
             CORSMiddleware,
             allow_origins=settings.cors_origin_list,
-            allow_methods=["GET", "POST"],
-            allow_headers=["Content-Type", "X-API-Key"],
+            allow_methods=["GET", "POST", "PUT", "DELETE"],
+            allow_headers=["Content-Type", "X-API-Key", "If-Match"],
+            expose_headers=["ETag", "Location", "X-Robot"],
         )
     app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
     return app

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from functools import lru_cache
+from pathlib import Path
 from typing import Literal
 
 from pydantic import AliasChoices, Field, SecretStr, field_validator
@@ -46,6 +47,22 @@ class Settings(BaseSettings):
         default=None, description="when set, every /v1 route needs header X-API-Key with this value"
     )
 
+    data_dir: Path = Field(
+        default=Path("data"),
+        description="directory of the default SQLite database (pmc.sqlite3); created on start",
+    )
+    database_url: str | None = Field(
+        default=None,
+        description="SQLAlchemy URL of the robot profile store, e.g. "
+        "postgresql+psycopg://user:pw@host/db (several replicas share it); "
+        "default: SQLite file data_dir/pmc.sqlite3",
+    )
+
+    @field_validator("database_url", mode="after")
+    @classmethod
+    def _empty_url_is_none(cls, value: str | None) -> str | None:
+        return value or None
+
     @field_validator("api_key", mode="after")
     @classmethod
     def _empty_key_is_none(cls, value: SecretStr | None) -> SecretStr | None:
@@ -57,6 +74,13 @@ class Settings(BaseSettings):
     def cors_origin_list(self) -> list[str]:
         """``cors_origins`` split at commas."""
         return [v.strip() for v in self.cors_origins.split(",") if v.strip()]
+
+    @property
+    def database(self) -> str:
+        """The store's URL: ``database_url``, or the SQLite file under ``data_dir``."""
+        if self.database_url:
+            return self.database_url
+        return f"sqlite:///{(self.data_dir / 'pmc.sqlite3').as_posix()}"
 
     @property
     def docs_url(self) -> str:

@@ -11,6 +11,7 @@ from ..core.routing import FastJSONRoute
 from ..schemas.common import ErrorBody
 from ..schemas.compare import CompareToppraRequest, CompareToppraResponse
 from ..services.compare import run_compare
+from ..store import StoreDep
 
 __all__ = ["router"]
 
@@ -23,17 +24,23 @@ router = APIRouter(tags=["comparison"], route_class=FastJSONRoute)
     summary="Compare C_t with TOPP-RA on the same path and bound the peak torque",
     response_model=CompareToppraResponse,
     responses={
+        404: {"model": ErrorBody, "description": "robot names no stored profile or revision"},
         413: {"model": ErrorBody, "description": "body or sample count over the limit"},
         422: {"model": ErrorBody, "description": "invalid trajectory, pose or option"},
+        503: {"model": ErrorBody, "description": "the robot profile database is unavailable"},
         504: {"model": ErrorBody, "description": "the compute budget (compute_limit) ran out"},
     },
 )
-async def compare_toppra_route(body: CompareToppraRequest, settings: SettingsDep) -> Response:
+async def compare_toppra_route(
+    body: CompareToppraRequest, settings: SettingsDep, store: StoreDep
+) -> Response:
     """Re-time the trajectory's pose path by C_t (auto and given points) and by TOPP-RA
     (time-optimal, and at the cycle time with TOPPRAsd) under the same 11-body dynamics and
     motor limits, and find the smallest peak motor torque any re-timing can have at the cycle
     time. Infeasible limits, unreachable durations and solver failures are entries with a
     ``status``, not errors; a spent compute budget answers 504.
     """
-    content = await run_in_threadpool(run_compare, body, max_samples=settings.max_samples)
+    content = await run_in_threadpool(
+        run_compare, body, max_samples=settings.max_samples, store=store
+    )
     return Response(content, media_type="application/json")

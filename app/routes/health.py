@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse, PlainTextResponse
+from starlette.concurrency import run_in_threadpool
 
 from ..schemas.common import Health
 from ..services.health import readiness
@@ -27,8 +28,12 @@ async def get_health() -> dict[str, object]:
     responses={503: {"model": Health, "description": "not ready (warming up or failed)"}},
 )
 async def get_readiness(request: Request) -> JSONResponse:
-    """200 once the library has scheduled a small cycle on every basis at startup."""
-    body, status = readiness(getattr(request.app.state, "checks", {}))
+    """200 once the library has scheduled a small cycle on every basis at startup and while
+    the robot profile database answers (check ``database``)."""
+    checks: dict[str, str] = getattr(request.app.state, "checks", {})
+    if checks:  # warmed up: is the database there too?
+        checks = {**checks, "database": await run_in_threadpool(request.app.state.store.check)}
+    body, status = readiness(checks)
     return JSONResponse(body, status_code=status)
 
 

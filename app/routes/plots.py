@@ -21,7 +21,9 @@ from ..core.routing import CSV_OPENAPI, CsvOrJSONRoute
 from ..schemas.common import ErrorBody
 from ..schemas.compare import CompareToppraRequest
 from ..schemas.schedule import ScheduleRequest
+from ..services.common import RequestRobot
 from ..services.plots import MEDIA, choose_format, render_compare, render_schedule
+from ..store import StoreDep
 
 __all__ = ["router"]
 
@@ -34,10 +36,12 @@ _IMAGE_RESPONSES: dict[int | str, dict[str, Any]] = {
         "content": {"image/png": {}, "image/svg+xml": {}},
         "description": "the figure, of width x height pixels",
     },
+    404: {"model": ErrorBody, "description": "robot names no stored profile or revision"},
     406: {"model": ErrorBody, "description": "Accept names neither image/png nor image/svg+xml"},
     413: {"model": ErrorBody, "description": "body or sample count over the limit"},
     422: {"model": ErrorBody, "description": "invalid trajectory, pose or option"},
     501: {"model": ErrorBody, "description": "matplotlib (extra 'plots') is not installed"},
+    503: {"model": ErrorBody, "description": "the robot profile database is unavailable"},
 }
 
 FormatQuery = Annotated[
@@ -48,8 +52,13 @@ HeightQuery = Annotated[int, Query(ge=200, le=3000, description="image height (p
 AcceptHeader = Annotated[str | None, Header(include_in_schema=False)]
 
 
-def _image(data: bytes, fmt: str) -> Response:
-    return Response(data, media_type=MEDIA[fmt], headers={"Cache-Control": "no-store"})
+def _image(data: bytes, fmt: str, robot: RequestRobot) -> Response:
+    """The figure; ``X-Robot`` says which robot it was computed for (``meta.robot`` of the
+    JSON answers): ``name@revision sha256``, ``-`` for no name or revision."""
+    who = f"{robot.name or '-'}@{robot.revision or '-'} {robot.sha256}"
+    return Response(
+        data, media_type=MEDIA[fmt], headers={"Cache-Control": "no-store", "X-Robot": who}
+    )
 
 
 @router.post(
@@ -63,6 +72,7 @@ def _image(data: bytes, fmt: str) -> Response:
 async def plot_schedule(
     body: ScheduleRequest,
     settings: SettingsDep,
+    store: StoreDep,
     kind: Annotated[
         Literal["torque", "acceleration", "ct"] | None,
         Query(
@@ -79,7 +89,7 @@ async def plot_schedule(
 ) -> Response:
     """The body of ``POST /v1/schedule``; the answer is the figure instead of the numbers."""
     fmt = choose_format(format, accept)
-    data = await run_in_threadpool(
+    data, robot = await run_in_threadpool(
         render_schedule,
         body,
         kind=kind,
@@ -87,8 +97,9 @@ async def plot_schedule(
         width=width,
         height=height,
         max_samples=settings.max_samples,
+        store=store,
     )
-    return _image(data, fmt)
+    return _image(data, fmt, robot)
 
 
 @router.post(
@@ -105,6 +116,7 @@ async def plot_schedule(
 async def plot_compare_toppra(
     body: CompareToppraRequest,
     settings: SettingsDep,
+    store: StoreDep,
     format: FormatQuery = None,
     width: WidthQuery = 1200,
     height: HeightQuery = 800,
@@ -113,12 +125,13 @@ async def plot_compare_toppra(
     """The body of ``POST /v1/compare/toppra``; the answer is the largest motor torque
     against normalised time per method, the bound and the torque limit as lines."""
     fmt = choose_format(format, accept)
-    data = await run_in_threadpool(
+    data, robot = await run_in_threadpool(
         render_compare,
         body,
         fmt=fmt,
         width=width,
         height=height,
         max_samples=settings.max_samples,
+        store=store,
     )
-    return _image(data, fmt)
+    return _image(data, fmt, robot)

@@ -1,16 +1,96 @@
-"""``GET /v1/robots/default``: the default parameter set with units."""
+"""``/v1/robots``: the built-in ``default`` and the stored, revisioned robot profiles.
+
+A profile is a named robot (``PUT /v1/robots/cell-7``); each PUT stores a new immutable
+revision 1, 2, ...; a body's ``robot`` names it (``"cell-7"``, ``"cell-7@3"``). Each answer
+of one revision carries ``ETag: "<name>@<revision>"``; ``If-Match`` with another one is 412.
+"""
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from typing import Annotated, Any
 
-from pmc_core import PMCParameters
+from fastapi import APIRouter, Header, Path
+from fastapi.responses import Response
+from starlette.concurrency import run_in_threadpool
 
-from ..schemas.robots import RobotParameters
+from ..core.routing import FastJSONRoute
+from ..schemas.common import ErrorBody
+from ..schemas.robots import RobotList, RobotParameters, RobotProfile, RobotProfileBody
+from ..services.common import encode
+from ..services.robots import (
+    default_answer,
+    delete_robot,
+    get_revision,
+    get_robot,
+    list_robots,
+    profile_answer,
+    put_robot,
+)
+from ..store import NAME_PATTERN, StoreDep
+from ..store import RobotProfile as StoredProfile
 
 __all__ = ["router"]
 
-router = APIRouter(prefix="/robots", tags=["robots"])
+router = APIRouter(prefix="/robots", tags=["robots"], route_class=FastJSONRoute)
+
+NamePath = Annotated[
+    str,
+    Path(
+        description="profile name: 1-64 characters of A-Z a-z 0-9 . _ - ('default' is the "
+        "built-in, read-only profile)",
+        min_length=1,
+        max_length=64,
+        pattern=NAME_PATTERN,
+        openapi_examples={"default": {"summary": "the built-in profile", "value": "default"}},
+    ),
+]
+RevisionPath = Annotated[
+    int,
+    Path(
+        ge=1,
+        le=2**31 - 1,
+        description="revision number (1, 2, ...)",
+        openapi_examples={"first": {"summary": "the first revision", "value": 1}},
+    ),
+]
+IfMatch = Annotated[
+    str | None,
+    Header(
+        description='only while the latest revision has this ETag ("<name>@<revision>"), '
+        "else 412 and nothing changes",
+    ),
+]
+
+_E422 = {"model": ErrorBody, "description": "invalid name, parameter or body"}
+_E503 = {"model": ErrorBody, "description": "the robot profile database is unavailable"}
+_E404 = {"model": ErrorBody, "description": "no such robot profile (unknown_robot)"}
+_E409 = {"model": ErrorBody, "description": "'default' is built in and read-only"}
+_E412 = {"model": ErrorBody, "description": "If-Match is not the latest revision's ETag"}
+_ETAG = {"ETag": {"description": 'the revision: "<name>@<revision>"', "schema": {"type": "string"}}}
+
+
+def _json(content: Any, status: int = 200, headers: dict[str, str] | None = None) -> Response:
+    return Response(
+        encode(content), status_code=status, media_type="application/json", headers=headers
+    )
+
+
+def _profile(
+    p: StoredProfile, status: int = 200, headers: dict[str, str] | None = None
+) -> Response:
+    return _json(profile_answer(p), status, {"ETag": p.etag, **(headers or {})})
+
+
+@router.get(
+    "",
+    operation_id="list_robots",
+    summary="Stored robot profiles, the latest revision of each",
+    response_model=RobotList,
+    responses={503: _E503},
+)
+async def list_robots_route(store: StoreDep) -> Response:
+    """Every stored name with its latest revision (``default`` is built in, not listed)."""
+    return _json(await run_in_threadpool(list_robots, store))
 
 
 @router.get(
@@ -21,5 +101,92 @@ router = APIRouter(prefix="/robots", tags=["robots"])
 )
 async def get_default_robot() -> dict[str, object]:
     """The model card's default parameter set (SI units); any of them can be overridden in a
-    ``POST /v1/schedule`` body under ``robot``."""
-    return {"name": "default", "parameters": PMCParameters.describe()}
+    ``POST /v1/schedule`` body under ``robot``, or in a stored profile
+    (``PUT /v1/robots/{name}``)."""
+    return default_answer()
+
+
+@router.get(
+    "/{name}",
+    operation_id="get_robot",
+    summary="The latest revision of a stored robot profile",
+    response_model=RobotProfile,
+    responses={
+        200: {"headers": _ETAG, "description": "the latest revision"},
+        404: _E404,
+        422: _E422,
+        503: _E503,
+    },
+)
+async def get_robot_route(name: NamePath, store: StoreDep) -> Response:
+    """The full parameter set of the name's latest revision, its sha256 and ``ETag``.
+    (``default`` answers as ``GET /v1/robots/default``.)"""
+    return _profile(await run_in_threadpool(get_robot, store, name))
+
+
+@router.put(
+    "/{name}",
+    operation_id="put_robot",
+    summary="Store a robot profile as its next revision",
+    status_code=201,
+    response_model=RobotProfile,
+    responses={
+        201: {
+            "headers": {
+                **_ETAG,
+                "Location": {"description": "the new revision", "schema": {"type": "string"}},
+            },
+            "description": "the new revision",
+        },
+        409: _E409,
+        412: _E412,
+        422: _E422,
+        503: _E503,
+    },
+)
+async def put_robot_route(
+    name: NamePath, body: RobotProfileBody, store: StoreDep, if_match: IfMatch = None
+) -> Response:
+    """Store ``parameters`` (overrides of the defaults, validated as a body's ``robot``) as
+    a new immutable revision (1, 2, ...) of ``name`` and answer it, with the full set, its
+    sha256, ``ETag`` and ``Location``. With ``If-Match``, only while the latest revision has
+    that ETag (optimistic concurrency: 412 and nothing stored otherwise). A deleted name
+    comes back with the next revision number."""
+    p = await run_in_threadpool(put_robot, store, name, body, if_match=if_match)
+    return _profile(p, 201, {"Location": f"/v1/robots/{p.name}/revisions/{p.revision}"})
+
+
+@router.delete(
+    "/{name}",
+    operation_id="delete_robot",
+    summary="Delete a robot profile (its revisions stay readable)",
+    status_code=204,
+    response_class=Response,
+    responses={404: _E404, 409: _E409, 412: _E412, 422: _E422, 503: _E503},
+)
+async def delete_robot_route(name: NamePath, store: StoreDep, if_match: IfMatch = None) -> Response:
+    """The name answers 404 ``unknown_robot`` from now on, and bodies can no longer name it;
+    its revisions stay readable under ``/revisions/{n}`` (and as ``name@n``) for
+    traceability."""
+    await run_in_threadpool(delete_robot, store, name, if_match=if_match)
+    return Response(status_code=204)
+
+
+@router.get(
+    "/{name}/revisions/{revision}",
+    operation_id="get_robot_revision",
+    summary="One revision of a robot profile",
+    response_model=RobotProfile,
+    responses={
+        200: {"headers": _ETAG, "description": "the revision"},
+        404: {"model": ErrorBody, "description": "unknown_robot or unknown_revision"},
+        422: _E422,
+        503: _E503,
+    },
+)
+async def get_robot_revision_route(
+    name: NamePath, revision: RevisionPath, store: StoreDep
+) -> Response:
+    """A revision never changes; deleted names keep theirs. ``default`` has none (404)."""
+    p = await run_in_threadpool(get_revision, store, name, revision)
+    return _profile(p, headers={"Cache-Control": "public, max-age=31536000, immutable"})

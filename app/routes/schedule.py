@@ -19,6 +19,7 @@ from ..schemas.schedule import (
 )
 from ..services.common import release_task
 from ..services.schedule import run_schedule
+from ..store import StoreDep
 
 __all__ = ["router"]
 
@@ -31,14 +32,17 @@ router = APIRouter(tags=["scheduling"], route_class=CsvOrJSONRoute)
     summary="Schedule the velocity along a trajectory",
     response_model=ScheduleResponse | ScheduleSummary,
     responses={
+        404: {"model": ErrorBody, "description": "robot names no stored profile or revision"},
         413: {"model": ErrorBody, "description": "body or sample count over the limit"},
         422: {"model": ErrorBody, "description": "invalid trajectory, pose or option"},
+        503: {"model": ErrorBody, "description": "the robot profile database is unavailable"},
     },
     openapi_extra=CSV_OPENAPI,
 )
 async def schedule_trajectory(
     body: Annotated[ScheduleRequest, Body(openapi_examples=SCHEDULE_EXAMPLES)],
     settings: SettingsDep,
+    store: StoreDep,
     include: Annotated[
         Literal["full", "summary"],
         Query(description="'summary': only cycle time, critical points, peaks and limits"),
@@ -52,7 +56,11 @@ async def schedule_trajectory(
     export), with units and options in the query; its errors name the CSV line.
     """
     content = await run_in_threadpool(
-        run_schedule, body, max_samples=settings.max_samples, summary=include == "summary"
+        run_schedule,
+        body,
+        max_samples=settings.max_samples,
+        store=store,
+        summary=include == "summary",
     )
     return Response(
         content, media_type="application/json", background=release_task(len(body.trajectory.times))

@@ -13,6 +13,7 @@ from ..core.routing import FastJSONRoute
 from ..schemas.common import ErrorBody
 from ..schemas.simulate import SimulateRequest, SimulateResponse
 from ..services.simulate import run_simulate
+from ..store import StoreDep
 
 __all__ = ["router"]
 
@@ -25,16 +26,19 @@ router = APIRouter(tags=["control"], route_class=FastJSONRoute)
     summary="Simulate the closed loop (PID or normalised-variable LQR) on the 11-body model",
     response_model=SimulateResponse,
     responses={
+        404: {"model": ErrorBody, "description": "robot names no stored profile or revision"},
         413: {"model": ErrorBody, "description": "sample count over the limit"},
         422: {
             "model": ErrorBody,
             "description": "invalid motion, weights or option, or too many controller samples",
         },
+        503: {"model": ErrorBody, "description": "the robot profile database is unavailable"},
     },
 )
 async def simulate(
     body: SimulateRequest,
     settings: SettingsDep,
+    store: StoreDep,
     include: Annotated[
         Literal["full", "summary"],
         Query(description="'summary': only the scalars, no time series"),
@@ -46,6 +50,10 @@ async def simulate(
     ``include=summary``, decimated time series. A run whose plant leaves the workspace
     answers 200 with ``summary.status`` saying so."""
     content = await run_in_threadpool(
-        run_simulate, body, max_samples=settings.max_samples, summary=include == "summary"
+        run_simulate,
+        body,
+        max_samples=settings.max_samples,
+        store=store,
+        summary=include == "summary",
     )
     return Response(content, media_type="application/json")

@@ -13,11 +13,21 @@ from __future__ import annotations
 import inspect
 from typing import Annotated, Any
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Discriminator,
+    Field,
+    StringConstraints,
+    Tag,
+)
 
 from pmc_core.defaults import MIN_SAMPLES
 from pmc_core.scheduling import Basis
 from pmc_core.units import AngleUnit, LengthUnit
+
+from ..store import NAME_PATTERN, REF_PATTERN
 
 __all__ = [
     "EXAMPLE_TRAJECTORY",
@@ -27,7 +37,15 @@ __all__ = [
     "ErrorBody",
     "Health",
     "LengthUnit",
+    "Meta",
     "MotorLimits",
+    "RobotMeta",
+    "RobotName",
+    "RobotRef",
+    "RobotSpec",
+    "ROBOT_DESCRIPTION",
+    "ROBOT_NAME_PATTERN",
+    "ROBOT_REF_PATTERN",
     "RequestModel",
     "Trajectory",
     "Units",
@@ -72,6 +90,37 @@ MotorLimits = Annotated[
     Annotated[list[_Limit], Field(min_length=4, max_length=4)] | None,
     BeforeValidator(broadcast_limit),
 ]
+
+
+#: A stored robot profile's name: 1-64 characters of letters, digits, '.', '_', '-'.
+ROBOT_NAME_PATTERN = NAME_PATTERN
+#: A profile name, optionally pinned to a revision: ``cell-7`` or ``cell-7@3``.
+ROBOT_REF_PATTERN = REF_PATTERN
+
+RobotName = Annotated[
+    str, StringConstraints(pattern=ROBOT_NAME_PATTERN, min_length=1, max_length=64)
+]
+RobotRef = Annotated[str, StringConstraints(pattern=ROBOT_REF_PATTERN, max_length=74)]
+
+
+def _robot_kind(value: object) -> str:
+    # tags with brackets: validation_detail drops them from the error's field ("robot")
+    return "name[str]" if isinstance(value, str) else "overrides[dict]"
+
+
+#: ``robot`` of a body: overrides of the defaults by the model card's names, or the name of
+#: a stored profile (``"cell-7"``: its latest revision; ``"cell-7@3"``: revision 3).
+RobotSpec = Annotated[
+    Annotated[dict[str, float], Tag("overrides[dict]")] | Annotated[RobotRef, Tag("name[str]")],
+    Discriminator(_robot_kind),
+]
+
+#: The description of every body's ``robot`` field.
+ROBOT_DESCRIPTION = (
+    "the robot: overrides of the default parameters by the model card's names, SI units "
+    "(see GET /v1/robots/default), or the name of a stored profile (PUT /v1/robots/{name}): "
+    "'cell-7' for its latest revision, 'cell-7@3' for revision 3"
+)
 
 
 class Units(RequestModel):
@@ -135,8 +184,31 @@ class CriticalPoint(RequestModel):
 class Health(BaseModel):
     status: str = Field(..., description="ok | ready | not_ready", examples=["ok"])
     checks: dict[str, str] = Field(
-        default_factory=dict, description="readiness: warm-up result per basis ('ok' or why not)"
+        default_factory=dict,
+        description="readiness: warm-up result per basis and the database ('ok' or why not)",
     )
+
+
+class RobotMeta(BaseModel):
+    """The robot an answer was computed for."""
+
+    name: str | None = Field(
+        ..., description="profile name; null for inline overrides or none", examples=["cell-7"]
+    )
+    revision: int | None = Field(
+        ..., description="profile revision; null for inline overrides, none or 'default'"
+    )
+    sha256: str = Field(
+        ...,
+        description="SHA-256 (hex) of the full parameter set used: orjson of the sorted "
+        "{name: value} dict (payload override included), as GET /v1/robots/{name} reports it",
+    )
+
+
+class Meta(BaseModel):
+    """What an answer was computed with (``meta`` of every computing route's answer)."""
+
+    robot: RobotMeta
 
 
 class ErrorBody(BaseModel):

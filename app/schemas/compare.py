@@ -14,7 +14,7 @@ from pmc_core.defaults import (
     MIN_SEGMENT_INTERVALS,
 )
 
-from .common import MotorLimits, Units
+from .common import Meta, MotorLimits, Units
 from .schedule import ScheduleRequest
 
 __all__ = [
@@ -125,3 +125,4 @@ class CompareToppraResponse(BaseModel):
         "toppra_fixed_duration, min_peak_bound",
     )
     units: Units
+    meta: Meta

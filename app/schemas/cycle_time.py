@@ -10,7 +10,16 @@ from pydantic import BaseModel, Field
 
 from pmc_core.defaults import COS_BETA_MAX, CYCLE_TIME_LIMIT, DEFAULT_KNOTS
 
-from .common import MotorLimits, RequestModel, Trajectory, Units, Vec6
+from .common import (
+    ROBOT_DESCRIPTION,
+    Meta,
+    MotorLimits,
+    RequestModel,
+    RobotSpec,
+    Trajectory,
+    Units,
+    Vec6,
+)
 
 __all__ = [
     "MAX_TIME_LIMIT",
@@ -29,11 +38,7 @@ class MinimumCycleTimeRequest(RequestModel):
     trajectory: Trajectory = Field(
         ..., description="the pose path; its timing is the shape the unscheduled method scales"
     )
-    robot: dict[str, float] = Field(
-        default_factory=dict,
-        description="overrides of the default robot parameters, by the model card's names, "
-        "SI units (see GET /v1/robots/default)",
-    )
+    robot: RobotSpec = Field(default_factory=dict, description=ROBOT_DESCRIPTION)
     payload: float | None = Field(None, ge=0.0, description="payload at C (kg)")
     wrench: Vec6 | None = Field(
         None, description="constant external wrench [n_x, n_y, n_z, f_x, f_y, f_z] (N*m, N)"
@@ -90,3 +95,4 @@ class MinimumCycleTimeResponse(BaseModel):
     velocity_limit: list[float] = Field(..., description="rad/s, per motor")
     compute_ms: float
     units: Units
+    meta: Meta

@@ -14,9 +14,12 @@ from pmc_core import PoseTrajectory, schedule
 
 from .common import (
     EXAMPLE_TRAJECTORY,
+    ROBOT_DESCRIPTION,
     Basis,
     CriticalPoint,
+    Meta,
     RequestModel,
+    RobotSpec,
     Trajectory,
     Units,
     Vec4,
@@ -69,11 +72,10 @@ class ScheduleRequest(RequestModel):
         "trajectory's",
     )
     basis: Basis = Field(SCHEDULE_DEFAULTS["basis"], description="signal the automatic rule lowers")
-    robot: dict[str, float] = Field(
+    robot: RobotSpec = Field(
         default_factory=dict,
-        description="overrides of the default robot parameters, by the model card's names, "
-        "SI units (see GET /v1/robots/default)",
-        examples=[{"tau_max": 8.0}],
+        description=ROBOT_DESCRIPTION,
+        examples=[{"tau_max": 8.0}, "cell-7", "cell-7@3"],
     )
     payload: float | None = Field(
         None, ge=0.0, description="payload at C (kg); overrides robot.payload (default 0)"
@@ -186,6 +188,7 @@ class ScheduleSummary(BaseModel):
     optimizer: dict[str, Any] | None = Field(
         None, description="'optimal' only: the optimiser's report (pmc_core.optimal_schedule)"
     )
+    meta: Meta
 
 
 class Joints(BaseModel):

@@ -21,7 +21,7 @@ from pmc_core.defaults import (
     PLANT_SUBSTEPS,
 )
 
-from .common import RequestModel, Trajectory, Units, Vec4
+from .common import ROBOT_DESCRIPTION, Meta, RequestModel, RobotSpec, Trajectory, Units, Vec4
 from .trajectories import ADEPT_DEFAULTS
 
 __all__ = [
@@ -164,10 +164,7 @@ class SimulateRequest(RequestModel):
     )
     noise: NoiseSpec = Field(default_factory=NoiseSpec)
     mismatch: MismatchSpec = Field(default_factory=MismatchSpec)
-    robot: dict[str, float] = Field(
-        default_factory=dict,
-        description="overrides of the default robot parameters (the plant), SI units",
-    )
+    robot: RobotSpec = Field(default_factory=dict, description=f"the plant. {ROBOT_DESCRIPTION}")
     max_points: int = Field(
         500,
         ge=2,
@@ -227,3 +224,4 @@ class SimulateResponse(BaseModel):
 
     summary: SimulateSummary
     series: SimulateSeries | None = None
+    meta: Meta

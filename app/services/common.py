@@ -1,5 +1,5 @@
-"""What every service shares: the robot and the trajectory of a request, the sample limit,
-JSON encoding and giving a large request's memory back.
+"""What every service shares: the robot and the trajectory of a request, the answer's
+``meta``, the sample limit, JSON encoding and giving a large request's memory back.
 
 No numerics of its own: poses are scaled into SI/radians on the way in
 (:func:`pmc_core.units.pose_scale`); everything else is the library's.
@@ -10,6 +10,7 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -23,9 +24,18 @@ from pmc_core.units import pose_scale
 
 from ..core.errors import ApiError
 from ..schemas.common import CriticalPoint, Trajectory, Units
+from ..store import (
+    DEFAULT_ROBOT,
+    RobotStore,
+    UnknownRevision,
+    default_sha256,
+    parameters_sha256,
+)
 
 __all__ = [
     "TRIM_SAMPLES",
+    "RequestRobot",
+    "build_meta",
     "build_trajectory",
     "check_samples",
     "encode",
@@ -34,6 +44,7 @@ __all__ = [
     "release_memory",
     "release_task",
     "request_robot",
+    "resolve_robot",
     "trajectory_samples",
 ]
 
@@ -83,12 +94,15 @@ def encode(content: Any) -> bytes:
     return orjson.dumps(content, default=_default, option=_ORJSON_OPTS)
 
 
-def request_robot(robot: dict[str, float], payload: float | None = None) -> PMCParameters:
+def request_robot(
+    robot: Mapping[str, float], payload: float | None = None, *, field: str = "robot"
+) -> PMCParameters:
     """The robot of a request: the default parameters with the body's ``robot`` overrides and
     its top-level ``payload`` (which wins over ``robot.payload``).
 
-    A bad value is a :class:`~pmc_core.ParameterError` naming ``robot.<name>`` (``payload``
-    when the top-level payload is at fault).
+    A bad value is a :class:`~pmc_core.ParameterError` naming ``<field>.<name>`` (``payload``
+    when the top-level payload is at fault); ``field`` is where the overrides sit in the
+    body (``robot``, or ``parameters`` of a stored profile).
     """
     overrides: dict[str, Any] = dict(robot)
     if payload is not None:
@@ -99,7 +113,53 @@ def request_robot(robot: dict[str, float], payload: float | None = None) -> PMCP
         name = exc.field or ""
         if name == "payload" and payload is not None:
             raise
-        raise ParameterError(f"robot.{exc.message}", field=f"robot.{name}") from exc
+        raise ParameterError(f"{field}.{exc.message}", field=f"{field}.{name}") from exc
+
+
+@dataclass(frozen=True)
+class RequestRobot:
+    """The robot a request is computed for, and what ``meta.robot`` says of it."""
+
+    params: PMCParameters
+    name: str | None
+    revision: int | None
+    sha256: str
+
+
+def resolve_robot(
+    robot: Mapping[str, float] | str,
+    payload: float | None,
+    store: RobotStore,
+    *,
+    field: str = "robot",
+) -> RequestRobot:
+    """The robot of a body's ``robot``: overrides of the defaults (a dict, name and revision
+    ``None``), or a stored profile's name (``"cell-7"``, ``"cell-7@3"``; ``"default"`` is the
+    built-in set), with the top-level ``payload`` on top. Blocking (the store): call it in
+    the thread pool. Unknown names are 404 ``unknown_robot`` / ``unknown_revision`` naming
+    ``field``."""
+    if not isinstance(robot, str):
+        if not robot and payload is None:
+            return RequestRobot(PMCParameters(), None, None, default_sha256())
+        params = request_robot(robot, payload, field=field)
+        return RequestRobot(params, None, None, parameters_sha256(params))
+    name, _, rev = robot.partition("@")
+    if name == DEFAULT_ROBOT:
+        if rev:
+            raise UnknownRevision(name, int(rev), field)
+        params, revision, sha = PMCParameters(), None, default_sha256()
+    else:
+        profile = store.resolve(name, int(rev) if rev else None, field)
+        params, revision, sha = profile.parameters, profile.revision, profile.sha256
+    if payload is not None and payload != params.payload:
+        params = params.replace(payload=payload)  # a bad payload names `payload`
+        sha = parameters_sha256(params)
+    return RequestRobot(params, name, revision, sha)
+
+
+def build_meta(robot: RequestRobot) -> dict[str, Any]:
+    """``meta`` of an answer: the robot it was computed for (name, revision, sha256)."""
+    return {"robot": {"name": robot.name, "revision": robot.revision, "sha256": robot.sha256}}
 
 
 def check_samples(counts: Mapping[str, int], max_samples: int) -> None:

@@ -9,13 +9,16 @@ from typing import TYPE_CHECKING, Any
 from pmc_core.io.json import comparison_json
 
 from ..schemas.compare import CompareToppraRequest
+from ..store import RobotStore
 from .common import (
+    RequestRobot,
+    build_meta,
     build_trajectory,
     check_samples,
     encode,
     library_points,
     optional_array,
-    request_robot,
+    resolve_robot,
     trajectory_samples,
 )
 
@@ -25,8 +28,11 @@ if TYPE_CHECKING:
 __all__ = ["compare_request", "encode_comparison", "run_compare"]
 
 
-def compare_request(req: CompareToppraRequest, *, max_samples: int) -> ToppraComparison:
-    """Validate and compare with the library's defaults for everything not given.
+def compare_request(
+    req: CompareToppraRequest, *, max_samples: int, store: RobotStore
+) -> tuple[ToppraComparison, RequestRobot]:
+    """Validate and compare with the library's defaults for everything not given; the
+    comparison and the robot it was computed for.
 
     Shared by ``/v1/compare/toppra`` and its ``/plot`` twin, so both answer the same
     comparison for the same body.
@@ -34,9 +40,11 @@ def compare_request(req: CompareToppraRequest, *, max_samples: int) -> ToppraCom
     from pmc_core.topp import compare_toppra  # toppra loads here
 
     check_samples(trajectory_samples(req.trajectory), max_samples)
-    params = request_robot(req.robot, req.payload)
+    robot = resolve_robot(req.robot, req.payload, store)
+    params = robot.params
     trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
-    return compare_toppra(  # a spent compute_limit raises ComputeLimitError: 504 (core.errors)
+    # a spent compute_limit raises ComputeLimitError: 504 (core.errors)
+    comparison = compare_toppra(
         trajectory,
         critical_points=library_points(req.critical_points),
         params=params,
@@ -51,12 +59,15 @@ def compare_request(req: CompareToppraRequest, *, max_samples: int) -> ToppraCom
         gain=req.gain,
         max_jerk_ratio=req.max_jerk_ratio,
     )
+    return comparison, robot
 
 
-def run_compare(req: CompareToppraRequest, *, max_samples: int) -> bytes:
-    """The comparison of :func:`compare_request`, encoded as the JSON answer."""
-    r = compare_request(req, max_samples=max_samples)
-    return encode(encode_comparison(r, req))
+def run_compare(req: CompareToppraRequest, *, max_samples: int, store: RobotStore) -> bytes:
+    """The comparison of :func:`compare_request`, encoded as the JSON answer with ``meta``."""
+    r, robot = compare_request(req, max_samples=max_samples, store=store)
+    answer = encode_comparison(r, req)
+    answer["meta"] = build_meta(robot)
+    return encode(answer)
 
 
 def encode_comparison(r: ToppraComparison, req: CompareToppraRequest) -> dict[str, Any]:

@@ -8,12 +8,14 @@ from typing import TYPE_CHECKING, Any
 from pmc_core.io.json import cycle_time_json
 
 from ..schemas.cycle_time import MinimumCycleTimeRequest
+from ..store import RobotStore
 from .common import (
+    build_meta,
     build_trajectory,
     check_samples,
     encode,
     optional_array,
-    request_robot,
+    resolve_robot,
     trajectory_samples,
 )
 
@@ -23,13 +25,16 @@ if TYPE_CHECKING:
 __all__ = ["encode_cycle_time", "run_minimum_cycle_time"]
 
 
-def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) -> bytes:
+def run_minimum_cycle_time(
+    req: MinimumCycleTimeRequest, *, max_samples: int, store: RobotStore
+) -> bytes:
     """Validate, compute with the library's defaults for everything not given, encode."""
     # toppra (with matplotlib) and casadi load on the first request, not in every idle worker
     from pmc_core.topp.cycle_time import minimum_cycle_time
 
     check_samples(trajectory_samples(req.trajectory), max_samples)
-    params = request_robot(req.robot, req.payload)
+    robot = resolve_robot(req.robot, req.payload, store)
+    params = robot.params
     trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
     r = minimum_cycle_time(
         trajectory, params=params, wrench=optional_array(req.wrench),
@@ -37,7 +42,9 @@ def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) ->
         max_jerk_ratio=req.max_jerk_ratio, knots=req.knots, time_limit=req.time_limit,
         toppra=req.toppra,
     )  # fmt: skip
-    return encode(encode_cycle_time(r, req))
+    answer = encode_cycle_time(r, req)
+    answer["meta"] = build_meta(robot)
+    return encode(answer)
 
 
 def encode_cycle_time(r: MinimumCycleTime, req: MinimumCycleTimeRequest) -> dict[str, Any]:

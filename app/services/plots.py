@@ -16,6 +16,8 @@ from pmc_core import plots
 from ..core.errors import ApiError
 from ..schemas.compare import CompareToppraRequest
 from ..schemas.schedule import ScheduleRequest
+from ..store import RobotStore
+from .common import RequestRobot
 from .compare import compare_request
 from .schedule import schedule_request
 
@@ -81,10 +83,11 @@ def render_schedule(
     width: int,
     height: int,
     max_samples: int,
-) -> bytes:
-    """Schedule as ``POST /v1/schedule`` does, then draw ``kind``."""
+    store: RobotStore,
+) -> tuple[bytes, RequestRobot]:
+    """Schedule as ``POST /v1/schedule`` does, then draw ``kind``; the image and the robot."""
     plots = _plots()
-    result = schedule_request(req, max_samples=max_samples)
+    result, robot = schedule_request(req, max_samples=max_samples, store=store)
     kind = kind or ("torque" if result.torque_original is not None else "acceleration")
     if kind == "torque" and result.torque_original is None:
         raise ApiError(
@@ -96,14 +99,21 @@ def render_schedule(
         "ct": plots.ct_figure,
     }[kind]
     data: bytes = draw(result, fmt=fmt, width=width, height=height)
-    return data
+    return data, robot
 
 
 def render_compare(
-    req: CompareToppraRequest, *, fmt: str, width: int, height: int, max_samples: int
-) -> bytes:
-    """Compare as ``POST /v1/compare/toppra`` does, then draw torque per method."""
+    req: CompareToppraRequest,
+    *,
+    fmt: str,
+    width: int,
+    height: int,
+    max_samples: int,
+    store: RobotStore,
+) -> tuple[bytes, RequestRobot]:
+    """Compare as ``POST /v1/compare/toppra`` does, then draw torque per method; the image
+    and the robot."""
     plots = _plots()
-    r = compare_request(req, max_samples=max_samples)
+    r, robot = compare_request(req, max_samples=max_samples, store=store)
     data: bytes = plots.toppra_figure(r, fmt=fmt, width=width, height=height)
-    return data
+    return data, robot

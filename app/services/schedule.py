@@ -9,29 +9,36 @@ from pmc_core import ScheduleResult, schedule
 from pmc_core.io.json import schedule_json
 
 from ..schemas.schedule import ScheduleRequest
+from ..store import RobotStore
 from .common import (
+    RequestRobot,
+    build_meta,
     build_trajectory,
     check_samples,
     encode,
     library_points,
     optional_array,
-    request_robot,
+    resolve_robot,
     trajectory_samples,
 )
 
 __all__ = ["encode_schedule", "run_schedule", "schedule_request"]
 
 
-def schedule_request(req: ScheduleRequest, *, max_samples: int) -> ScheduleResult:
-    """Validate and schedule with the library's defaults for everything not given.
+def schedule_request(
+    req: ScheduleRequest, *, max_samples: int, store: RobotStore
+) -> tuple[ScheduleResult, RequestRobot]:
+    """Validate and schedule with the library's defaults for everything not given; the
+    result and the robot it was computed for (a stored profile when ``robot`` is a name).
 
     Shared by ``/v1/schedule`` and ``/v1/schedule/plot``, so the figure of a body is the
     figure of the very schedule the JSON endpoint answers for it.
     """
     check_samples(trajectory_samples(req.trajectory), max_samples)
-    params = request_robot(req.robot, req.payload)
+    robot = resolve_robot(req.robot, req.payload, store)
+    params = robot.params
     trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
-    return schedule(
+    result = schedule(
         trajectory,
         critical_points=library_points(req.critical_points),
         basis=req.basis,
@@ -40,12 +47,17 @@ def schedule_request(req: ScheduleRequest, *, max_samples: int) -> ScheduleResul
         gain=req.gain,
         max_jerk_ratio=req.max_jerk_ratio,
     )
+    return result, robot
 
 
-def run_schedule(req: ScheduleRequest, *, max_samples: int, summary: bool = False) -> bytes:
-    """The schedule of :func:`schedule_request`, encoded as the JSON answer."""
-    result = schedule_request(req, max_samples=max_samples)
-    return encode(encode_schedule(result, req, summary=summary))
+def run_schedule(
+    req: ScheduleRequest, *, max_samples: int, store: RobotStore, summary: bool = False
+) -> bytes:
+    """The schedule of :func:`schedule_request`, encoded as the JSON answer with ``meta``."""
+    result, robot = schedule_request(req, max_samples=max_samples, store=store)
+    answer = encode_schedule(result, req, summary=summary)
+    answer["meta"] = build_meta(robot)
+    return encode(answer)
 
 
 def encode_schedule(

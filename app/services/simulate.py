@@ -10,12 +10,14 @@ from pmc_core.io.json import simulation_json
 
 from ..core.errors import ApiError
 from ..schemas.simulate import SimulateRequest
+from ..store import RobotStore
 from .common import (
+    build_meta,
     build_trajectory,
     check_samples,
     encode,
     optional_array,
-    request_robot,
+    resolve_robot,
     trajectory_samples,
 )
 
@@ -42,11 +44,14 @@ def _motion(
     return build_trajectory(req.trajectory, req.units, plant), None, None
 
 
-def run_simulate(req: SimulateRequest, *, max_samples: int, summary: bool) -> bytes:
+def run_simulate(
+    req: SimulateRequest, *, max_samples: int, store: RobotStore, summary: bool
+) -> bytes:
     """Build the motion, run :func:`pmc_core.control.simulate_closed_loop`, encode."""
     from pmc_core.control import simulate_closed_loop  # scipy.signal loads on first use
 
-    plant = request_robot(req.robot)
+    robot = resolve_robot(req.robot, None, store)
+    plant = robot.params
     traj, f_adept, pose = _motion(req, plant, max_samples)
     steps = traj.duration * req.control_rate
     if steps > MAX_SIMULATION_STEPS:
@@ -80,7 +85,9 @@ def run_simulate(req: SimulateRequest, *, max_samples: int, summary: bool) -> by
         noise_std=req.noise.std,
         seed=req.noise.seed,
     )
-    return encode(encode_simulation(res, req, summary=summary))
+    answer = encode_simulation(res, req, summary=summary)
+    answer["meta"] = build_meta(robot)
+    return encode(answer)
 
 
 def encode_simulation(

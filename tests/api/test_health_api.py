@@ -28,7 +28,10 @@ def test_readyz_after_warm_up_only():
     with TestClient(app) as warm:
         r = warm.get("/readyz")
         assert r.status_code == 200, r.text
-        assert r.json() == {"status": "ready", "checks": {"acceleration": "ok", "torque": "ok"}}
+        assert r.json() == {
+            "status": "ready",
+            "checks": {"acceleration": "ok", "torque": "ok", "database": "ok"},
+        }
 
 
 _SAMPLE = re.compile(r"^([a-z_]+)(\{[^}]*\})? ([-+0-9.eInf]+)$")

@@ -23,6 +23,7 @@ SUMMARY_KEYS = {
     "status",
     "message",
     "units",
+    "meta",
 }
 
 

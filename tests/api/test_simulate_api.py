@@ -20,7 +20,7 @@ def test_adept_summary_equals_the_library(client):
     r = post(client, {"adept": {"frequency": 4.0}, "controller": "lqr", **FAST}, include="summary")
     assert r.status_code == 200, r.text
     data = r.json()
-    assert set(data) == {"summary"}
+    assert set(data) == {"summary", "meta"}
     lib = simulation_summary(simulate_adept(4.0, "lqr", **FAST))
     s = data["summary"]
     assert s["status"] == "ok"

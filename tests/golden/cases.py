@@ -141,12 +141,15 @@ def library_answer(frequency: float, wrench: list[float] | None, basis: str, poi
     return orjson.loads(orjson.dumps(out, option=orjson.OPT_SERIALIZE_NUMPY))
 
 
-def strip_timing(doc: Any) -> Any:
-    """``doc`` without its wall-clock entries (they are no answer)."""
+def strip_timing(doc: Any, top: bool = True) -> Any:
+    """``doc`` without its wall-clock entries (they are no answer) and without the top-level
+    ``meta`` (which robot: not recorded, newer than the goldens; tests/api checks it)."""
     if isinstance(doc, dict):
-        return {k: strip_timing(v) for k, v in doc.items() if not TIMING_KEY.search(k)}
+        if top:
+            doc = {k: v for k, v in doc.items() if k != "meta"}
+        return {k: strip_timing(v, False) for k, v in doc.items() if not TIMING_KEY.search(k)}
     if isinstance(doc, list):
-        return [strip_timing(v) for v in doc]
+        return [strip_timing(v, False) for v in doc]
     return doc
 
 

@@ -1,0 +1,76 @@
+"""The store's errors: :class:`~app.core.errors.ApiError` with their HTTP status and code,
+so the one error handler answers them (``{code, message, detail}``)."""
+
+from __future__ import annotations
+
+from ..core.errors import ApiError
+
+__all__ = [
+    "DatabaseUnavailable",
+    "PreconditionFailed",
+    "ReadOnlyRobot",
+    "UnknownRevision",
+    "UnknownRobot",
+]
+
+
+class UnknownRobot(ApiError):
+    """404 ``unknown_robot``: no profile of that name (never stored, or deleted)."""
+
+    def __init__(self, name: str, field: str = "name"):
+        super().__init__(
+            404,
+            "unknown_robot",
+            f"{field}: no robot profile named {name!r} (GET /v1/robots lists them)",
+            {"field": field, "name": name},
+        )
+
+
+class UnknownRevision(ApiError):
+    """404 ``unknown_revision``: the profile has no such revision."""
+
+    def __init__(self, name: str, revision: int, field: str = "revision"):
+        super().__init__(
+            404,
+            "unknown_revision",
+            f"{field}: robot profile {name!r} has no revision {revision}",
+            {"field": field, "name": name, "revision": revision},
+        )
+
+
+class ReadOnlyRobot(ApiError):
+    """409 ``read_only_robot``: ``default`` is built in; it cannot be stored or deleted."""
+
+    def __init__(self, name: str):
+        super().__init__(
+            409,
+            "read_only_robot",
+            f"name: {name!r} is the built-in profile (the library's defaults); it cannot be "
+            "changed or deleted, store the robot under another name",
+            {"field": "name", "name": name},
+        )
+
+
+class PreconditionFailed(ApiError):
+    """412 ``precondition_failed``: ``If-Match`` names another revision than the latest."""
+
+    def __init__(self, name: str, if_match: str, current: str | None):
+        super().__init__(
+            412,
+            "precondition_failed",
+            f"If-Match: {if_match} is not the latest revision of {name!r} "
+            f"(current ETag {current or 'none: no such profile'}); nothing was stored",
+            {"field": "If-Match", "name": name, "if_match": if_match, "current": current},
+        )
+
+
+class DatabaseUnavailable(ApiError):
+    """503 ``database_unavailable``: the database did not answer."""
+
+    def __init__(self, reason: str):
+        super().__init__(
+            503,
+            "database_unavailable",
+            f"the robot profile database is unavailable ({reason})",
+            {"reason": reason},
+        )
