@@ -377,11 +377,13 @@ class RobotStore:
     def _check_writable(name: str) -> None:
         if name == DEFAULT_ROBOT:
             raise ReadOnlyRobot(name)
-        if not _NAME.match(name):
+        if not _NAME.match(name) or not name.strip("."):
+            # all dots ('.', '..') match the pattern but no URL can address them
             raise ApiError(
                 422,
                 "invalid_name",
-                f"name: {name[:80]!r} is not 1-{NAME_LENGTH} characters of A-Z a-z 0-9 . _ -",
+                f"name: {name[:80]!r} is not 1-{NAME_LENGTH} characters of A-Z a-z 0-9 . _ - "
+                "(not only dots)",
                 {"field": "name", "pattern": NAME_PATTERN},
             )
 
