@@ -1,13 +1,14 @@
 # Two commands set everything up on a fresh machine with Python >= 3.11:
 #   make run    install into .venv and start the service (127.0.0.1:8000, prints the docs URL)
-#   make test   install into .venv (with the dev extra) and run every test
+#   make test   install into .venv (with the dev extra) and Debian's postgresql when missing
+#               (as root; scripts/install-postgresql.sh), and run every test
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 DEVSTAMP := $(VENV)/.installed-dev
 
-.PHONY: run test check bench openapi clean
+.PHONY: run test check bench openapi clean postgresql
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -27,10 +28,14 @@ run: $(STAMP)
 openapi: $(STAMP)
 	$(PY) -m app.openapi
 
-test: $(DEVSTAMP)
+# the robot store tests start their own PostgreSQL server; this installs its binaries
+postgresql:
+	sh scripts/install-postgresql.sh
+
+test: $(DEVSTAMP) postgresql
 	$(PY) -m pytest -n 2 -q
 
-check: $(DEVSTAMP)
+check: $(DEVSTAMP) postgresql
 	$(PY) -m ruff check pmc_core app tests bench scripts examples
 	$(PY) -m ruff format --check pmc_core app tests bench scripts examples
 	$(PY) -m mypy pmc_core app

@@ -36,7 +36,8 @@ router = APIRouter(prefix="/robots", tags=["robots"], route_class=FastJSONRoute)
 NamePath = Annotated[
     str,
     Path(
-        description="profile name: 1-64 characters of A-Z a-z 0-9 . _ - ('default' is the "
+        description="profile name: 1-64 characters of A-Z a-z 0-9 . _ - , not only dots "
+        "('default' is the "
         "built-in, read-only profile)",
         min_length=1,
         max_length=64,

@@ -166,9 +166,16 @@ class RobotStore:
         if self.is_sqlite:
             self.engine = _sqlite_engine(url)
         else:
-            self.engine = create_engine(
-                url, pool_pre_ping=True, connect_args={"connect_timeout": 5}
-            )
+            # no pre-ping (a round trip per checkout): a dead connection fails its statement,
+            # is invalidated, the request answers 503 and the next one reconnects
+            self.engine = create_engine(url, pool_recycle=3600, connect_args={"connect_timeout": 5})
+        # the hot lookup of latest_revision, in the driver's own parameter style
+        self._autocommit_reads = self.url.get_backend_name() == "postgresql"
+        self._named = self.engine.dialect.paramstyle in ("named", "pyformat")
+        marker = {"named": ":name", "pyformat": "%(name)s"}.get(self.engine.dialect.paramstyle, "?")
+        self._latest_sql = (
+            f"SELECT latest_revision FROM {robots.name} WHERE name = {marker} AND NOT deleted"
+        )
         self._cache: OrderedDict[tuple[str, int], RobotProfile] = OrderedDict()
         self._cache_size = cache_size
         self._lock = threading.Lock()
@@ -305,16 +312,33 @@ class RobotStore:
 
     def latest_revision(self, name: str, field: str = "name") -> int:
         """The latest revision number of ``name``; :class:`UnknownRobot` if there is none
-        (never stored or deleted). One indexed lookup."""
-        with _db_errors(), self.engine.connect() as conn:
-            row = conn.execute(
-                select(robots.c.latest_revision).where(
-                    robots.c.name == name, robots.c.deleted.is_(False)
-                )
-            ).first()
+        (never stored or deleted). One primary-key lookup, on the DBAPI connection itself:
+        it runs on every request by name, and SQLAlchemy's statement machinery costs ~5x
+        the query (0.2 ms against 0.04 ms on SQLite)."""
+        try:
+            raw = self.engine.raw_connection()
+        except Exception as exc:  # no connection: 503
+            raise DatabaseUnavailable(type(exc).__name__) from exc
+        try:
+            driver = raw.driver_connection
+            if self._autocommit_reads:  # one round trip: no BEGIN, no ROLLBACK on return
+                driver.autocommit = True  # type: ignore[union-attr]
+            cur = raw.cursor()
+            try:
+                cur.execute(self._latest_sql, {"name": name} if self._named else (name,))
+                row = cur.fetchone()
+            finally:
+                cur.close()
+            if self._autocommit_reads:
+                driver.autocommit = False  # type: ignore[union-attr]
+        except Exception as exc:  # a driver error: drop the connection, answer 503
+            raw.invalidate(exc)
+            raise DatabaseUnavailable(type(exc).__name__) from exc
+        finally:
+            raw.close()
         if row is None:
             raise UnknownRobot(name, field)
-        return int(row.latest_revision)
+        return int(row[0])
 
     def latest(self, name: str) -> RobotProfile:
         """The latest revision of ``name`` (:class:`UnknownRobot` if none)."""

@@ -96,13 +96,18 @@ def test_cache_serves_revisions_without_the_database(store):
     store.dispose()
     store.engine.dispose()
     calls: list[str] = []
-    real_connect = store.engine.connect
+    real_connect, real_raw = store.engine.connect, store.engine.raw_connection
 
     def counting_connect():  # type: ignore[no-untyped-def]
         calls.append("connect")
         return real_connect()
 
+    def counting_raw():  # type: ignore[no-untyped-def]
+        calls.append("connect")
+        return real_raw()
+
     store.engine.connect = counting_connect  # type: ignore[method-assign]
+    store.engine.raw_connection = counting_raw  # type: ignore[method-assign]
     assert store.resolve("cell-7", 1) is p  # pinned and cached: no database call
     assert calls == []
     assert store.resolve("cell-7") is p  # latest: one lookup of the revision number
