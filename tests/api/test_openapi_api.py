@@ -12,6 +12,11 @@ OPERATIONS = {
     ("post", "/v1/compare/toppra"): "compare_toppra",
     ("get", "/v1/trajectories/adept"): "get_adept_cycle",
     ("get", "/v1/robots/default"): "get_default_robot",
+    ("get", "/v1/robots"): "list_robots",
+    ("get", "/v1/robots/{name}"): "get_robot",
+    ("put", "/v1/robots/{name}"): "put_robot",
+    ("delete", "/v1/robots/{name}"): "delete_robot",
+    ("get", "/v1/robots/{name}/revisions/{revision}"): "get_robot_revision",
     ("get", "/healthz"): "get_health",
     ("get", "/readyz"): "get_readiness",
     ("get", "/metrics"): "get_metrics",
@@ -33,7 +38,9 @@ def test_operation_ids_are_stable(client):
     ids = list(found.values())
     assert len(ids) == len(set(ids))
     # every id is written by hand, none generated from the path ("..._v1_schedule_post")
-    assert not [i for i in ids if i.endswith(("_get", "_post")) or "_v1_" in i], ids
+    assert not [
+        i for i in ids if i.endswith(("_get", "_post", "_put", "_delete")) or "_v1_" in i
+    ], ids
 
 
 def test_spec_does_not_depend_on_settings(make_client):
