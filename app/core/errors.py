@@ -22,6 +22,7 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import Response
 from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.routing import Match
 
 from pmc_core import PmcError, PMCParameters
 
@@ -51,6 +52,9 @@ _HTTP_CODES = {
     413: "payload_too_large",
     415: "unsupported_media_type",
 }
+
+
+_METHODS = ("GET", "HEAD", "POST", "PUT", "PATCH", "DELETE")
 
 
 class ApiError(Exception):
@@ -204,8 +208,23 @@ async def _on_api_error(request: Request, exc: Exception) -> Response:
     return error_response(exc.status, exc.code, exc.message, exc.detail, exc.headers)
 
 
+def _allowed_methods(request: Request) -> str:
+    """``Allow`` of a 405: every method some route takes on the path. Starlette names only
+    the first route's, and a path with one route per method (``/v1/robots/{name}``) has
+    more; each method is probed with the routes' own ``matches``."""
+    allowed = []
+    for method in _METHODS:
+        probe = {**request.scope, "method": method}
+        if any(route.matches(probe)[0] == Match.FULL for route in request.app.router.routes):
+            allowed.append(method)
+    return ", ".join(allowed)
+
+
 async def _on_http_error(request: Request, exc: Exception) -> Response:
     assert isinstance(exc, StarletteHTTPException)
+    headers = dict(exc.headers) if exc.headers else None
+    if exc.status_code == 405 and headers is not None and "Allow" in headers:
+        headers["Allow"] = _allowed_methods(request) or headers["Allow"]
     code = _HTTP_CODES.get(exc.status_code, f"http_{exc.status_code}")
     if exc.status_code == 404:
         message = f"no route {request.method} {request.url.path}"
@@ -218,7 +237,7 @@ async def _on_http_error(request: Request, exc: Exception) -> Response:
         code,
         message,
         {"path": request.url.path},
-        dict(exc.headers) if exc.headers else None,
+        headers,
     )
 
 

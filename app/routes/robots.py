@@ -26,7 +26,7 @@ from ..services.robots import (
     profile_answer,
     put_robot,
 )
-from ..store import NAME_PATTERN, StoreDep
+from ..store import DEFAULT_ROBOT, NAME_PATTERN, ReadOnlyRobot, StoreDep
 from ..store import RobotProfile as StoredProfile
 
 __all__ = ["router"]
@@ -107,11 +107,37 @@ async def get_default_robot() -> dict[str, object]:
     return default_answer()
 
 
+@router.put(
+    "/default",
+    operation_id="put_default_robot",
+    summary="The built-in profile is read-only: 409",
+    status_code=409,
+    response_model=ErrorBody,
+    responses={409: _E409, 422: _E422},
+)
+async def put_default_robot(body: RobotProfileBody) -> Response:
+    """``default`` is the library's parameter set; store a robot under another name."""
+    raise ReadOnlyRobot(DEFAULT_ROBOT)
+
+
+@router.delete(
+    "/default",
+    operation_id="delete_default_robot",
+    summary="The built-in profile is read-only: 409",
+    status_code=409,
+    response_model=ErrorBody,
+    responses={409: _E409},
+)
+async def delete_default_robot() -> Response:
+    """``default`` is the library's parameter set; it cannot be deleted."""
+    raise ReadOnlyRobot(DEFAULT_ROBOT)
+
+
 @router.get(
     "/{name}",
     operation_id="get_robot",
     summary="The latest revision of a stored robot profile",
-    response_model=RobotProfile,
+    response_model=RobotProfile | RobotParameters,
     responses={
         200: {"headers": _ETAG, "description": "the latest revision"},
         404: _E404,
@@ -121,7 +147,7 @@ async def get_default_robot() -> dict[str, object]:
 )
 async def get_robot_route(name: NamePath, store: StoreDep) -> Response:
     """The full parameter set of the name's latest revision, its sha256 and ``ETag``.
-    (``default`` answers as ``GET /v1/robots/default``.)"""
+    ``default`` answers as ``GET /v1/robots/default`` (the parameters with units)."""
     return _profile(await run_in_threadpool(get_robot, store, name))
 
 

@@ -12,6 +12,8 @@ OPERATIONS = {
     ("post", "/v1/compare/toppra"): "compare_toppra",
     ("get", "/v1/trajectories/adept"): "get_adept_cycle",
     ("get", "/v1/robots/default"): "get_default_robot",
+    ("put", "/v1/robots/default"): "put_default_robot",
+    ("delete", "/v1/robots/default"): "delete_default_robot",
     ("get", "/v1/robots"): "list_robots",
     ("get", "/v1/robots/{name}"): "get_robot",
     ("put", "/v1/robots/{name}"): "put_robot",

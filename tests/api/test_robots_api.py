@@ -287,3 +287,12 @@ def test_openapi_documents_the_robot_routes(client):
         assert "meta" in schema["required"] and schema["properties"]["meta"]["$ref"].endswith(
             "/Meta"
         ), name
+
+
+def test_405_allows_every_method_of_the_path(client):
+    """One route per method on /v1/robots/{name}: Allow lists them all, not the first."""
+    for path in ("/v1/robots/cell-7", "/v1/robots/default"):
+        r = client.patch(path)
+        check_error(r, 405, "method_not_allowed")
+        assert r.headers["allow"] == "GET, PUT, DELETE"
+    assert client.get("/v1/schedule").headers["allow"] == "POST"
