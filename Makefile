@@ -1,6 +1,8 @@
 # Two commands set everything up on a fresh machine with Python >= 3.11:
 #   make run    install into .venv and start the service (127.0.0.1:8000, prints the docs URL)
-#   make test   install into .venv (with the dev extra) and run every test
+#   make test   install into .venv (with the dev extra) and the Debian packages the tests
+#               drive when missing (chromium, postgresql; as root: scripts/system-packages.sh),
+#               and run every test
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
@@ -34,7 +36,7 @@ system-packages:
 test: $(DEVSTAMP) system-packages
 	$(PY) -m pytest -n 2 -q
 
-check: $(DEVSTAMP)
+check: $(DEVSTAMP) system-packages
 	$(PY) -m ruff check pmc_core app tests bench scripts examples
 	$(PY) -m ruff format --check pmc_core app tests bench scripts examples
 	$(PY) -m mypy pmc_core app

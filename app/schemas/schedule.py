@@ -15,9 +15,12 @@ from pmc_core.defaults import MAX_ITERATIONS_LIMIT
 
 from .common import (
     EXAMPLE_TRAJECTORY,
+    ROBOT_DESCRIPTION,
     Basis,
     CriticalPoint,
+    Meta,
     RequestModel,
+    RobotSpec,
     Trajectory,
     Units,
     Vec4,
@@ -79,12 +82,10 @@ class ScheduleRequest(RequestModel):
         "so the same request gives the same numbers on an idle and on a loaded server",
     )
     basis: Basis = Field(SCHEDULE_DEFAULTS["basis"], description="signal the automatic rule lowers")
-    robot: dict[str, float] = Field(
+    robot: RobotSpec = Field(
         default_factory=dict,
-        description="overrides of the default robot parameters, by the names of docs/model.md "
-        "section 4, "
-        "SI units (see GET /v1/robots/default)",
-        examples=[{"tau_max": 8.0}],
+        description=ROBOT_DESCRIPTION,
+        examples=[{"tau_max": 8.0}, "cell-7", "cell-7@3"],
     )
     payload: float | None = Field(
         None, ge=0.0, description="payload at C (kg); overrides robot.payload (default 0)"
@@ -197,6 +198,7 @@ class ScheduleSummary(BaseModel):
     optimizer: dict[str, Any] | None = Field(
         None, description="'optimal' only: the optimiser's report (pmc_core.optimal_schedule)"
     )
+    meta: Meta
 
 
 class Joints(BaseModel):
