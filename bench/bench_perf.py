@@ -4,7 +4,10 @@ A table of rows, each measured against its baseline in the same run (the machine
 so the ratio is the number to read):
 
 * ``schedule()`` of a new ``PoseTrajectory`` (N = 1001, torque basis, auto points) against one
-  ``motor_torques`` call on the same samples (target <= 2.5x, i.e. <= 0.5 ms);
+  ``motor_torques`` call on the same samples (target <= 2.5x, i.e. <= 0.5 ms). The baseline
+  is the full 11-body evaluation (``inverse_dynamics`` of the samples' pose states: limb
+  motion and NOC), as ``motor_torques`` was before a trajectory cached its limb motion;
+  ``motor_torques`` of a trajectory whose joints are already computed now skips the limbs;
 * ``min_peak_bound`` at 200/1000/4000 gridpoints: the convex program against the bisection
   over TOPP-RA (time and relative difference; target <= 100 ms at 1000, within 0.2 %);
 * then pyinstrument's top entries for ``schedule()``.
@@ -23,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pmc_core import PoseTrajectory, adept_cycle, schedule
-from pmc_core.dynamics import motor_torques
+from pmc_core.dynamics import inverse_dynamics
 from pmc_core.params import limit_vector
 from pmc_core.topp.bound import min_peak_bound
 from pmc_core.topp.solve import Deadline, build_segments
@@ -62,7 +65,8 @@ def schedule_rows() -> list[Row]:
     def reused() -> object:
         return schedule(tr, critical_points="auto", basis="torque")
 
-    base, _ = best(lambda: motor_torques(tr), 50, 0.3)
+    x, v, a = tr.poses, tr.velocities, tr.accelerations
+    base, _ = best(lambda: inverse_dynamics(x, v, a, tr.params, check=False), 50, 0.3)
     t_new, _ = best(new, 50, 0.5)
     t_re, _ = best(reused, 50, 0.3)
     return [

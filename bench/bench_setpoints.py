@@ -3,7 +3,7 @@ size of the compact answers.
 
 Prints the median time of ``resample`` to 1001 and 4001 ticks next to a baseline measured in
 the same run (``motor_torques`` of a trajectory with as many samples as ticks: the 11-body
-torques alone), the ratio, and the time per tick (linear in ticks means a constant time per
+torques alone, limb motion included), the ratio, and the time per tick (linear in ticks means a constant time per
 tick). Then the answer sizes of the 1 Hz Adept cycle at a 4 ms period with
 ``fields=["psi"]``, ``decimals=6``: the JSON page (orjson) and the cam-table CSV.
 Run: .venv/bin/python bench/bench_setpoints.py
@@ -16,7 +16,7 @@ import time
 
 import orjson
 
-from pmc_core import adept_cycle, motor_torques, resample, schedule
+from pmc_core import adept_cycle, inverse_dynamics, resample, schedule
 from pmc_core.io import setpoints_json, to_cam_csv
 
 #: Target for 4001 ticks (ms).
@@ -41,7 +41,10 @@ def main() -> None:
     print(f"{'ticks':>6} {'what':<40} {'median':>10} {'us/tick':>8} {'x base':>7}")
     for ticks in (1001, 4001):
         dense = adept_cycle(samples=ticks)
-        base = median_time(lambda d=dense: motor_torques(d))
+        # motor_torques of the dense samples, uncached: the whole 11-body evaluation (limb
+        # motion and NOC) as motor_torques did before trajectories cached their limb motion
+        st = (dense.poses, dense.velocities, dense.accelerations)
+        base = median_time(lambda s=st: inverse_dynamics(*s, check=False))
         t = median_time(lambda n=ticks: resample(result, samples=n))
         print(f"{ticks:>6} {'baseline: motor_torques (same samples)':<40} {base * 1e3:>8.3f}ms "
               f"{base / ticks * 1e6:>8.3f} {1.0:>7.2f}")  # fmt: skip

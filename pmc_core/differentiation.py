@@ -66,6 +66,8 @@ class GridDerivative:
         Ti = [t[j : j + m] for j in range(STENCIL)]
         self._m = m
         self._interior = _lagrange_weights(Ti, Ti[2])  # (3, M, 5)
+        # the same weights as (3, 5, M, 1): one contiguous (M, 1) column per stencil term
+        self._interior_t = np.ascontiguousarray(self._interior.transpose(0, 2, 1))[..., None]
         edge_rows = np.array([0, 1, n - 2, n - 1])
         edge_start = np.array([0, 0, n - STENCIL, n - STENCIL])
         self._edge_rows = edge_rows
@@ -74,24 +76,29 @@ class GridDerivative:
         self._edge = _lagrange_weights([Te[:, j] for j in range(STENCIL)], t[edge_rows])
 
     def __call__(self, f: Array, orders: tuple[int, ...] = (1, 2, 3)) -> list[Array]:
-        """Derivatives of ``f`` (shape (N,) or (N, k)) of the given orders (1 to 3)."""
+        """Derivatives of ``f`` (shape (N,) or (N, k)) of the given orders (1 to 3).
+
+        All orders and all columns in one pass: each of the five stencil terms is one
+        broadcast product ``(orders, M, 1) * (1, M, k)`` accumulated in place, in the same
+        order per element as order by order (the result is the same to the last bit).
+        """
         f = np.asarray(f, dtype=float)
         flat = f.ndim == 1
         f2 = f[:, None] if flat else f
         m = self._m
-        shifted = [f2[j : j + m] for j in range(STENCIL)]
+        rows = [p - 1 for p in orders]
+        w = self._interior_t if rows == [0, 1, 2] else self._interior_t[rows]  # (q, 5, M, 1)
+        out = np.empty((len(rows),) + f2.shape)
+        acc = out[:, 2:-2]
+        np.multiply(w[:, 0], f2[0:m], out=acc)
+        tmp = np.empty_like(acc)
+        for j in range(1, STENCIL):
+            np.multiply(w[:, j], f2[j : j + m], out=tmp)
+            acc += tmp
         ge = f2[self._edge_index]  # (4, 5, k)
-        out = []
-        for p in orders:
-            w = self._interior[p - 1]
-            res = np.empty_like(f2)
-            acc = w[:, 0, None] * shifted[0]
-            for j in range(1, STENCIL):
-                acc += w[:, j, None] * shifted[j]
-            res[2:-2] = acc
-            res[self._edge_rows] = np.einsum("nj,njk->nk", self._edge[p - 1], ge)
-            out.append(res[:, 0] if flat else res)
-        return out
+        edge = self._edge if rows == [0, 1, 2] else self._edge[rows]
+        out[:, self._edge_rows] = np.einsum("pnj,njk->pnk", edge, ge)
+        return [o[:, 0] for o in out] if flat else list(out)
 
 
 def derivatives(t: Array, f: Array, orders: tuple[int, ...] = (1, 2, 3)) -> list[Array]:

@@ -37,6 +37,8 @@ __all__ = [
     "joint_derivatives",
     "LimbMotion",
     "limb_motion",
+    "limb_states",
+    "motor_profiles",
 ]
 
 #: One turn (rad).
@@ -437,10 +439,15 @@ def limb_motion(
     return LimbMotion(g, c, s, g_d, g_dd, g_ddd, Dw, Dh, Dw_d, Dh_d, Dw_dd, Dh_dd)
 
 
-def _limbs(x: Array, xd: Array, xdd: Array, xddd: Array | None, P: PMCParameters) -> LimbMotion:
-    """Both limbs at once: arrays of shape (2, N), row 0 = limb 1 (w = yc, h = h1), row 1 = limb 2.
+def limb_states(
+    x: Array, xd: Array, xdd: Array, xddd: Array | None, P: PMCParameters, *, angle: bool = True
+) -> LimbMotion:
+    """Both limbs at once from pose-space states (N, 4): :class:`LimbMotion` of arrays (2, N),
+    row 0 = limb 1 (w = yc, h = h1), row 1 = limb 2 (w = xc, h = h2).
 
-    One call on stacked rows halves the number of numpy calls of two separate limbs.
+    One call on stacked rows halves the number of numpy calls of two separate limbs. The
+    kinematics (:func:`motor_profiles`) and the dynamics
+    (:func:`pmc_core.dynamics.inverse_dynamics`, ``limbs=``) of one state share it.
     """
     kk = np.array([[-P.q / TWO_PI], [P.q / TWO_PI]])
 
@@ -454,7 +461,25 @@ def _limbs(x: Array, xd: Array, xdd: Array, xddd: Array | None, P: PMCParameters
     wddd = hddd = None
     if xddd is not None:
         wddd, hddd = wh(xddd)
-    return limb_motion(w, h, wd, hd, wdd, hdd, wddd, hddd, P)
+    return limb_motion(w, h, wd, hd, wdd, hdd, wddd, hddd, P, angle=angle)
+
+
+def motor_profiles(
+    x: Array, xd: Array, xdd: Array, xddd: Array | None, L: LimbMotion, P: PMCParameters
+) -> tuple[Array, Array, Array, Array | None]:
+    """Motor angles and their time derivatives (N, 4) from pose-space states and their
+    :func:`limb_states` ``L`` (with the angle; with the jerk when ``xddd`` is given)."""
+    assert L.g is not None
+    JC = drive_matrix(P).T
+    d = np.column_stack((x[:, 0], L.g[0], x[:, 1], TWO_PI - L.g[1]))
+    dd = np.column_stack((xd[:, 0], L.g_d[0], xd[:, 1], -L.g_d[1]))
+    ddd = np.column_stack((xdd[:, 0], L.g_dd[0], xdd[:, 1], -L.g_dd[1]))
+    psi, psi_d, psi_dd = d @ JC, dd @ JC, ddd @ JC
+    psi_ddd = None
+    if xddd is not None:
+        assert L.g_ddd is not None
+        psi_ddd = np.column_stack((xddd[:, 0], L.g_ddd[0], xddd[:, 1], -L.g_ddd[1])) @ JC
+    return psi, psi_d, psi_dd, psi_ddd
 
 
 def joint_derivatives(
@@ -495,18 +520,7 @@ def joint_derivatives(
         xddd, _ = as_samples(jerks, "jerks")
         if xddd.shape[0] != n:
             raise DimensionError("jerks", f"({n}, 4)", xddd.shape)
-    L = _limbs(x, xd, xdd, xddd, P)
-    assert L.g is not None
-    JC = drive_matrix(P).T
-    d = np.column_stack((x[:, 0], L.g[0], x[:, 1], TWO_PI - L.g[1]))
-    dd = np.column_stack((xd[:, 0], L.g_d[0], xd[:, 1], -L.g_d[1]))
-    ddd = np.column_stack((xdd[:, 0], L.g_dd[0], xdd[:, 1], -L.g_dd[1]))
-    psi, psi_d, psi_dd = d @ JC, dd @ JC, ddd @ JC
-    psi_ddd = None
-    if xddd is not None:
-        assert L.g_ddd is not None
-        psi_ddd = np.column_stack((xddd[:, 0], L.g_ddd[0], xddd[:, 1], -L.g_ddd[1])) @ JC
-    return psi, psi_d, psi_dd, psi_ddd
+    return motor_profiles(x, xd, xdd, xddd, limb_states(x, xd, xdd, xddd, P), P)
 
 
 def jacobian(poses: ArrayLike, params: PMCParameters | None = None, *, check: bool = True) -> Array:

@@ -16,8 +16,10 @@ from .errors import DimensionError, TrajectoryError
 from .kinematics import (
     COS_BETA_MAX,
     FOREARM_SIN_MIN,
+    LimbMotion,
     forward_kinematics,
-    joint_derivatives,
+    limb_states,
+    motor_profiles,
     validate_poses,
 )
 from .params import DEFAULT_PARAMETERS, PMCParameters
@@ -217,10 +219,17 @@ class PoseTrajectory:
         return self._pose_derivatives[2]
 
     @cached_property
+    def limbs(self) -> LimbMotion:
+        """Elbow angles, their rates to the jerk and the closure geometry of both limbs, (2, N)
+        (:func:`pmc_core.kinematics.limb_states`): shared by :attr:`joints` and the torques."""
+        v, a, j = self._pose_derivatives
+        return limb_states(self.poses, v, a, j, self.params)
+
+    @cached_property
     def joints(self) -> JointProfiles:
         """Motor profiles ``psi, psi_dot, psi_ddot, psi_dddot`` (N, 4), by the chain rule."""
         v, a, j = self._pose_derivatives
-        psi, pd, pdd, pddd = joint_derivatives(self.poses, v, a, j, self.params, check=False)
+        psi, pd, pdd, pddd = motor_profiles(self.poses, v, a, j, self.limbs, self.params)
         assert pddd is not None
         return JointProfiles(psi, pd, pdd, pddd)
 

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..kinematics import TWO_PI, limb_motion
+from ..kinematics import TWO_PI, LimbMotion, limb_motion
 from ..params import PMCParameters, or_default
 from ..trajectory import PoseTrajectory
 from .inputs import broadcast_rows, pose_state, wrench_force
@@ -38,6 +38,7 @@ def inverse_dynamics(
     gravity: bool = True,
     friction: bool = True,
     coulomb: float = 0.0,
+    limbs: LimbMotion | None = None,
 ) -> Array:
     """Motor torques of the 11-body model, ``tau = I psi_ddot + C psi_dot - gamma - eta - delta``.
 
@@ -56,6 +57,10 @@ def inverse_dynamics(
     coulomb : float
         Coulomb friction torque magnitude per motor (N m), smoothed as
         ``coulomb * tanh(psi_dot / COULOMB_SPEED)``; default 0 (docs/model.md: off).
+    limbs : LimbMotion, optional
+        :func:`pmc_core.kinematics.limb_states` of these (N, 4) states, when the caller has
+        it (the joint profiles of the same state need it too): the elbow geometry and rates
+        are then not computed again.
 
     Returns
     -------
@@ -72,7 +77,9 @@ def inverse_dynamics(
     if not np.isfinite(coulomb) or coulomb < 0:
         raise ParameterError(f"coulomb: must be >= 0, got {coulomb}", field="coulomb")
     fext = wrench_force(wrench, x.shape[0])
-    tau = noc_torques(x, xd, xdd, P, P.g if gravity else 0.0, fext, friction, float(coulomb))
+    tau = noc_torques(
+        x, xd, xdd, P, P.g if gravity else 0.0, fext, friction, float(coulomb), limbs=limbs
+    )
     return tau[0] if single else tau
 
 
@@ -83,7 +90,11 @@ def motor_torques(
     wrench: ArrayLike | None = None,
     coulomb: float = 0.0,
 ) -> Array:
-    """Motor torques (N, 4) along a :class:`PoseTrajectory` (its pose derivatives)."""
+    """Motor torques (N, 4) along a :class:`PoseTrajectory` (its pose derivatives).
+
+    On the trajectory's own robot the limb motion is the one of its joint profiles
+    (:attr:`PoseTrajectory.limbs`, computed once for both).
+    """
     P = trajectory.params if params is None else params
     return inverse_dynamics(
         trajectory.poses,
@@ -93,6 +104,7 @@ def motor_torques(
         wrench,
         check=False,
         coulomb=coulomb,
+        limbs=trajectory.limbs if P is trajectory.params else None,
     )
 
 

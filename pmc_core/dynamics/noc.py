@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..kinematics import TWO_PI, limb_motion
+from ..kinematics import TWO_PI, LimbMotion, limb_motion
 from ..params import PMCParameters
 
 Array = NDArray[np.float64]
@@ -79,12 +79,15 @@ def noc_torques(
     friction: bool,
     coulomb: float,
     lumped: Array | None = None,
+    limbs: LimbMotion | None = None,
 ) -> Array:
     """Motor torques (N, 4) by the projected-acceleration form of the NOC (module doc).
 
     The inertial and friction constants are read from ``lumped`` (the (9,) values of
     :data:`LUMPED_NAMES`, default those of ``P``): the torque is linear in them, which the
     regressor of :mod:`pmc_core.identification` uses; ``P`` then gives only the geometry.
+    ``limbs`` is the :func:`pmc_core.kinematics.limb_states` of this very state when the
+    caller has it already (the joint profiles need the same): it is not computed again.
     """
     k = P.q / TWO_PI
     r, l2 = P.r, P.l * P.l
@@ -96,9 +99,12 @@ def noc_torques(
     X, Xd, Xdd = x.T, xd.T, xdd.T
     kk = np.array([[-k], [k]])
     # limb-stacked (2, N): limb 1 (w = yc, h = h1, axial u = xc), limb 2 (w = xc, h = h2, u = yc)
-    h, hd, hdd = X[2] + kk * X[3], Xd[2] + kk * Xd[3], Xdd[2] + kk * Xdd[3]
-    w, wd, wdd = X[1::-1], Xd[1::-1], Xdd[1::-1]
-    L = limb_motion(w, h, wd, hd, wdd, hdd, None, None, P, angle=False)
+    hdd, wdd = Xdd[2] + kk * Xdd[3], Xdd[1::-1]
+    if limbs is None:
+        h, hd = X[2] + kk * X[3], Xd[2] + kk * Xd[3]
+        L = limb_motion(X[1::-1], h, Xd[1::-1], hd, wdd, hdd, None, None, P, angle=False)
+    else:
+        L = limbs
     c, s = L.c, L.s
     gd, gdd = L.g_d, L.g_dd
     Dw, Dh = L.Dw, L.Dh

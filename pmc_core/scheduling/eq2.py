@@ -8,14 +8,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..defaults import AUTO_GAIN, AUTO_GAIN_TORQUE
-from ..dynamics.inverse import inverse_dynamics
+from ..dynamics.inverse import motor_torques
 from ..errors import SchedulingError
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
 from .critical import auto_critical_points
 from .ct import CriticalPoint, check_points, scale_steps
 from .measures import Limits, PeakStats, RmsStats
-from .result import Basis, ScheduleResult, assemble_result, retime_profiles
+from .result import Basis, ScheduleResult, assemble_result, retime_motion
 from .retime import retimed_uniformly
 
 Array = NDArray[np.float64]
@@ -98,9 +98,7 @@ def schedule_ct(
     use_torque = basis == "torque"
     tau0 = None
     if use_torque:
-        tau0 = inverse_dynamics(
-            base.poses, base.velocities, base.accelerations, P, wrench, check=False
-        )
+        tau0 = motor_torques(base, params=P, wrench=wrench)  # base's limbs: its joints' too
     if isinstance(critical_points, str):
         if critical_points != "auto":
             raise SchedulingError(
@@ -121,7 +119,7 @@ def schedule_ct(
     extreme = not _STEP_RANGE[0] < step < _STEP_RANGE[1]
     try:
         new_times, factor = scale_steps(base.times, T, points)
-        scheduled, xv, xa = retime_profiles(base, new_times, poses=use_torque)
+        moved = retime_motion(base, new_times, poses=use_torque)
     except SchedulingError as exc:
         if extreme and exc.field == "critical_points":
             raise SchedulingError(
@@ -140,10 +138,11 @@ def schedule_ct(
         P,
         wrench,
         tau0,
-        scheduled,
-        xv,
-        xa,
+        moved.joints,
+        moved.velocities,
+        moved.accelerations,
         trajectory=base.with_times(new_times, check=False),  # scale_steps checked the grid
+        limbs=moved.limbs,
     )
     _check_finite(
         result.peaks, result.rms, result.limits, wrench,

@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..dynamics import inverse_dynamics
 from ..errors import SchedulingError
+from ..kinematics import LimbMotion
 from ..params import PMCParameters
 from ..trajectory import JointProfiles, PoseTrajectory
 from .ct import CriticalPoint
@@ -28,7 +29,8 @@ from .measures import (
 
 Array = NDArray[np.float64]
 
-__all__ = ["Basis", "BASES", "retime_poses", "retime_profiles", "ScheduleResult", "assemble_result"]
+__all__ = ["Basis", "BASES", "retime_poses", "retime_profiles", "retime_motion", "RetimedMotion"]
+__all__ += ["ScheduleResult", "assemble_result"]
 
 
 Basis = Literal["torque", "acceleration"]
@@ -64,17 +66,44 @@ def _retimed_poses(base: PoseTrajectory, i1: Array, q2: Array) -> tuple[Array, A
     return base.velocities * i1, (base.accelerations - base.velocities * q2) * (i1 * i1)
 
 
-def retime_profiles(
-    base: PoseTrajectory, new_times: Array, *, poses: bool = True
-) -> tuple[JointProfiles, Array | None, Array | None]:
-    """Joint profiles and pose derivatives on a re-timed grid, by the chain rule in time.
+def _retimed_limbs(L: LimbMotion, i1: Array, q2: Array) -> LimbMotion:
+    """The limb motion of ``x(t(t'))`` from that of ``x(t)``, by the chain rule in time.
+
+    The geometry is the same (same poses); every first rate is divided by ``s1``, every second
+    one becomes ``(r'' - r' s2/s1) / s1^2``, as the pose rates do (:func:`retime_profiles`),
+    since ``g_dd`` is linear in ``x_ddot`` and quadratic in ``x_dot``. The jerk is not needed
+    by the dynamics and is left out. ``i1, q2`` are rows (N,).
+    """
+    i2 = i1 * i1
+    rate = np.stack((L.g_d, L.Dw_d, L.Dh_d))  # (3, 2, N): one pass for all first rates
+    acc = np.stack((L.g_dd, L.Dw_dd, L.Dh_dd))
+    acc -= rate * q2
+    acc *= i2
+    rate *= i1
+    return LimbMotion(
+        L.g, L.c, L.s, rate[0], acc[0], None, L.Dw, L.Dh, rate[1], rate[2], acc[1], acc[2]
+    )
+
+
+@dataclass(frozen=True)
+class RetimedMotion:
+    """A motion re-timed by the chain rule (:func:`retime_motion`): its motor profiles, and
+    for the dynamics its pose rates and limb motion (``None`` unless asked for)."""
+
+    joints: JointProfiles
+    velocities: Array | None
+    accelerations: Array | None
+    limbs: LimbMotion | None
+
+
+def retime_motion(base: PoseTrajectory, new_times: Array, *, poses: bool = True) -> RetimedMotion:
+    """Joint profiles, pose rates and limb motion on a re-timed grid, by the chain rule in time.
 
     The scheduled motion is ``x(t(t'))`` with the same samples; with ``s_n = d^n t'/dt^n``
     (differentiated on the original grid) ``d/dt' = (1/s_1) d/dt``, so
     ``v' = v/s1``, ``a' = a/s1^2 - v s2/s1^3``,
     ``j' = j/s1^3 - 3 a s2/s1^4 - v s3/s1^4 + 3 v s2^2/s1^5``.
-    Returns ``(joints, pose velocities, pose accelerations)``; the pose terms are ``None``
-    unless ``poses``.
+    The pose rates and the limb motion (for the torques) only when ``poses``.
     """
     i1, q2, q3 = _time_map(base, new_times)
     i2 = i1 * i1
@@ -83,10 +112,22 @@ def retime_profiles(
     pd = v * i1
     pdd = (a - v * q2) * i2
     pddd = (j - 3.0 * a * q2 - v * (q3 - 3.0 * q2 * q2)) * (i2 * i1)
-    xv = xa = None
+    xv = xa = limbs = None
     if poses:
         xv, xa = _retimed_poses(base, i1, q2)
-    return JointProfiles(J.psi, pd, pdd, pddd), xv, xa
+        limbs = _retimed_limbs(base.limbs, i1[:, 0], q2[:, 0])
+    return RetimedMotion(JointProfiles(J.psi, pd, pdd, pddd), xv, xa, limbs)
+
+
+def retime_profiles(
+    base: PoseTrajectory, new_times: Array, *, poses: bool = True
+) -> tuple[JointProfiles, Array | None, Array | None]:
+    """Joint profiles and pose derivatives on a re-timed grid, by the chain rule in time
+    (:func:`retime_motion`). Returns ``(joints, pose velocities, pose accelerations)``; the
+    pose terms are ``None`` unless ``poses``.
+    """
+    m = retime_motion(base, new_times, poses=poses)
+    return m.joints, m.velocities, m.accelerations
 
 
 @dataclass(frozen=True)
@@ -170,11 +211,12 @@ def assemble_result(
     status: ScheduleStatus = ScheduleStatus.OK,
     message: str = "",
     optimizer: OptimizerInfo | None = None,
+    limbs: LimbMotion | None = None,
 ) -> ScheduleResult:
     """The :class:`ScheduleResult` of a re-timing: peaks, RMS, torques and limits.
 
-    ``scheduled, xv, xa`` are :func:`retime_profiles` of ``base`` on ``new_times``; ``tau0``
-    the original torques (torque basis only). Shared by :func:`schedule` and the optimiser,
+    ``scheduled, xv, xa`` (and ``limbs``, optional) are :func:`retime_motion` of ``base`` on
+    ``new_times``; ``tau0`` the original torques (torque basis only). Shared by :func:`schedule` and the optimiser,
     so every scheduler reports the same quantities the same way.
     """
     original = base.joints
@@ -184,7 +226,7 @@ def assemble_result(
     torques = None
     if basis == "torque":
         assert tau0 is not None and xv is not None and xa is not None
-        tau1 = inverse_dynamics(base.poses, xv, xa, P, wrench, check=False)
+        tau1 = inverse_dynamics(base.poses, xv, xa, P, wrench, check=False, limbs=limbs)
         peaks["torque"] = peak_stats(tau0, tau1)
         rms["torque"] = rms_stats(base.times, tau0, new_times, tau1)
         torques = (tau0, tau1)

@@ -8,7 +8,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
 from .ct import grid_from_steps
-from .result import Basis, ScheduleResult, assemble_result, retime_profiles
+from .result import Basis, ScheduleResult, assemble_result, retime_motion
 
 Array = NDArray[np.float64]
 
@@ -38,8 +38,9 @@ def schedule_from_factors(
     dt = np.diff(base.times)
     factor = factor * (T / float(np.dot(factor, dt)))  # the cycle time on the grid exactly
     new_times = grid_from_steps(float(base.times[0]), factor * dt, T)
-    scheduled, xv, xa = retime_profiles(base, new_times, poses=basis == "torque")
+    moved = retime_motion(base, new_times, poses=basis == "torque")
     return assemble_result(
-        base, new_times, factor, points, T, basis, P, wrench, tau0, scheduled, xv, xa,
-        trajectory=base.with_times(new_times),
+        base, new_times, factor, points, T, basis, P, wrench, tau0, moved.joints,
+        moved.velocities, moved.accelerations, trajectory=base.with_times(new_times),
+        limbs=moved.limbs,
     )  # fmt: skip
