@@ -20,7 +20,8 @@ Array = NDArray[np.float64]
 
 
 def _lagrange_weights(T: list[Array], te: Array) -> Array:
-    """Weights (3, M, 5) of the 1st-3rd derivative at ``te`` of the interpolant on nodes ``T``.
+    """Weights (3, 5, M) of the 1st-3rd derivative at ``te`` of the interpolant on nodes ``T``
+    (order, node, evaluation point: the sample axis innermost).
 
     ``L_j(te + e) = prod_{i!=j} (a_i + e) / prod_{i!=j} (T_j - T_i)`` with ``a_i = te - T_i``;
     its ``p``-th derivative at ``e = 0`` is ``p! e_{4-p}({a_i}_{i!=j}) / den_j``, with the
@@ -42,10 +43,10 @@ def _lagrange_weights(T: list[Array], te: Array) -> Array:
     e1j = s1 - a
     e2j = e2 - a * e1j
     e3j = e3 - a * e2j
-    W = np.empty((3, te.shape[0], n))
-    W[0] = (e3j * inv).T
-    W[1] = (2.0 * e2j * inv).T
-    W[2] = (6.0 * e1j * inv).T
+    W = np.empty((3, n, te.shape[0]))
+    np.multiply(e3j, inv, out=W[0])
+    np.multiply(2.0 * e2j, inv, out=W[1])
+    np.multiply(6.0 * e1j, inv, out=W[2])
     return W
 
 
@@ -65,40 +66,41 @@ class GridDerivative:
         m = n - STENCIL + 1
         Ti = [t[j : j + m] for j in range(STENCIL)]
         self._m = m
-        self._interior = _lagrange_weights(Ti, Ti[2])  # (3, M, 5)
-        # the same weights as (3, 5, M, 1): one contiguous (M, 1) column per stencil term
-        self._interior_t = np.ascontiguousarray(self._interior.transpose(0, 2, 1))[..., None]
+        # (3, 5, 1, M): one contiguous row per order and stencil term
+        self._weights = _lagrange_weights(Ti, Ti[2])[:, :, None, :]
         edge_rows = np.array([0, 1, n - 2, n - 1])
         edge_start = np.array([0, 0, n - STENCIL, n - STENCIL])
         self._edge_rows = edge_rows
         self._edge_index = edge_start[:, None] + np.arange(STENCIL)
         Te = t[self._edge_index]
-        self._edge = _lagrange_weights([Te[:, j] for j in range(STENCIL)], t[edge_rows])
+        edge = _lagrange_weights([Te[:, j] for j in range(STENCIL)], t[edge_rows])
+        self._edge = np.ascontiguousarray(edge.transpose(0, 2, 1))  # (3, 4, 5)
 
     def __call__(self, f: Array, orders: tuple[int, ...] = (1, 2, 3)) -> list[Array]:
         """Derivatives of ``f`` (shape (N,) or (N, k)) of the given orders (1 to 3).
 
-        All orders and all columns in one pass: each of the five stencil terms is one
-        broadcast product ``(orders, M, 1) * (1, M, k)`` accumulated in place, in the same
-        order per element as order by order (the result is the same to the last bit).
+        All orders and all columns in one pass, with the sample axis innermost: each of the
+        five stencil terms is one broadcast product ``(orders, 1, M) * (1, k, M)`` accumulated
+        in place, in the same order per element as order by order (the same to the last bit).
+        The results are transposed views (N, k) of one (orders, k, N) block.
         """
         f = np.asarray(f, dtype=float)
         flat = f.ndim == 1
-        f2 = f[:, None] if flat else f
+        fT = f[None, :] if flat else np.ascontiguousarray(f.T)  # (k, N)
         m = self._m
         rows = [p - 1 for p in orders]
-        w = self._interior_t if rows == [0, 1, 2] else self._interior_t[rows]  # (q, 5, M, 1)
-        out = np.empty((len(rows),) + f2.shape)
-        acc = out[:, 2:-2]
-        np.multiply(w[:, 0], f2[0:m], out=acc)
+        w = self._weights if rows == [0, 1, 2] else self._weights[rows]  # (q, 5, 1, M)
+        out = np.empty((len(rows),) + fT.shape)
+        acc = out[:, :, 2:-2]
+        np.multiply(w[:, 0], fT[:, 0:m], out=acc)
         tmp = np.empty_like(acc)
         for j in range(1, STENCIL):
-            np.multiply(w[:, j], f2[j : j + m], out=tmp)
+            np.multiply(w[:, j], fT[:, j : j + m], out=tmp)
             acc += tmp
-        ge = f2[self._edge_index]  # (4, 5, k)
+        ge = fT[:, self._edge_index]  # (k, 4, 5)
         edge = self._edge if rows == [0, 1, 2] else self._edge[rows]
-        out[:, self._edge_rows] = np.einsum("pnj,njk->pnk", edge, ge)
-        return [o[:, 0] for o in out] if flat else list(out)
+        out[:, :, self._edge_rows] = np.einsum("pnj,knj->pkn", edge, ge)
+        return [o[0] for o in out] if flat else [o.T for o in out]
 
 
 def derivatives(t: Array, f: Array, orders: tuple[int, ...] = (1, 2, 3)) -> list[Array]:

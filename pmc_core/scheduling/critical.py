@@ -84,7 +84,9 @@ def auto_critical_points(
         Empty when the envelope never rises above its RMS (nothing to schedule).
     """
     T = float(times[-1] - times[0])
-    e = np.abs(signal).max(axis=1)
+    mag = np.empty(signal.shape[::-1])
+    np.abs(signal.T, out=mag)  # (k, N): the envelope is a max of contiguous rows (exact)
+    e = mag.max(axis=0)
     rms = sqrt(float(np.trapezoid(e * e, times)) / T)
     if not rms > 0.0 or not (e > rms).any():
         return []

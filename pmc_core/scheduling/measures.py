@@ -21,6 +21,7 @@ __all__ = [
     "LimitCheck",
     "Limits",
     "OptimizerInfo",
+    "column_peaks",
     "peak_stats",
     "rms_stats",
     "limits_of",
@@ -125,9 +126,24 @@ class OptimizerInfo:
     jerk_ratio: float | None = None
 
 
-def peak_stats(original: Array, scheduled: Array) -> PeakStats:
-    """:class:`PeakStats` of a signal (N, 4) before and after."""
-    po, ps = np.abs(original).max(axis=0), np.abs(scheduled).max(axis=0)
+def column_peaks(*signals: Array) -> Array:
+    """``max |y|`` per column of each signal (N, k), as rows (len(signals), k), in one pass.
+
+    The magnitudes are written transposed into one (signals, k, N) buffer, so the reduction
+    runs along contiguous rows: a max over axis 0 of an (N, 4) array walks a 4-wide inner loop
+    and costs several times more. A maximum is exact: the peaks are those of ``abs().max``.
+    """
+    n, k = signals[0].shape
+    buf = np.empty((len(signals), k, n))
+    for i, y in enumerate(signals):
+        np.abs(y.T, out=buf[i])
+    return np.asarray(buf.max(axis=2))
+
+
+def peak_stats(original: Array, scheduled: Array, peaks: Array | None = None) -> PeakStats:
+    """:class:`PeakStats` of a signal (N, 4) before and after (``peaks``: their
+    :func:`column_peaks` when the caller has them)."""
+    po, ps = column_peaks(original, scheduled) if peaks is None else peaks
     top = float(po.max())
     return PeakStats(po, ps, (top - float(ps.max())) / top if top > 0 else 0.0)
 
@@ -145,14 +161,13 @@ def rms_stats(times: Array, original: Array, new_times: Array, scheduled: Array)
     return RmsStats(_rms(times, original), _rms(new_times, scheduled))
 
 
-def _check(P: PMCParameters, speed: Array, torque: Array | None) -> LimitCheck:
-    ps = np.abs(speed).max(axis=0)
+def _check(P: PMCParameters, ps: Array, pt: Array | None) -> LimitCheck:
+    """The check of one motion from its peak speeds and torques per motor (4,)."""
     # without torques (acceleration basis) a zero torque stands in: it keeps any limit, and
     # the torque entries of the check stay None
-    pt = np.zeros(4) if torque is None else np.abs(torque).max(axis=0)
-    v = check_limits(pt, ps, P.tau_max, P.omega_max)
+    v = check_limits(np.zeros(4) if pt is None else pt, ps, P.tau_max, P.omega_max)
     tq = torque_ok = excess = None
-    if torque is not None:
+    if pt is not None:
         tq, torque_ok = float(pt.max()), v.torque_ok
         excess = max(0.0, v.torque_ratio - 1.0)
     return LimitCheck(
@@ -170,11 +185,23 @@ def limits_of(
     P: PMCParameters,
     speeds: tuple[Array, Array],
     torques: tuple[Array, Array] | None,
+    *,
+    peaks: tuple[Array, Array | None, Array, Array | None] | None = None,
 ) -> Limits:
-    """:class:`Limits` of the original and the scheduled motion (speeds, torques (N, 4))."""
+    """:class:`Limits` of the original and the scheduled motion (speeds, torques (N, 4)).
+
+    ``peaks``: the per-motor peaks ``(speed, torque)`` of the original then of the scheduled
+    motion (4,) when the caller has them (:func:`column_peaks`; torque ``None`` without
+    torques); the arrays are then not read again.
+    """
+    if peaks is None:
+        sig = [speeds[0], speeds[1]] + ([] if torques is None else [torques[0], torques[1]])
+        pk = column_peaks(*sig)
+        t0, t1 = (None, None) if torques is None else (pk[2], pk[3])
+        peaks = (pk[0], t0, pk[1], t1)
     return Limits(
         tau_max=P.tau_max,
         omega_max=P.omega_max,
-        original=_check(P, speeds[0], None if torques is None else torques[0]),
-        scheduled=_check(P, speeds[1], None if torques is None else torques[1]),
+        original=_check(P, peaks[0], peaks[1]),
+        scheduled=_check(P, peaks[2], peaks[3]),
     )

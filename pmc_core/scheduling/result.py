@@ -22,6 +22,7 @@ from .measures import (
     PeakStats,
     RmsStats,
     ScheduleStatus,
+    column_peaks,
     limits_of,
     peak_stats,
     rms_stats,
@@ -220,17 +221,29 @@ def assemble_result(
     so every scheduler reports the same quantities the same way.
     """
     original = base.joints
-    peaks = {"acceleration": peak_stats(original.psi_ddot, scheduled.psi_ddot)}
-    rms = {"acceleration": rms_stats(base.times, original.psi_ddot, new_times, scheduled.psi_ddot)}
+    use_torque = basis == "torque"
     tau1 = None
-    torques = None
-    if basis == "torque":
+    if use_torque:
         assert tau0 is not None and xv is not None and xa is not None
         tau1 = inverse_dynamics(base.poses, xv, xa, P, wrench, check=False, limbs=limbs)
-        peaks["torque"] = peak_stats(tau0, tau1)
+    # every per-motor peak (accelerations, speeds, torques; before and after) in one pass
+    signals = [original.psi_ddot, scheduled.psi_ddot, original.psi_dot, scheduled.psi_dot]
+    if use_torque:
+        assert tau0 is not None and tau1 is not None
+        signals += [tau0, tau1]
+    pk = column_peaks(*signals)
+    peaks = {"acceleration": peak_stats(original.psi_ddot, scheduled.psi_ddot, pk[0:2])}
+    rms = {"acceleration": rms_stats(base.times, original.psi_ddot, new_times, scheduled.psi_ddot)}
+    torques = None
+    if use_torque:
+        assert tau0 is not None and tau1 is not None
+        peaks["torque"] = peak_stats(tau0, tau1, pk[4:6])
         rms["torque"] = rms_stats(base.times, tau0, new_times, tau1)
         torques = (tau0, tau1)
-    limits = limits_of(P, (original.psi_dot, scheduled.psi_dot), torques)
+    t0, t1 = (pk[4], pk[5]) if use_torque else (None, None)
+    limits = limits_of(
+        P, (original.psi_dot, scheduled.psi_dot), torques, peaks=(pk[2], t0, pk[3], t1)
+    )
     return ScheduleResult(
         times=new_times,
         ct=factor,
