@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..dynamics import inverse_dynamics
 from ..errors import ParameterError
 from ..params import PMCParameters
-from .result import ScheduleResult, retime_poses
+from .result import ScheduleResult
 from .setpoints import Setpoints
 
 Array = NDArray[np.float64]
@@ -148,7 +148,7 @@ def _signals(
     else:
         times, prof, tau = motion.times, motion.scheduled, motion.torque_scheduled
         if tau is None or P is not None or wrench is not None:
-            xv, xa = retime_poses(base, motion.times)
+            xv, xa = motion.pose_rates
             tau = inverse_dynamics(base.poses, xv, xa, robot, wrench, check=False)
     return times, prof.psi_dot, prof.psi_ddot, prof.psi_dddot, tau, robot
 

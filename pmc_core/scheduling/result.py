@@ -5,6 +5,7 @@ limit checks), built the same way by every scheduler (:func:`assemble_result`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -188,6 +189,17 @@ class ScheduleResult:
         out[1:] += t[0]
         return out
 
+    @cached_property
+    def pose_rates(self) -> tuple[Array, Array]:
+        """Pose velocities and accelerations (N, 4) of the scheduled motion at :attr:`times`,
+        by the chain rule in time (:func:`retime_poses`).
+
+        Computed once: a schedule on the torque basis has them from its assembly (the
+        scheduled torques need them); otherwise on first use, from :attr:`original_times`.
+        """
+        base = self.trajectory.with_times(self.original_times, check=False)
+        return retime_poses(base, self.times)
+
     @property
     def cycle_time_error(self) -> float:
         """Relative error of the scheduled cycle time."""
@@ -244,7 +256,7 @@ def assemble_result(
     limits = limits_of(
         P, (original.psi_dot, scheduled.psi_dot), torques, peaks=(pk[2], t0, pk[3], t1)
     )
-    return ScheduleResult(
+    result = ScheduleResult(
         times=new_times,
         ct=factor,
         critical_points=points,
@@ -262,3 +274,7 @@ def assemble_result(
         message=message,
         optimizer=optimizer,
     )
+    if xv is not None and xa is not None:
+        # the scheduled pose rates, as pose_rates would recompute them: kept for resample()
+        result.__dict__["pose_rates"] = (xv, xa)
+    return result

@@ -3,9 +3,9 @@ trajectory controller executes (:func:`resample`, :class:`Setpoints`).
 
 The scheduled grid of ``C_t`` is deliberately non-uniform; drives run on a fixed period. The
 motion between samples is the piecewise **quintic Hermite** interpolant of the poses through
-each sample's pose, pose velocity and pose acceleration (C² in time), built as a
-:class:`scipy.interpolate.BPoly` (Bernstein form) and evaluated as a
-:class:`scipy.interpolate.PPoly`. The motor angles at each tick are the **exact IK** of the
+each sample's pose, pose velocity and pose acceleration (C² in time): the polynomial of
+:meth:`scipy.interpolate.BPoly.from_derivatives`, built for all intervals at once in the power
+basis and evaluated as a :class:`scipy.interpolate.PPoly`. The motor angles at each tick are the **exact IK** of the
 interpolated pose and their rates the exact chain-rule derivatives (docs/model.md section
 2.3), so positions, speeds and accelerations of the four axes are derivatives of one another
 and of one C² pose curve through every scheduled pose (see :data:`INTERPOLATION`).
@@ -20,14 +20,14 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import BPoly, PPoly, make_interp_spline
+from scipy.interpolate import PPoly, make_interp_spline
 
 from ..dynamics import inverse_dynamics
 from ..errors import DimensionError, ParameterError
-from ..kinematics import joint_derivatives
+from ..kinematics import joint_derivatives, limb_states, motor_profiles
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
-from .result import ScheduleResult, retime_poses
+from .result import ScheduleResult
 
 Array = NDArray[np.float64]
 
@@ -39,7 +39,7 @@ PERIOD_RTOL = 1e-9
 #: What :class:`Setpoints` are (its ``interpolation`` field).
 INTERPOLATION = (
     "piecewise quintic Hermite interpolation (C2) of the poses through each sample's pose, "
-    "pose velocity and pose acceleration (scipy.interpolate.BPoly/PPoly); the motor angles at "
+    "pose velocity and pose acceleration (scipy.interpolate.PPoly); the motor angles at "
     "each tick are the exact IK of the interpolated pose, psi_dot and psi_ddot their exact "
     "chain-rule derivatives, torque the 11-body inverse dynamics at that state. Why for a "
     "PLC: every tick is a valid pose on one C2 curve through every scheduled pose, and the "
@@ -51,13 +51,18 @@ INTERPOLATION = (
 def pose_curve(times: Array, poses: Array, velocities: Array, accelerations: Array) -> PPoly:
     """The quintic Hermite interpolant (C²) of samples with their first two derivatives.
 
-    On each interval ``[t_k, t_k+1]`` of length ``h`` the Bernstein control points of the
-    quintic with values ``y``, slopes ``v`` and curvatures ``a`` at both ends are
-    ``y_k, y_k + h v_k/5, y_k + 2h v_k/5 + h² a_k/20`` and, mirrored,
-    ``y_k+1 - 2h v_k+1/5 + h² a_k+1/20, y_k+1 - h v_k+1/5, y_k+1``: the polynomial
-    :meth:`scipy.interpolate.BPoly.from_derivatives` builds, here for every interval at once
-    (it loops over intervals in Python: 40 ms at N = 1001). Converted to a
-    :class:`~scipy.interpolate.PPoly` (power basis), which evaluates derivatives faster.
+    On each interval ``[t_k, t_k+1]`` of length ``h``, in the local time ``u = t - t_k``, the
+    quintic with value ``y_k``, slope ``v_k`` and curvature ``a_k`` at ``u = 0`` and
+    ``y_k+1, v_k+1, a_k+1`` at ``u = h`` is ``y_k + v_k u + a_k u²/2 + c3 u³ + c4 u⁴ + c5 u⁵``
+    with, for ``d = y_k+1 - y_k``,
+    ``c3 = (20 d - (8 v_k+1 + 12 v_k) h - (3 a_k - a_k+1) h²) / (2 h³)``,
+    ``c4 = (-30 d + (14 v_k+1 + 16 v_k) h + (3 a_k - 2 a_k+1) h²) / (2 h⁴)``,
+    ``c5 = (12 d - 6 (v_k+1 + v_k) h - (a_k - a_k+1) h²) / (2 h⁵)``:
+    the polynomial :meth:`scipy.interpolate.BPoly.from_derivatives` builds (in Bernstein
+    form; it loops over intervals in Python, 40 ms at N = 1001), here written at once for
+    every interval in the power basis of a :class:`~scipy.interpolate.PPoly`, which evaluates
+    it and its derivatives. The differences ``d`` keep the rounding on the scale of the step,
+    not of the pose (|x| ~ 0.5 m, its change per step ~ 1e-3 m).
 
     Parameters
     ----------
@@ -73,19 +78,18 @@ def pose_curve(times: Array, poses: Array, velocities: Array, accelerations: Arr
     """
     y, v, a = poses, velocities, accelerations
     h = np.diff(times)[:, None]
-    dy = y[1:] - y[:-1]
+    d = y[1:] - y[:-1]
+    v0, v1, a0, a1 = v[:-1], v[1:], a[:-1], a[1:]
+    hv0, hv1 = h * v0, h * v1
+    h2a0, h2a1 = (h * h) * a0, (h * h) * a1
     c = np.empty((6, len(times) - 1, y.shape[1]))
-    # control points relative to each interval's first value: the conversion then rounds on
-    # the scale of the step, not of the pose (|x| ~ 0.5 m, its change per step ~ 1e-3 m)
-    c[0] = 0.0
-    c[1] = h * v[:-1] / 5.0
-    c[2] = h * (2.0 * v[:-1] + h * a[:-1] / 4.0) / 5.0
-    c[3] = dy - h * (2.0 * v[1:] - h * a[1:] / 4.0) / 5.0
-    c[4] = dy - h * v[1:] / 5.0
-    c[5] = dy
-    curve = PPoly.from_bernstein_basis(BPoly(c, times))
-    curve.c[-1] += y[:-1]  # the constant term of the power basis: the value at t_k
-    return curve
+    c[0] = (12.0 * d - 6.0 * (hv1 + hv0) - (h2a0 - h2a1)) / (2.0 * h**5)
+    c[1] = (-30.0 * d + (14.0 * hv1 + 16.0 * hv0) + (3.0 * h2a0 - 2.0 * h2a1)) / (2.0 * h**4)
+    c[2] = (20.0 * d - (8.0 * hv1 + 12.0 * hv0) - (3.0 * h2a0 - h2a1)) / (2.0 * h**3)
+    np.multiply(a0, 0.5, out=c[3])
+    c[4] = v0
+    c[5] = y[:-1]
+    return PPoly.construct_fast(c, np.asarray(times, dtype=float))
 
 
 @dataclass(frozen=True)
@@ -202,8 +206,7 @@ def _motion_states(
     """Sample times, poses, pose velocities and accelerations of the motion, and its robot."""
     if isinstance(motion, ScheduleResult):
         traj = motion.trajectory
-        base = traj.with_times(motion.original_times, check=False)
-        xv, xa = retime_poses(base, motion.times)
+        xv, xa = motion.pose_rates
         return motion.times, traj.poses, xv, xa, traj.params
     if isinstance(motion, PoseTrajectory):
         return motion.times, motion.poses, motion.velocities, motion.accelerations, motion.params
@@ -267,8 +270,10 @@ def resample(
     ticks[-1] = t1
     curve = pose_curve(times, x, xv, xa)
     pose, vel, acc = curve(ticks), curve(ticks, 1), curve(ticks, 2)
-    psi, psi_d, psi_dd, _ = joint_derivatives(pose, vel, acc, None, P, check=False)
-    tau = inverse_dynamics(pose, vel, acc, P, _wrench_at(wrench, times, ticks), check=False)
+    L = limb_states(pose, vel, acc, None, P)  # one limb motion for the joints and the torques
+    psi, psi_d, psi_dd, _ = motor_profiles(pose, vel, acc, None, L, P)
+    fext = _wrench_at(wrench, times, ticks)
+    tau = inverse_dynamics(pose, vel, acc, P, fext, check=False, limbs=L)
     for a in (ticks, pose, psi, psi_d, psi_dd, tau):
         a.setflags(write=False)
     return Setpoints(
