@@ -3,8 +3,8 @@ size of the compact answers.
 
 Prints the median time of ``resample`` to 1001 and 4001 ticks next to a baseline measured in
 the same run (``motor_torques`` of a trajectory with as many samples as ticks: the 11-body
-torques alone, limb motion included), the ratio, and the time per tick (linear in ticks means a constant time per
-tick). Then the answer sizes of the 1 Hz Adept cycle at a 4 ms period with
+torques alone, limb motion included), the ratio, and the time per tick (linear in ticks
+means a constant time per tick). Then the answer sizes of the 1 Hz Adept cycle at a 4 ms period with
 ``fields=["psi"]``, ``decimals=6``: the JSON page (orjson) and the cam-table CSV.
 Run: .venv/bin/python bench/bench_setpoints.py
 """

@@ -229,7 +229,8 @@ def assemble_result(
     """The :class:`ScheduleResult` of a re-timing: peaks, RMS, torques and limits.
 
     ``scheduled, xv, xa`` (and ``limbs``, optional) are :func:`retime_motion` of ``base`` on
-    ``new_times``; ``tau0`` the original torques (torque basis only). Shared by :func:`schedule` and the optimiser,
+    ``new_times``; ``tau0`` the original torques (torque basis only). Shared by
+    :func:`schedule` and the optimiser,
     so every scheduler reports the same quantities the same way.
     """
     original = base.joints

@@ -5,10 +5,11 @@ The scheduled grid of ``C_t`` is deliberately non-uniform; drives run on a fixed
 motion between samples is the piecewise **quintic Hermite** interpolant of the poses through
 each sample's pose, pose velocity and pose acceleration (C² in time): the polynomial of
 :meth:`scipy.interpolate.BPoly.from_derivatives`, built for all intervals at once in the power
-basis and evaluated as a :class:`scipy.interpolate.PPoly`. The motor angles at each tick are the **exact IK** of the
-interpolated pose and their rates the exact chain-rule derivatives (docs/model.md section
-2.3), so positions, speeds and accelerations of the four axes are derivatives of one another
-and of one C² pose curve through every scheduled pose (see :data:`INTERPOLATION`).
+basis and evaluated as a :class:`scipy.interpolate.PPoly`. The motor angles at each tick are
+the **exact IK** of the interpolated pose and their rates the exact chain-rule derivatives
+(docs/model.md section 2.3), so positions, speeds and accelerations of the four axes are
+derivatives of one another and of one C² pose curve through every scheduled pose (see
+:data:`INTERPOLATION`).
 """
 
 from __future__ import annotations
