@@ -7,8 +7,9 @@ from __future__ import annotations
 
 import logging
 import re
+import time
 from contextvars import ContextVar, Token
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 __all__ = [
     "REQUEST_ID_HEADER",
@@ -34,6 +35,8 @@ class RequestInfo:
     request_id: str
     traceparent: str | None = None
     samples: int | None = None
+    #: :func:`time.perf_counter` when the request arrived
+    started: float = field(default_factory=time.perf_counter)
 
 
 _current: ContextVar[RequestInfo | None] = ContextVar("pmc_request", default=None)

@@ -22,7 +22,7 @@ from ..schemas.robots import (
     RobotProfile,
     RobotProfileBody,
 )
-from ..services.common import encode
+from ..services.common import RequestRobot, build_meta, default_robot, encode
 from ..services.robots import (
     default_answer,
     delete_robot,
@@ -76,7 +76,13 @@ _E412 = {"model": ErrorBody, "description": "If-Match is not the latest revision
 _ETAG = {"ETag": {"description": 'the revision: "<name>@<revision>"', "schema": {"type": "string"}}}
 
 
-def _json(content: Any, status: int = 200, headers: dict[str, str] | None = None) -> Response:
+def _json(
+    content: dict[str, Any],
+    robot: RequestRobot | None,
+    status: int = 200,
+    headers: dict[str, str] | None = None,
+) -> Response:
+    content = {**content, "meta": build_meta(robot)}
     return Response(
         encode(content), status_code=status, media_type="application/json", headers=headers
     )
@@ -85,7 +91,8 @@ def _json(content: Any, status: int = 200, headers: dict[str, str] | None = None
 def _profile(
     p: StoredProfile, status: int = 200, headers: dict[str, str] | None = None
 ) -> Response:
-    return _json(profile_answer(p), status, {"ETag": p.etag, **(headers or {})})
+    robot = RequestRobot(p.parameters, p.name, p.revision, p.sha256)
+    return _json(profile_answer(p), robot, status, {"ETag": p.etag, **(headers or {})})
 
 
 #: The body of both PUTs, with the example "Try it out" starts from.
@@ -104,7 +111,7 @@ ProfileBody = Annotated[
 )
 async def list_robots_route(store: StoreDep) -> Response:
     """Every stored name with its latest revision (``default`` is built in, not listed)."""
-    return _json(await run_in_threadpool(list_robots, store))
+    return _json(await run_in_threadpool(list_robots, store), None)
 
 
 @router.get(
@@ -113,11 +120,11 @@ async def list_robots_route(store: StoreDep) -> Response:
     summary="Default robot parameters with units",
     response_model=RobotParameters,
 )
-async def get_default_robot() -> dict[str, object]:
+async def get_default_robot() -> Response:
     """The default parameter set of docs/model.md section 4 (SI units); any of them can be
     overridden in a ``POST /v1/schedule`` body under ``robot``, or in a stored profile
     (``PUT /v1/robots/{name}``)."""
-    return default_answer()
+    return _json(default_answer(), default_robot())
 
 
 @router.put(

@@ -34,6 +34,7 @@ __all__ = [
     "AngleUnit",
     "Basis",
     "CriticalPoint",
+    "BodyMeta",
     "ErrorBody",
     "Health",
     "LengthUnit",
@@ -207,9 +208,38 @@ class RobotMeta(BaseModel):
 
 
 class Meta(BaseModel):
-    """What an answer was computed with (``meta`` of every computing route's answer)."""
+    """Provenance of an answer: what request, software, robot and options produced it. The
+    same request gives the same ``meta`` but for ``request_id`` and the timings
+    (``computed_ms``, ``method_ms``)."""
 
-    robot: RobotMeta
+    request_id: str | None = Field(
+        ..., description="the request's X-Request-ID (the client's, or made by the service)"
+    )
+    service_version: str = Field(..., description="version of the service (app)")
+    library_version: str = Field(..., description="version of the library (pmc_core)")
+    robot: RobotMeta | None = Field(
+        ..., description="the robot the answer was computed for; null where none is used"
+    )
+    options: dict[str, Any] = Field(
+        default_factory=dict,
+        description="every effective option after defaults (basis, gain, critical-point "
+        "method, margins, solver budgets, ...): what the library was called with",
+    )
+    computed_ms: float = Field(..., description="wall time of the computation (ms)")
+    method_ms: dict[str, float] | None = Field(
+        None, description="comparison and minimum cycle time: wall time per method (ms)"
+    )
+
+
+#: The ``meta`` field of a request body: the answers of GET /v1/trajectories/* are bodies
+#: of the computing operations as they are, and they carry a ``meta`` of their own.
+BodyMeta = Annotated[
+    dict[str, Any] | None,
+    Field(
+        description="not read: lets an answer that carries meta (GET /v1/trajectories/adept) "
+        "be posted as it is",
+    ),
+]
 
 
 class ErrorBody(BaseModel):

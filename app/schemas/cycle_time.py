@@ -20,6 +20,7 @@ from pmc_core.defaults import (
 from .common import (
     EXAMPLE_TRAJECTORY,
     ROBOT_DESCRIPTION,
+    BodyMeta,
     Meta,
     MotorLimits,
     RequestModel,
@@ -67,6 +68,7 @@ class MinimumCycleTimeRequest(RequestModel):
         None, description="constant external wrench [n_x, n_y, n_z, f_x, f_y, f_z] (N*m, N)"
     )
     units: Units = Field(default_factory=Units)
+    meta: BodyMeta = None
     cos_beta_max: float = Field(COS_BETA_MAX, gt=0.0, lt=1.0, description="singularity margin")
     torque_limit: MotorLimits = Field(
         None, description="motor torque limit (N*m), one for all or one per motor; default "

@@ -7,7 +7,7 @@ from typing import Any
 
 from pydantic import BaseModel, Field
 
-from .common import RequestModel
+from .common import Meta, RequestModel
 
 __all__ = [
     "RobotList",
@@ -39,6 +39,7 @@ class RobotParameters(BaseModel):
         ...,
         description="by the names of docs/model.md section 4; overridable under `robot` in a body",
     )
+    meta: Meta
 
 
 class RobotProfileBody(RequestModel):
@@ -73,9 +74,11 @@ class RobotProfile(RobotSummary):
     parameters: dict[str, float] = Field(
         ..., description="the full parameter set (defaults and overrides), SI units"
     )
+    meta: Meta
 
 
 class RobotList(BaseModel):
     """The stored profiles (``default`` is built in and not listed)."""
 
     robots: list[RobotSummary] = Field(..., description="latest revision of each name, by name")
+    meta: Meta

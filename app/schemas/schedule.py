@@ -17,6 +17,7 @@ from .common import (
     EXAMPLE_TRAJECTORY,
     ROBOT_DESCRIPTION,
     Basis,
+    BodyMeta,
     CriticalPoint,
     Meta,
     RequestModel,
@@ -96,6 +97,7 @@ class ScheduleRequest(RequestModel):
         "peppermill at C, world frame: one constant wrench or one per sample",
     )
     units: Units = Field(default_factory=Units)
+    meta: BodyMeta = None
     gain: float | None = Field(
         SCHEDULE_DEFAULTS["gain"],
         ge=0.0,

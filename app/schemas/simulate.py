@@ -21,7 +21,16 @@ from pmc_core.defaults import (
     PLANT_SUBSTEPS,
 )
 
-from .common import ROBOT_DESCRIPTION, Meta, RequestModel, RobotSpec, Trajectory, Units, Vec4
+from .common import (
+    ROBOT_DESCRIPTION,
+    BodyMeta,
+    Meta,
+    RequestModel,
+    RobotSpec,
+    Trajectory,
+    Units,
+    Vec4,
+)
 from .trajectories import ADEPT_DEFAULTS
 
 __all__ = [
@@ -122,6 +131,7 @@ class SimulateRequest(RequestModel):
     )
     adept: AdeptSpec | None = Field(None, description="the Adept cycle at a frequency")
     units: Units = Field(default_factory=Units, description="units of trajectory.poses")
+    meta: BodyMeta = None
     controller: Literal["pid", "lqr"] = Field(
         DEFAULT_CONTROLLER,
         description="LQR + observer + feed-forward (eq. 17), or the PID baseline",

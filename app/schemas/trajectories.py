@@ -8,7 +8,7 @@ from pydantic import BaseModel
 
 from pmc_core import adept_cycle
 
-from .common import Trajectory, Units, signature_defaults
+from .common import Meta, Trajectory, Units, signature_defaults
 
 __all__ = ["ADEPT_DEFAULTS", "AdeptResponse"]
 
@@ -21,3 +21,4 @@ class AdeptResponse(BaseModel):
 
     trajectory: Trajectory
     units: Units
+    meta: Meta

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -16,13 +17,16 @@ from typing import Any
 import numpy as np
 import orjson
 from numpy.typing import NDArray
+from pydantic import BaseModel
 from starlette.background import BackgroundTask
 
 from pmc_core import ParameterError, PMCParameters, PoseTrajectory
+from pmc_core import __version__ as LIBRARY_VERSION
 from pmc_core.defaults import COS_BETA_MAX
 from pmc_core.units import pose_scale
 
-from ..core.context import note_samples
+from .. import __version__ as SERVICE_VERSION
+from ..core.context import current_request, note_samples
 from ..core.errors import ApiError
 from ..schemas.common import CriticalPoint, Trajectory, Units
 from ..store import (
@@ -37,6 +41,8 @@ __all__ = [
     "TRIM_SAMPLES",
     "RequestRobot",
     "build_meta",
+    "default_robot",
+    "request_options",
     "build_trajectory",
     "check_samples",
     "encode",
@@ -158,9 +164,52 @@ def resolve_robot(
     return RequestRobot(params, name, revision, sha)
 
 
-def build_meta(robot: RequestRobot) -> dict[str, Any]:
-    """``meta`` of an answer: the robot it was computed for (name, revision, sha256)."""
-    return {"robot": {"name": robot.name, "revision": robot.revision, "sha256": robot.sha256}}
+#: Body fields that are data, not options: ``meta.options`` leaves them out.
+_DATA_FIELDS = frozenset({"trajectory", "robot", "meta", "log", "payload"})
+
+
+def request_options(req: BaseModel | None, **resolved: Any) -> dict[str, Any]:
+    """Every option of a request body after defaults (the trajectory, the robot and other
+    data left out; a per-sample wrench as its sample count), with ``resolved`` values (what
+    a default of ``None`` stood for) put over them. Keys sorted, so equal requests give
+    equal options."""
+    options: dict[str, Any] = {}
+    if req is not None:
+        options = req.model_dump(mode="json", exclude=set(_DATA_FIELDS))
+        wrench = options.get("wrench")
+        if isinstance(wrench, list) and wrench and isinstance(wrench[0], list):
+            options["wrench"] = {"per_sample": len(wrench)}
+    options.update(resolved)
+    return dict(sorted(options.items()))
+
+
+def build_meta(
+    robot: RequestRobot | None,
+    options: Mapping[str, Any] | None = None,
+    *,
+    started: float | None = None,
+    method_ms: Mapping[str, float] | None = None,
+) -> dict[str, Any]:
+    """``meta`` of an answer: the request's id, the versions, the robot it was computed for
+    (name, revision, sha256 of the parameters used), the effective options
+    (:func:`request_options`) and the computation's wall time since ``started``
+    (:func:`time.perf_counter`; default: since the request arrived)."""
+    info = current_request()
+    if started is None:
+        started = info.started if info is not None else time.perf_counter()
+    meta: dict[str, Any] = {
+        "request_id": info.request_id if info is not None else None,
+        "service_version": SERVICE_VERSION,
+        "library_version": LIBRARY_VERSION,
+        "robot": None
+        if robot is None
+        else {"name": robot.name, "revision": robot.revision, "sha256": robot.sha256},
+        "options": dict(options or {}),
+        "computed_ms": round((time.perf_counter() - started) * 1e3, 3),
+    }
+    if method_ms is not None:
+        meta["method_ms"] = {k: round(float(v), 3) for k, v in method_ms.items()}
+    return meta
 
 
 def check_samples(counts: Mapping[str, int], max_samples: int) -> None:
@@ -207,3 +256,8 @@ def library_points(points: str | Sequence[CriticalPoint]) -> Any:
 def optional_array(value: Any) -> NDArray[np.float64] | None:
     """``value`` as a float array, or ``None`` (the library's default) for ``None``."""
     return None if value is None else np.asarray(value, dtype=float)
+
+
+def default_robot() -> RequestRobot:
+    """The built-in robot, as ``meta.robot`` names it (``default``, no revision)."""
+    return RequestRobot(PMCParameters(), DEFAULT_ROBOT, None, default_sha256())

@@ -4,6 +4,7 @@ worker."""
 
 from __future__ import annotations
 
+import time
 from typing import TYPE_CHECKING, Any
 
 from pmc_core.io.json import comparison_json
@@ -18,6 +19,7 @@ from .common import (
     encode,
     library_points,
     optional_array,
+    request_options,
     resolve_robot,
     trajectory_samples,
 )
@@ -65,9 +67,17 @@ def compare_request(
 
 def run_compare(req: CompareToppraRequest, *, max_samples: int, store: RobotStore) -> bytes:
     """The comparison of :func:`compare_request`, encoded as the JSON answer with ``meta``."""
+    started = time.perf_counter()
     r, robot = compare_request(req, max_samples=max_samples, store=store)
     answer = encode_comparison(r, req)
-    answer["meta"] = build_meta(robot)
+    points = req.critical_points
+    options = request_options(
+        req,
+        critical_point_method=points if isinstance(points, str) else "explicit",
+        torque_limit=r.torque_limit.tolist(),
+        velocity_limit=r.velocity_limit.tolist(),
+    )
+    answer["meta"] = build_meta(robot, options, started=started, method_ms=r.method_ms)
     return encode(answer)
 
 

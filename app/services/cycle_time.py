@@ -3,6 +3,7 @@ casadi loads on the first request, not in every idle worker."""
 
 from __future__ import annotations
 
+import time
 from typing import TYPE_CHECKING, Any
 
 from pmc_core.io.json import cycle_time_json
@@ -15,6 +16,7 @@ from .common import (
     check_samples,
     encode,
     optional_array,
+    request_options,
     resolve_robot,
     trajectory_samples,
 )
@@ -32,6 +34,7 @@ def run_minimum_cycle_time(
     # toppra (with matplotlib) and casadi load on the first request, not in every idle worker
     from pmc_core.topp.cycle_time import minimum_cycle_time
 
+    started = time.perf_counter()
     check_samples(trajectory_samples(req.trajectory), max_samples)
     robot = resolve_robot(req.robot, req.payload, store)
     params = robot.params
@@ -44,7 +47,10 @@ def run_minimum_cycle_time(
         toppra=req.toppra,
     )  # fmt: skip
     answer = encode_cycle_time(r, req)
-    answer["meta"] = build_meta(robot)
+    options = request_options(
+        req, torque_limit=answer.get("torque_limit"), velocity_limit=answer.get("velocity_limit")
+    )
+    answer["meta"] = build_meta(robot, options, started=started, method_ms=r.method_ms)
     return encode(answer)
 
 

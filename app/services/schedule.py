@@ -3,9 +3,11 @@ answer. Angles go back into the request's unit on the way out."""
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 from pmc_core import ScheduleResult, schedule
+from pmc_core.defaults import AUTO_GAIN, AUTO_GAIN_TORQUE
 from pmc_core.io.json import schedule_json
 
 from ..schemas.schedule import ScheduleRequest
@@ -18,11 +20,12 @@ from .common import (
     encode,
     library_points,
     optional_array,
+    request_options,
     resolve_robot,
     trajectory_samples,
 )
 
-__all__ = ["encode_schedule", "run_schedule", "schedule_request"]
+__all__ = ["encode_schedule", "run_schedule", "schedule_options", "schedule_request"]
 
 
 def schedule_request(
@@ -55,10 +58,26 @@ def run_schedule(
     req: ScheduleRequest, *, max_samples: int, store: RobotStore, summary: bool = False
 ) -> bytes:
     """The schedule of :func:`schedule_request`, encoded as the JSON answer with ``meta``."""
+    started = time.perf_counter()
     result, robot = schedule_request(req, max_samples=max_samples, store=store)
     answer = encode_schedule(result, req, summary=summary)
-    answer["meta"] = build_meta(robot)
+    answer["meta"] = build_meta(robot, schedule_options(req, result), started=started)
     return encode(answer)
+
+
+def schedule_options(req: ScheduleRequest, result: ScheduleResult) -> dict[str, Any]:
+    """``meta.options`` of a schedule: the body's options with what their defaults stood for
+    (the automatic rule's gain for the basis, the cycle time, the critical-point method)."""
+    points = req.critical_points
+    gain = req.gain if req.gain is not None else (
+        AUTO_GAIN_TORQUE if req.basis == "torque" else AUTO_GAIN
+    )  # fmt: skip
+    return request_options(
+        req,
+        gain=gain if points == "auto" else req.gain,
+        cycle_time=float(result.times[-1] - result.times[0]),
+        critical_point_method=points if isinstance(points, str) else "explicit",
+    )
 
 
 def encode_schedule(

@@ -3,6 +3,7 @@ scipy.signal loads on the first simulation, not in every idle worker."""
 
 from __future__ import annotations
 
+import time
 from typing import TYPE_CHECKING, Any
 
 from pmc_core import PMCParameters, PoseTrajectory, adept_cycle
@@ -17,6 +18,7 @@ from .common import (
     check_samples,
     encode,
     optional_array,
+    request_options,
     resolve_robot,
     trajectory_samples,
 )
@@ -50,6 +52,7 @@ def run_simulate(
     """Build the motion, run :func:`pmc_core.control.simulate_closed_loop`, encode."""
     from pmc_core.control import simulate_closed_loop  # scipy.signal loads on first use
 
+    started = time.perf_counter()
     robot = resolve_robot(req.robot, None, store)
     plant = robot.params
     traj, f_adept, pose = _motion(req, plant, max_samples)
@@ -86,7 +89,12 @@ def run_simulate(
         seed=req.noise.seed,
     )
     answer = encode_simulation(res, req, summary=summary)
-    answer["meta"] = build_meta(robot)
+    options = request_options(
+        req,
+        frequency=req.frequency if req.frequency is not None else f_adept,
+        tau_max=req.tau_max if req.tau_max is not None else plant.tau_max,
+    )
+    answer["meta"] = build_meta(robot, options, started=started)
     return encode(answer)
 
 

@@ -63,3 +63,16 @@ def without_request_id(body: dict[str, Any]) -> dict[str, Any]:
     """An error body without ``detail.request_id`` (each request has its own)."""
     detail = {k: v for k, v in body.get("detail", {}).items() if k != "request_id"}
     return {**body, "detail": detail}
+
+
+#: What differs between two answers to the same request: the id and the timings.
+UNSTABLE_META = ("request_id", "computed_ms", "method_ms")
+
+
+def stable(answer: dict[str, Any]) -> dict[str, Any]:
+    """An answer without what differs between two equal requests (``meta.request_id`` and
+    the timings): equal requests give equal ``stable`` answers."""
+    if "meta" not in answer:
+        return answer
+    meta = {k: v for k, v in answer["meta"].items() if k not in UNSTABLE_META}
+    return {**answer, "meta": meta}

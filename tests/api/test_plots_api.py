@@ -14,7 +14,7 @@ from PIL import Image  # noqa: E402
 
 from app.services.plots import choose_format  # noqa: E402
 
-from .helpers import adept_body, without_request_id  # noqa: E402
+from .helpers import adept_body, stable, without_request_id  # noqa: E402
 
 SMALL = 201
 
@@ -118,7 +118,7 @@ def test_schedule_csv_body_answers_as_the_json_body(client):
     assert r.status_code == 200, r.text
     # repr-precision CSV holds the same floats as the JSON body: the same answer, exactly
     ref = client.post("/v1/schedule", json=adept_body(SMALL, basis="acceleration"))
-    assert r.json() == ref.json()
+    assert stable(r.json()) == stable(ref.json())
 
 
 def test_schedule_csv_units_and_options(client):
@@ -233,7 +233,7 @@ def test_csv_query_parameters_that_agree_with_a_json_body_are_accepted(client, u
     without = client.post(url, json=body)
     assert with_query.status_code == without.status_code == 200, with_query.text
     if "plot" not in url:  # figures carry render ids; the numbers must be the same
-        assert with_query.content == without.content
+        assert stable(with_query.json()) == stable(without.json())
 
 
 @pytest.mark.parametrize("route", ["/v1/schedule/plot", "/v1/compare/toppra/plot"])

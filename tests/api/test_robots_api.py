@@ -12,7 +12,7 @@ import pytest
 from app.store import parameters_sha256
 from pmc_core import PARAMETER_UNITS, PMCParameters
 
-from .helpers import adept_body, check_error, post_json
+from .helpers import adept_body, check_error, post_json, stable
 
 SMALL = 101
 
@@ -60,9 +60,9 @@ def test_put_stores_revisions_with_etag_and_full_set(store_client):
     assert second["revision"] == 2 and second["description"] == ""
     got = c.get("/v1/robots/cell-7")
     assert got.status_code == 200 and got.headers["etag"] == '"cell-7@2"'
-    assert got.json() == second
+    assert stable(got.json()) == stable(second)
     one = c.get("/v1/robots/cell-7/revisions/1")
-    assert one.json() == first and one.headers["etag"] == '"cell-7@1"'
+    assert stable(one.json()) == stable(first) and one.headers["etag"] == '"cell-7@1"'
     _put(c, "a.b_c-9", {})
     listed = c.get("/v1/robots").json()["robots"]
     assert [(e["name"], e["revision"]) for e in listed] == [("a.b_c-9", 1), ("cell-7", 2)]
@@ -98,7 +98,7 @@ def test_delete_keeps_revisions_readable(store_client, body):
     check_error(c.get("/v1/robots/cell-7"), 404, "unknown_robot", field="name")
     check_error(c.delete("/v1/robots/cell-7"), 404, "unknown_robot")
     assert c.get("/v1/robots/cell-7/revisions/1").json()["parameters"]["tau_max"] == 8.0
-    assert c.get("/v1/robots").json() == {"robots": []}
+    assert c.get("/v1/robots").json()["robots"] == []
     small = adept_body(SMALL)
     by_name = post_json(c, "/v1/schedule?include=summary", {**small, "robot": "cell-7"})
     check_error(by_name, 404, "unknown_robot", field="robot")
@@ -187,8 +187,8 @@ def test_schedule_by_name_equals_inline_overrides(store_client):
     assert _strip(pinned) == _strip(inline)
     assert _strip(latest) == _strip(latest_inline) != _strip(inline)
     sha1 = parameters_sha256(PMCParameters(**overrides))
-    assert inline["meta"] == {"robot": {"name": None, "revision": None, "sha256": sha1}}
-    assert pinned["meta"] == {"robot": {"name": "cell-7", "revision": 1, "sha256": sha1}}
+    assert inline["meta"]["robot"] == {"name": None, "revision": None, "sha256": sha1}
+    assert pinned["meta"]["robot"] == {"name": "cell-7", "revision": 1, "sha256": sha1}
     assert latest["meta"]["robot"]["revision"] == 2
     assert latest["meta"]["robot"]["sha256"] == latest_inline["meta"]["robot"]["sha256"]
 
@@ -231,9 +231,9 @@ def test_meta_robot_on_every_operation(store_client):
     for url, body in cases:
         r = post_json(c, url, body)
         assert r.status_code == 200, (url, r.text[:300])
-        assert r.json()["meta"] == want, url
+        assert {"robot": r.json()["meta"]["robot"]} == want, url
     default = post_json(c, "/v1/schedule?include=summary", small).json()["meta"]
-    assert default == {
+    assert {"robot": default["robot"]} == {
         "robot": {"name": None, "revision": None, "sha256": parameters_sha256(PMCParameters())}
     }
     named_default = post_json(c, "/v1/schedule?include=summary", {**small, "robot": "default"})

@@ -12,7 +12,7 @@ from app.schemas.schedule import ScheduleResponse, ScheduleSummary
 from pmc_core import TABLE1_POINTS, PMCParameters, PoseTrajectory, adept_cycle, schedule
 from pmc_core.dynamics import motor_torques
 
-from .helpers import adept_body, post_json
+from .helpers import adept_body, post_json, stable
 
 SUMMARY_KEYS = {
     "cycle_time",
@@ -98,7 +98,7 @@ def test_summary_is_what_a_plc_needs(client, body):
     data = r.json()
     assert set(data) == SUMMARY_KEYS
     ScheduleSummary.model_validate(data)
-    assert data == {k: full[k] for k in SUMMARY_KEYS}
+    assert stable(data) == stable({k: full[k] for k in SUMMARY_KEYS})
 
 
 def test_include_must_be_known(client, body):

@@ -16,6 +16,11 @@ from pmc_core import adept_cycle
 PUTS = 20
 
 
+def _stored(answer: dict) -> dict:
+    """A profile answer without its ``meta`` (which names each request)."""
+    return {k: v for k, v in answer.items() if k != "meta"}
+
+
 def _body(robot: object) -> dict[str, object]:
     tr = adept_cycle(samples=101)
     return {"trajectory": {"times": tr.times.tolist(), "poses": tr.poses.tolist()}, "robot": robot}
@@ -51,7 +56,7 @@ def test_concurrent_puts_then_restart(database_url: str, tmp_path: Path) -> None
     try:
         after = [httpx.get(f"{srv.url}/v1/robots/cell-7/revisions/{r}").json()
                  for r in range(1, PUTS + 1)]  # fmt: skip
-        assert after == before
+        assert [_stored(a) for a in after] == [_stored(b) for b in before]
         latest = httpx.get(f"{srv.url}/v1/robots/cell-7")
         assert latest.headers["etag"] == f'"cell-7@{PUTS}"'
         r = httpx.post(f"{srv.url}/v1/schedule?include=summary", json=_body("cell-7"), timeout=60)
@@ -74,7 +79,7 @@ def test_sqlite_default_file_under_the_data_dir_survives_a_restart(tmp_path: Pat
     assert (tmp_path / "data" / "pmc.sqlite3").is_file()
     srv = start_uvicorn(tmp_path / "second.log", env=env)
     try:
-        assert httpx.get(f"{srv.url}/v1/robots/cell-7").json() == put.json()
+        assert _stored(httpx.get(f"{srv.url}/v1/robots/cell-7").json()) == _stored(put.json())
     finally:
         srv.stop()
 
@@ -87,7 +92,7 @@ def test_two_servers_share_one_postgresql(postgres, tmp_path: Path) -> None:
         try:
             put = httpx.put(f"{a.url}/v1/robots/cell-7", json={"parameters": {"tau_max": 8.0}})
             assert put.status_code == 201
-            assert httpx.get(f"{b.url}/v1/robots/cell-7").json() == put.json()
+            assert _stored(httpx.get(f"{b.url}/v1/robots/cell-7").json()) == _stored(put.json())
             on_b = httpx.post(f"{b.url}/v1/schedule?include=summary", json=_body("cell-7"),
                               timeout=60).json()  # fmt: skip
             on_a = httpx.post(f"{a.url}/v1/schedule?include=summary",
