@@ -66,7 +66,7 @@ def test_put_stores_revisions_with_etag_and_full_set(store_client):
     _put(c, "a.b_c-9", {})
     listed = c.get("/v1/robots").json()["robots"]
     assert [(e["name"], e["revision"]) for e in listed] == [("a.b_c-9", 1), ("cell-7", 2)]
-    assert listed[1] == {k: v for k, v in second.items() if k != "parameters"}
+    assert listed[1] == {k: v for k, v in second.items() if k not in ("parameters", "meta")}
 
 
 def test_if_match_guards_a_put_and_a_delete(store_client):
