@@ -39,11 +39,18 @@ def _start(env: dict[str, str], tag: str):
 
 def _meta_cost(repeat: int = 20000) -> float:
     """µs to build and encode the ``meta`` of one schedule answer."""
-    from app.services.common import answer_meta
+    from app.schemas.schedule import ScheduleRequest
+    from app.services.common import build_meta, default_robot, request_options
 
+    cycle = adept_cycle(samples=11)
+    req = ScheduleRequest.model_validate(
+        {"trajectory": {"times": cycle.times.tolist(), "poses": cycle.poses.tolist()}}
+    )
+    robot = default_robot()
     t0 = time.perf_counter()
     for _ in range(repeat):
-        orjson.dumps(answer_meta(None, options={"basis": "torque", "gain": 1.0}))
+        options = request_options(req, gain=0.35, cycle_time=1.0, critical_point_method="auto")
+        orjson.dumps(build_meta(robot, options, started=t0))
     return (time.perf_counter() - t0) / repeat * 1e6
 
 
@@ -83,11 +90,17 @@ def main() -> None:
         off.stop()
     cost = p50["on"] - p50["off"] + meta_us / 1e3
     print(f"N = 1001 schedule, full answer, {args.requests} requests each, alternating")
-    print(f"  telemetry on  (json log, ids, metrics): p50 {p50['on']:.3f} ms  p99 {p99['on']:.3f} ms")
-    print(f"  telemetry off                          : p50 {p50['off']:.3f} ms  p99 {p99['off']:.3f} ms")
+    print(
+        f"  telemetry on  (json log, ids, metrics): p50 {p50['on']:.3f} ms  p99 {p99['on']:.3f} ms"
+    )
+    print(
+        f"  telemetry off                          : p50 {p50['off']:.3f} ms  p99 {p99['off']:.3f} ms"
+    )
     print(f"  meta (build + encode, in-process)      : {meta_us:.1f} us")
-    print(f"  cost per request: {cost:.3f} ms (p50 difference + meta); target <= 0.1 ms "
-          f"{'ok' if cost <= 0.1 else 'MISSED'}; ratio on/off {p50['on'] / p50['off']:.3f}")
+    print(
+        f"  cost per request: {cost:.3f} ms (p50 difference + meta); target <= 0.1 ms "
+        f"{'ok' if cost <= 0.1 else 'MISSED'}; ratio on/off {p50['on'] / p50['off']:.3f}"
+    )
     print(f"  log lines written by the telemetry-on server: {lines}")
 
 

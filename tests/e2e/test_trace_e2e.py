@@ -4,7 +4,9 @@ over the workers of a real 2-worker service."""
 from __future__ import annotations
 
 import json
+import re
 import sys
+import threading
 import time
 
 import httpx
@@ -87,5 +89,54 @@ def test_metrics_sum_over_two_workers(tmp_path):
                         assert family.samples and family.samples[0].value == 1
                 time.sleep(0.05)
         assert scrapes == [200.0] * 6, scrapes
+    finally:
+        srv.stop()
+
+
+_UNSTABLE = re.compile(rb'"(request_id|computed_ms)":("[^"]*"|[-+0-9.eE]+)')
+
+
+def test_an_optimal_schedule_is_bit_identical_on_a_loaded_server(tmp_path):
+    """The optimisers stop on an iteration budget, never on the clock: the same optimal
+    request answered while both workers are busy with other requests gives the same bytes
+    (but for meta.request_id and meta.computed_ms) as on the idle server."""
+    srv = start_server([sys.executable, "-m", "app"], tmp_path / "server.log", workers=2,
+                       env={"WORKERS": "2"})  # fmt: skip
+    try:
+        # N = 1001 with a jerk cap: about 1 s idle and several loaded, beyond the 2 s wall-clock
+        # budget that used to stop this solve (so a loaded answer used to differ)
+        cycle = httpx.get(f"{srv.url}/v1/trajectories/adept", params={"samples": 1001}).json()
+        body = {**cycle, "critical_points": "optimal", "max_jerk_ratio": 2.0}
+        idle = httpx.post(f"{srv.url}/v1/schedule", json=body, timeout=120)
+        assert idle.status_code == 200, idle.text[:300]
+        assert idle.json()["status"] == "optimal", idle.json()["message"]
+        stop = threading.Event()
+        busy = {"n": 0}
+
+        def load() -> None:  # other clients keep both workers computing
+            heavy = {**cycle, "critical_points": "optimal", "max_jerk_ratio": 3.0}
+            with httpx.Client(base_url=srv.url, timeout=120) as c:
+                while not stop.is_set():
+                    c.post("/v1/compare/toppra", json={**cycle, "gridpoints": 800})
+                    c.post("/v1/schedule", json=heavy)
+                    busy["n"] += 1
+
+        threads = [threading.Thread(target=load) for _ in range(4)]
+        for t in threads:
+            t.start()
+        time.sleep(1.0)
+        try:
+            loaded = [
+                httpx.post(f"{srv.url}/v1/schedule", json=body, timeout=300) for _ in range(2)
+            ]
+        finally:
+            stop.set()
+            for t in threads:
+                t.join(300)
+        assert busy["n"] >= 2  # the load was real
+        for r in loaded:
+            assert r.status_code == 200
+            assert _UNSTABLE.sub(b"", r.content) == _UNSTABLE.sub(b"", idle.content)
+            assert r.json()["meta"]["computed_ms"] > 0
     finally:
         srv.stop()
