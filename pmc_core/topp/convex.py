@@ -226,10 +226,21 @@ class _Program:
 
 
 def _settings() -> clarabel.DefaultSettings:
+    """Clarabel's settings for the program: tight tolerances, and two of its safeguards off
+    that this program does not need and that cost a third of the solve at 1000 gridpoints
+    (bench/bench_perf.py):
+
+    * equilibration (Ruiz scaling of ``A``): the rows are scaled by construction (``r`` of
+      the speed cones, ``t`` and ``y`` in their reference units, module docstring);
+    * iterative refinement of every KKT solve: the regularised LDL factor alone gives the
+      bound to 1e-6 of the bisection at 200-4000 gridpoints, far inside the 0.2 % asked,
+      and the profile to the tests' tolerances.
+    """
     s = clarabel.DefaultSettings()
     s.verbose = False
     s.tol_gap_abs = s.tol_gap_rel = s.tol_feas = CONVEX_TOL
-    s.iterative_refinement_reltol = s.iterative_refinement_abstol = 1e-10
+    s.equilibrate_enable = False
+    s.iterative_refinement_enable = False
     s.presolve_enable = False
     return s
 
