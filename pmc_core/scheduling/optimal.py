@@ -94,6 +94,15 @@ S1_MIN_FRACTION = 0.5
 #: divided by the number of bumps, so ``1 + sum A_i exp(..) >= 0.05``: C_t > 0 without a
 #: constraint per sample (those are added only for explicit ``ct_bounds``).
 _EQ2_BOUNDS = ((0.0, 1.0), (-0.95, 20.0), (0.01, 2.0))
+#: Active set of the solve (:func:`_solve`): the first solve has the rows of every
+#: this-many-th sample, ...
+ACTIVE_STRIDE = 5
+#: ... then a sample's torque (jerk) rows enter when the solution's peak over its motors
+#: reaches this fraction of the model's peak (of the jerk cap), ...
+ACTIVE_FRACTION = 0.99995
+#: ... with this many neighbours each side; at most this many solves in all.
+ACTIVE_PAD = 2
+ACTIVE_ROUNDS = 4
 
 
 def _check_options(
@@ -345,40 +354,107 @@ class _Model:
     jerk0: float
     cap: float | None
     s1_min: float
+    full: Any = None  # the casadi Function behind evaluate(), built on first use
 
     def s(self, rows: Array | None) -> list[Any]:
         """``[s1, s2, s3]`` at ``rows`` (every sample for ``None``) as casadi expressions."""
         sel = slice(None) if rows is None else rows
         return [ca.mtimes(casadi_sparse(M[sel]), self.problem.lin) for M in self.problem.maps]
 
-    def rows_g(self, rows: Array | None) -> tuple[Any, Any | None, Any]:
+    def rows_g(self, rows: Array | None, jerk: bool = True) -> tuple[Any, Any | None, Any]:
         """``(y, jerk or None, s1)`` at ``rows``: the scaled signal (n, 4), the jerk ratio
-        (n, 4) and ``s1`` (n,)."""
+        (n, 4; only with a cap and ``jerk``) and ``s1`` (n,)."""
         s1, s2, s3 = self.s(rows)
         y = motor_torque_expr(self.abcf, s1, s2, self.ref, rows)
-        jerk = None
-        if self.cap is not None:
-            jerk = motor_jerk_expr(self.J, self.jerk0, s1, s2, s3, rows)
-        return y, jerk, s1
+        jexpr = None
+        if self.cap is not None and jerk:
+            jexpr = motor_jerk_expr(self.J, self.jerk0, s1, s2, s3, rows)
+        return y, jexpr, s1
+
+    def evaluate(self, x: Array) -> tuple[Array, Array | None, Array]:
+        """``(y, jerk or None, s1)`` of :meth:`rows_g` at every sample, as numbers at ``x``."""
+        if self.full is None:
+            y, jerk, s1 = self.rows_g(None)
+            outs = [y, s1] + ([] if jerk is None else [jerk])
+            object.__setattr__(self, "full", ca.Function("full", [self.problem.x], outs))
+        out = [np.asarray(v) for v in self.full(x)]
+        return out[0], (out[2] if len(out) > 2 else None), out[1].ravel()
+
+
+def _active_rows(model: _Model, x: Array, z: float) -> tuple[Array, Array]:
+    """Samples whose rows the solution ``x`` (peak ``sqrt(z)``) brings within
+    :data:`ACTIVE_FRACTION` of the model's limits, with :data:`ACTIVE_PAD` neighbours each
+    side: ``(torque rows, jerk rows)``, sorted indices (the ``s1`` floor goes with the
+    torque rows)."""
+    y, jerk, s1 = model.evaluate(x)
+    hit_y = np.abs(y).max(axis=1) >= ACTIVE_FRACTION * np.sqrt(max(z, 0.0))
+    hit_y |= s1 <= 2.0 * model.s1_min
+    hit_j = np.zeros_like(hit_y)
+    if jerk is not None:
+        assert model.cap is not None
+        hit_j = np.abs(jerk).max(axis=1) >= ACTIVE_FRACTION * model.cap
+    return _padded(hit_y), _padded(hit_j)
+
+
+def _padded(hit: Array) -> Array:
+    n = hit.size
+    idx = np.flatnonzero(hit)
+    pad = (idx[:, None] + np.arange(-ACTIVE_PAD, ACTIVE_PAD + 1)).ravel()
+    return np.unique(np.clip(pad, 0, n - 1))
 
 
 def _solve(model: _Model, x0: Array, max_iterations: int) -> tuple[Array, str, int]:
     """IPOPT on ``min Z`` s.t. ``y^2 <= Z``, the jerk cap and ``s1 >= s1_min`` at every
     sample: ``(x, status, iterations)``, ``x`` ending with ``Z``; stops on
-    ``max_iterations``, never on the clock."""
+    ``max_iterations`` (summed over the rounds), never on the clock.
+
+    Active set: IPOPT's cost per iteration grows with the rows (its KKT system), and the
+    smooth C_t families cannot put a peak between samples that are close enough. The first
+    solve takes the rows of every :data:`ACTIVE_STRIDE`-th sample; then, for at most
+    :data:`ACTIVE_ROUNDS` rounds, the rows the solution violates or nearly reaches
+    (:func:`_active_rows`) are added and the problem re-solved from that solution. Which
+    rows enter depends only on the iterates, so the result is deterministic.
+    """
+    n = model.problem.maps[0].shape[0]
+    rows_y = np.unique(np.r_[np.arange(0, n, ACTIVE_STRIDE), n - 1])
+    rows_j = rows_y if model.cap is not None else rows_y[:0]
+    x, used, ret = x0, 0, "unknown"
+    xs = np.r_[x0, np.nan]
+    for _ in range(ACTIVE_ROUNDS):
+        xs, ret, it = _solve_rows(model, x, max_iterations - used, rows_y, rows_j)
+        used += it
+        x = xs[:-1]
+        more_y, more_j = _active_rows(model, x, float(xs[-1]))
+        more_y, more_j = np.setdiff1d(more_y, rows_y), np.setdiff1d(more_j, rows_j)
+        if (more_y.size == 0 and more_j.size == 0) or used >= max_iterations:
+            break
+        rows_y, rows_j = np.union1d(rows_y, more_y), np.union1d(rows_j, more_j)
+    return xs, ret, used
+
+
+def _solve_rows(
+    model: _Model,
+    x0: Array,
+    max_iterations: int,
+    rows_y: Array,
+    rows_j: Array,
+) -> tuple[Array, str, int]:
+    """One IPOPT solve with the torque and ``s1`` rows of the samples ``rows_y`` and the jerk
+    rows of ``rows_j`` (:func:`_solve`)."""
     problem = model.problem
-    y, jerk, s1 = model.rows_g(None)
+    y, _, s1 = model.rows_g(rows_y, jerk=False)
     n = y.shape[0]
     n4 = y.shape[0] * y.shape[1]
     Z = ca.MX.sym("Z")
     g = [ca.vec(y**2) - Z, s1]
     lbg: list[Any] = [np.full(n4, -np.inf), np.full(n, model.s1_min)]
     ubg: list[Any] = [np.zeros(n4), np.full(n, np.inf)]
-    if jerk is not None:
-        assert model.cap is not None
+    if model.cap is not None and rows_j.size:
+        _, jerk, _ = model.rows_g(rows_j)
+        assert jerk is not None
         g.append(ca.vec(jerk**2))
-        lbg.append(np.full(n4, -np.inf))
-        ubg.append(np.full(n4, model.cap**2))
+        lbg.append(np.full(4 * rows_j.size, -np.inf))
+        ubg.append(np.full(4 * rows_j.size, model.cap**2))
     g += problem.g
     lbg.append(np.array(problem.lbg))
     ubg.append(np.array(problem.ubg))
@@ -390,6 +466,11 @@ def _solve(model: _Model, x0: Array, max_iterations: int) -> tuple[Array, str, i
         "ipopt.tol": 1e-8,
         "ipopt.acceptable_tol": 1e-6,
         "ipopt.max_iter": max_iterations,
+        # fewer iterations than the monotone default on the Adept cycle (26 vs 33 free,
+        # 26 vs 42 at jerk ratio 2), the same optimum
+        "ipopt.mu_strategy": "adaptive",
+        # the bounds of C_t (simple bounds of the spline form) hold exactly, not to 1e-8
+        "ipopt.bound_relax_factor": 0.0,
     }
     solver = ca.nlpsol("optimal_ct", "ipopt", nlp, opts)  # type: ignore[arg-type]
     # a feasible start for Z: the start's own peak (the cap may make it infeasible)
