@@ -7,9 +7,12 @@ so the ratio is the number to read):
   ``motor_torques`` call on the same samples (target <= 2.5x, i.e. <= 0.5 ms);
 * ``min_peak_bound`` at 200/1000/4000 gridpoints: the convex program against the bisection
   over TOPP-RA (time and relative difference; target <= 100 ms at 1000, within 0.2 %);
+* the optimal C_t at 1-4 Hz, free and at ``max_jerk_ratio`` 2, against the automatic
+  schedule (peak / bound in the note; bench/bench_optimal.py has the same table against
+  another tree);
 * then pyinstrument's top entries for ``schedule()``.
 
-More rows (HTTP, optimal C_t) go into :data:`ROWS` as functions returning :class:`Row`.
+More rows (HTTP) go into :data:`ROWS` as functions returning :class:`Row`.
 Run: ``.venv/bin/python bench/bench_perf.py [--no-profile] [--schedule-only]``
 """
 
@@ -104,8 +107,30 @@ def bound_rows() -> list[Row]:
     return rows
 
 
+def optimal_rows() -> list[Row]:
+    """Optimal C_t at 1-4 Hz, free and at jerk ratio 2: time against the automatic schedule
+    of the same trajectory, peak / ``min_peak_bound`` (default grid) in the note."""
+    from pmc_core.scheduling.optimal import optimal_schedule
+    from pmc_core.topp import compare_toppra
+
+    rows = []
+    for f in (1.0, 2.0, 3.0, 4.0):
+        tr = adept_cycle(f)
+        bound = compare_toppra(tr).methods["min_peak_bound"].value
+        t_auto, _ = best(lambda tr=tr: schedule(tr), 5)
+        for cap, target in ((None, "<= 1.01 in <= 200 ms"), (2.0, "<= 1.04 in <= 400 ms")):
+            t, res = best(lambda tr=tr, cap=cap: optimal_schedule(tr, max_jerk_ratio=cap), 1)
+            pk = float(np.abs(motor_torques(PoseTrajectory(res.times, tr.poses))).max())
+            rows.append(
+                Row(f"optimal C_t {f:g} Hz, {'free' if cap is None else 'jerk 2'}", 1e3 * t,
+                    "auto schedule", 1e3 * t_auto, target,
+                    f"peak/bound {pk / bound:.4f} ({res.status}, {res.optimizer.iterations} it)")
+            )  # fmt: skip
+    return rows
+
+
 #: The rows of the table, in order (others add theirs here).
-ROWS: list[Callable[[], list[Row]]] = [schedule_rows, bound_rows]
+ROWS: list[Callable[[], list[Row]]] = [schedule_rows, bound_rows, optimal_rows]
 
 
 def profile_schedule(top: int = 10) -> str:
