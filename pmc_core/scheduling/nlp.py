@@ -63,10 +63,12 @@ def casadi_sparse(m: sparse.spmatrix) -> ca.DM:
     return ca.DM(sp, c.data)
 
 
-def spline_basis(t: Array, T: float, knots: int) -> Array:
-    """Clamped B-spline design matrix (len(t), knots) of degree :data:`SPLINE_DEGREE`."""
+def spline_basis(t: Array, T: float, knots: int, breaks: Array | None = None) -> Array:
+    """Clamped B-spline design matrix (len(t), knots) of degree :data:`SPLINE_DEGREE`, on the
+    breakpoints ``breaks`` (``knots - SPLINE_DEGREE + 1`` increasing values from 0 to ``T``;
+    default uniform)."""
     d = SPLINE_DEGREE
-    inner = np.linspace(0.0, T, knots - d + 1)
+    inner = np.linspace(0.0, T, knots - d + 1) if breaks is None else np.asarray(breaks)
     kv = np.r_[np.zeros(d), inner, np.full(d, T)]
     return BSpline.design_matrix(np.clip(t, 0.0, T), kv, d).toarray()
 
@@ -86,7 +88,7 @@ def retiming_coefficients(
 
 
 def motor_torque_expr(
-    abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any, rows: Array | None = None
+    abcf: tuple[Array, ...], s1: Any, s2: Any, scale: Any, rows: NDArray[np.intp] | None = None
 ) -> Any:
     """Casadi ``tau / scale`` (n, 4) on the re-timed grid: with ``d/dt' = (1/s1) d/dt``,
     ``tau = a (-s2 / s1^3) + b / s1^2 + c + f / s1`` (``a..f`` the path coefficients on the
@@ -101,7 +103,7 @@ def motor_torque_expr(
 
 
 def motor_jerk_expr(
-    J: Any, jerk0: float, s1: Any, s2: Any, s3: Any, rows: Array | None = None
+    J: Any, jerk0: float, s1: Any, s2: Any, s3: Any, rows: NDArray[np.intp] | None = None
 ) -> Any:
     """Casadi motor jerk / ``jerk0`` (n, 4) on the re-timed grid (the chain rule of
     :func:`pmc_core.scheduling.retime_profiles`); only at the samples ``rows`` when given."""

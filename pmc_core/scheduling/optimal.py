@@ -103,6 +103,10 @@ ACTIVE_FRACTION = 0.99995
 #: ... with this many neighbours each side; at most this many solves in all.
 ACTIVE_PAD = 2
 ACTIVE_ROUNDS = 4
+#: Breakpoint density of the spline form (:func:`spline_breaks`): up to ``1 + BREAK_GAIN``
+#: times the uniform one where the motor speed is below ``BREAK_SLOW`` of its peak.
+BREAK_GAIN = 4.0
+BREAK_SLOW = 0.2
 
 
 def _check_options(
@@ -226,7 +230,9 @@ def optimal_schedule(
     ref = max(float(np.abs(y_orig).max()), 1e-12)
     tmap = TimeMap(t)
     if form == "spline":
-        problem = _spline_problem(t, T, knots, lo, hi, auto.ct, tmap)
+        speed = np.linalg.norm(J.psi_dot, axis=1)
+        breaks = spline_breaks(t, speed, T, knots)
+        problem = _spline_problem(t, T, knots, lo, hi, auto.ct, tmap, breaks)
     else:
         problem = _eq2_problem(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, tmap)
     # ---- epigraph of the peak (module doc), on the active samples
@@ -287,14 +293,43 @@ class _Problem:
     lbx: Array
     ubx: Array
     design: Array | None = None  # the spline's design matrix (N-1, knots)
+    breaks: Array | None = None  # the spline's breakpoints, in t/T
+
+
+def spline_breaks(t: Array, speed: Array, T: float, knots: int) -> Array:
+    """Breakpoints of the spline form (``knots - SPLINE_DEGREE + 1`` values from 0 to ``T``),
+    denser where the motors are slow.
+
+    Near a rest (the ends, a turnaround) the optimal C_t dips sharply: the original timing
+    crawls there while the torque is low, so the re-timing runs through it. Uniform
+    breakpoints spend most coefficients where C_t is smooth. The density is
+    ``1 + BREAK_GAIN * max(0, 1 - v / (BREAK_SLOW v_max))`` with ``v`` the motor speed norm
+    per sample; the breakpoints are its equal-mass quantiles in ``t``.
+    """
+    v = speed / max(float(speed.max()), 1e-300)
+    rho = 1.0 + BREAK_GAIN * np.clip(1.0 - v / BREAK_SLOW, 0.0, None)
+    tt = t - t[0]
+    mass = np.r_[0.0, np.cumsum(0.5 * (rho[1:] + rho[:-1]) * np.diff(tt))]
+    q = np.linspace(0.0, mass[-1], knots - SPLINE_DEGREE + 1)
+    b = np.interp(q, mass, tt)
+    b[0], b[-1] = 0.0, T
+    return b
 
 
 def _spline_problem(
-    t: Array, T: float, knots: int, lo: float, hi: float, auto_ct: Array, tmap: TimeMap
+    t: Array,
+    T: float,
+    knots: int,
+    lo: float,
+    hi: float,
+    auto_ct: Array,
+    tmap: TimeMap,
+    breaks: Array,
 ) -> _Problem:
-    """The spline form, warm-started by the least-squares fit of the automatic C_t."""
+    """The spline form on ``breaks``, warm-started by the least-squares fit of the automatic
+    C_t."""
     dt = np.diff(t)
-    Bm = spline_basis(t[:-1] - t[0], T, knots)
+    Bm = spline_basis(t[:-1] - t[0], T, knots, breaks)
     w0 = np.linalg.lstsq(Bm, auto_ct, rcond=None)[0]
     w0 = np.clip(w0, lo, hi)
     w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
@@ -304,7 +339,7 @@ def _spline_problem(
     g = [ca.mtimes(ca.DM(dt @ Bm).T, x) - T]
     return _Problem(
         "spline", x, x, maps, g, [0.0], [0.0], w0, np.full(knots, lo), np.full(knots, hi),
-        design=Bm,
+        design=Bm, breaks=breaks / T,
     )  # fmt: skip
 
 
@@ -356,12 +391,14 @@ class _Model:
     s1_min: float
     full: Any = None  # the casadi Function behind evaluate(), built on first use
 
-    def s(self, rows: Array | None) -> list[Any]:
+    def s(self, rows: NDArray[np.intp] | None) -> list[Any]:
         """``[s1, s2, s3]`` at ``rows`` (every sample for ``None``) as casadi expressions."""
         sel = slice(None) if rows is None else rows
         return [ca.mtimes(casadi_sparse(M[sel]), self.problem.lin) for M in self.problem.maps]
 
-    def rows_g(self, rows: Array | None, jerk: bool = True) -> tuple[Any, Any | None, Any]:
+    def rows_g(
+        self, rows: NDArray[np.intp] | None, jerk: bool = True
+    ) -> tuple[Any, Any | None, Any]:
         """``(y, jerk or None, s1)`` at ``rows``: the scaled signal (n, 4), the jerk ratio
         (n, 4; only with a cap and ``jerk``) and ``s1`` (n,)."""
         s1, s2, s3 = self.s(rows)
@@ -381,26 +418,29 @@ class _Model:
         return out[0], (out[2] if len(out) > 2 else None), out[1].ravel()
 
 
-def _active_rows(model: _Model, x: Array, z: float) -> tuple[Array, Array]:
-    """Samples whose rows the solution ``x`` (peak ``sqrt(z)``) brings within
-    :data:`ACTIVE_FRACTION` of the model's limits, with :data:`ACTIVE_PAD` neighbours each
-    side: ``(torque rows, jerk rows)``, sorted indices (the ``s1`` floor goes with the
-    torque rows)."""
+def _active_rows(model: _Model, x: Array, z: float) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """The rows the solution ``x`` (peak ``sqrt(z)``) brings within :data:`ACTIVE_FRACTION`
+    of the model's limits, with :data:`ACTIVE_PAD` neighbouring samples each side:
+    ``(torque rows, jerk rows)`` as masks (N, 4) over the samples and motors (the ``s1``
+    floor, one row per sample, goes with a sample's torque rows; a sample near it gets all
+    four)."""
     y, jerk, s1 = model.evaluate(x)
-    hit_y = np.abs(y).max(axis=1) >= ACTIVE_FRACTION * np.sqrt(max(z, 0.0))
-    hit_y |= s1 <= 2.0 * model.s1_min
+    hit_y = np.abs(y) >= ACTIVE_FRACTION * np.sqrt(max(z, 0.0))
+    hit_y |= (s1 <= 2.0 * model.s1_min)[:, None]
     hit_j = np.zeros_like(hit_y)
     if jerk is not None:
         assert model.cap is not None
-        hit_j = np.abs(jerk).max(axis=1) >= ACTIVE_FRACTION * model.cap
+        hit_j = np.abs(jerk) >= ACTIVE_FRACTION * model.cap
     return _padded(hit_y), _padded(hit_j)
 
 
-def _padded(hit: Array) -> Array:
-    n = hit.size
-    idx = np.flatnonzero(hit)
-    pad = (idx[:, None] + np.arange(-ACTIVE_PAD, ACTIVE_PAD + 1)).ravel()
-    return np.unique(np.clip(pad, 0, n - 1))
+def _padded(hit: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """``hit`` (N, 4) widened by :data:`ACTIVE_PAD` samples each side, per motor."""
+    out = hit.copy()
+    for k in range(1, ACTIVE_PAD + 1):
+        out[k:] |= hit[:-k]
+        out[:-k] |= hit[k:]
+    return out
 
 
 def _solve(model: _Model, x0: Array, max_iterations: int) -> tuple[Array, str, int]:
@@ -411,24 +451,24 @@ def _solve(model: _Model, x0: Array, max_iterations: int) -> tuple[Array, str, i
     Active set: IPOPT's cost per iteration grows with the rows (its KKT system), and the
     smooth C_t families cannot put a peak between samples that are close enough. The first
     solve takes the rows of every :data:`ACTIVE_STRIDE`-th sample; then, for at most
-    :data:`ACTIVE_ROUNDS` rounds, the rows the solution violates or nearly reaches
-    (:func:`_active_rows`) are added and the problem re-solved from that solution. Which
-    rows enter depends only on the iterates, so the result is deterministic.
+    :data:`ACTIVE_ROUNDS` rounds, the rows (per sample and motor) the solution violates or
+    nearly reaches (:func:`_active_rows`) are added and the problem re-solved from that
+    solution. Which rows enter depends only on the iterates: the result is deterministic.
     """
     n = model.problem.maps[0].shape[0]
-    rows_y = np.unique(np.r_[np.arange(0, n, ACTIVE_STRIDE), n - 1])
-    rows_j = rows_y if model.cap is not None else rows_y[:0]
+    mask_y = np.zeros((n, 4), dtype=bool)
+    mask_y[np.r_[np.arange(0, n, ACTIVE_STRIDE), n - 1]] = True
+    mask_j = mask_y.copy() if model.cap is not None else np.zeros_like(mask_y)
     x, used, ret = x0, 0, "unknown"
     xs = np.r_[x0, np.nan]
     for _ in range(ACTIVE_ROUNDS):
-        xs, ret, it = _solve_rows(model, x, max_iterations - used, rows_y, rows_j)
+        xs, ret, it = _solve_rows(model, x, max_iterations - used, mask_y, mask_j)
         used += it
         x = xs[:-1]
-        more_y, more_j = _active_rows(model, x, float(xs[-1]))
-        more_y, more_j = np.setdiff1d(more_y, rows_y), np.setdiff1d(more_j, rows_j)
-        if (more_y.size == 0 and more_j.size == 0) or used >= max_iterations:
+        hit_y, hit_j = _active_rows(model, x, float(xs[-1]))
+        if not ((hit_y & ~mask_y).any() or (hit_j & ~mask_j).any()) or used >= max_iterations:
             break
-        rows_y, rows_j = np.union1d(rows_y, more_y), np.union1d(rows_j, more_j)
+        mask_y, mask_j = mask_y | hit_y, mask_j | hit_j
     return xs, ret, used
 
 
@@ -436,25 +476,28 @@ def _solve_rows(
     model: _Model,
     x0: Array,
     max_iterations: int,
-    rows_y: Array,
-    rows_j: Array,
+    mask_y: NDArray[np.bool_],
+    mask_j: NDArray[np.bool_],
 ) -> tuple[Array, str, int]:
-    """One IPOPT solve with the torque and ``s1`` rows of the samples ``rows_y`` and the jerk
-    rows of ``rows_j`` (:func:`_solve`)."""
+    """One IPOPT solve with the torque rows ``mask_y`` (N, 4), the ``s1`` rows of the samples
+    they touch and the jerk rows ``mask_j`` (:func:`_solve`)."""
     problem = model.problem
+    rows_y = np.flatnonzero(mask_y.any(axis=1))
     y, _, s1 = model.rows_g(rows_y, jerk=False)
-    n = y.shape[0]
-    n4 = y.shape[0] * y.shape[1]
+    pick = np.flatnonzero(mask_y[rows_y].T.ravel())  # ca.vec stacks the motors' columns
+    yv = ca.vec(y)[pick.tolist()]
     Z = ca.MX.sym("Z")
-    g = [ca.vec(y**2) - Z, s1]
-    lbg: list[Any] = [np.full(n4, -np.inf), np.full(n, model.s1_min)]
-    ubg: list[Any] = [np.zeros(n4), np.full(n, np.inf)]
+    g = [yv**2 - Z, s1]
+    lbg: list[Any] = [np.full(pick.size, -np.inf), np.full(rows_y.size, model.s1_min)]
+    ubg: list[Any] = [np.zeros(pick.size), np.full(rows_y.size, np.inf)]
+    rows_j = np.flatnonzero(mask_j.any(axis=1))
     if model.cap is not None and rows_j.size:
         _, jerk, _ = model.rows_g(rows_j)
         assert jerk is not None
-        g.append(ca.vec(jerk**2))
-        lbg.append(np.full(4 * rows_j.size, -np.inf))
-        ubg.append(np.full(4 * rows_j.size, model.cap**2))
+        pj = np.flatnonzero(mask_j[rows_j].T.ravel())
+        g.append(ca.vec(jerk)[pj.tolist()] ** 2)
+        lbg.append(np.full(pj.size, -np.inf))
+        ubg.append(np.full(pj.size, model.cap**2))
     g += problem.g
     lbg.append(np.array(problem.lbg))
     ubg.append(np.array(problem.ubg))
@@ -474,7 +517,7 @@ def _solve_rows(
     }
     solver = ca.nlpsol("optimal_ct", "ipopt", nlp, opts)  # type: ignore[arg-type]
     # a feasible start for Z: the start's own peak (the cap may make it infeasible)
-    fz = ca.Function("fz", [problem.x], [ca.mmax(y**2)])
+    fz = ca.Function("fz", [problem.x], [ca.mmax(yv**2)])
     z0 = float(fz(x0)) * 1.01
     sol = solver(
         x0=np.r_[x0, z0],
@@ -495,14 +538,13 @@ def _factor_of(
     form's fields of :class:`OptimizerInfo`."""
     dt = np.diff(t)
     if problem.form == "spline":
-        assert problem.design is not None
-        knots = problem.design.shape[1]
+        assert problem.design is not None and problem.breaks is not None
         return (
             problem.design @ xs,
             [],
             {
                 "coefficients": xs.tolist(),
-                "knots": np.linspace(0.0, 1.0, knots - SPLINE_DEGREE + 1).tolist(),
+                "knots": problem.breaks.tolist(),
                 "degree": SPLINE_DEGREE,
             },
         )
