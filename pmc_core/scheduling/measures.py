@@ -99,7 +99,7 @@ class Limits:
 class OptimizerInfo:
     """The optimiser's report of an ``optimal`` schedule (:mod:`pmc_core.scheduling.optimal`).
 
-    ``coefficients``, ``knots`` (uniform, in t/T) and ``degree`` describe the spline form;
+    ``coefficients``, ``knots`` (breakpoints, in t/T) and ``degree`` describe the spline form;
     ``critical_points`` the eq. 2 form; ``peak`` and ``jerk_ratio`` are measured on the
     candidate's grid when the optimiser returned one (``None`` otherwise). ``iterations``
     reaching ``max_iterations`` (``return_status`` ``Maximum_Iterations_Exceeded``) means the

@@ -16,7 +16,9 @@ exactly differentiable function of the parameters of ``C``, and the optimum's to
 one :func:`~pmc_core.scheduling.schedule` itself would report for that grid. The motor jerk
 follows the same way (:func:`pmc_core.scheduling.retime_profiles`).
 
-Minimax in epigraph form, solved by IPOPT through casadi (MX graph, exact Hessian)::
+Minimax in epigraph form, solved by IPOPT through casadi (MX graph, exact Hessian), on an
+active set of the rows (per sample and motor: those the solution reaches, added in rounds,
+:func:`_solve`)::
 
     min Z   s.t.  (tau_km / tau_ref)^2 <= Z                      every sample k, motor m
                   (jerk_km / jerk_0)^2 <= max_jerk_ratio^2       (optional)
@@ -29,6 +31,9 @@ Two forms of ``C``:
     knots over ``[0, T]``. ``B_j >= 0`` and ``sum_j B_j = 1``, so ``ct_min <= w_j <= ct_max``
     bounds ``C`` everywhere (the convex-hull property) with simple bounds, and the cycle time
     is one linear equality. Warm start: the least-squares fit of the automatic ``C_t``.
+    Without a jerk cap it is solved twice: roughly on uniform knots, then on knots placed
+    densest where that solution leaves the peak unreached (a rest, a sign change of the
+    torque), where uniform knots lack the resolution (:func:`refined_breaks`).
 ``form="eq2"``
     The paper's eq. 2 with ``bumps`` critical points ``(t_i/T, A_i, B_i/T)``, normalised on the
     grid as :func:`~pmc_core.scheduling.scale_steps` does; warm start: the automatic points.
@@ -103,10 +108,13 @@ ACTIVE_FRACTION = 0.99995
 #: ... with this many neighbours each side; at most this many solves in all.
 ACTIVE_PAD = 2
 ACTIVE_ROUNDS = 4
-#: Breakpoint density of the spline form (:func:`spline_breaks`): up to ``1 + BREAK_GAIN``
-#: times the uniform one where the motor speed is below ``BREAK_SLOW`` of its peak.
-BREAK_GAIN = 4.0
-BREAK_SLOW = 0.2
+#: Without a jerk cap the spline form is solved twice: first on uniform breakpoints, once
+#: (one active-set round) to IPOPT's tolerance FIRST_TOL, then on breakpoints with up to
+#: ``1 + REFINE_GAIN`` times the uniform density where the first left the peak unreached
+#: (:func:`refined_breaks`), starting from the first's rows. With a cap the second solve
+#: starts from a least-squares fit that breaks the cap, and was no better (bench_optimal).
+FIRST_TOL = 1e-3
+REFINE_GAIN = 4.0
 
 
 def _check_options(
@@ -230,16 +238,27 @@ def optimal_schedule(
     ref = max(float(np.abs(y_orig).max()), 1e-12)
     tmap = TimeMap(t)
     if form == "spline":
-        speed = np.linalg.norm(J.psi_dot, axis=1)
-        breaks = spline_breaks(t, speed, T, knots)
-        problem = _spline_problem(t, T, knots, lo, hi, auto.ct, tmap, breaks)
+        problem = _spline_problem(
+            t, T, knots, lo, hi, auto.ct, tmap, np.linspace(0.0, T, knots - 2)
+        )
     else:
         problem = _eq2_problem(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, tmap)
     # ---- epigraph of the peak (module doc), on the active samples
     cap = max_jerk_ratio if max_jerk_ratio is not None and jerk0 > 0 else None
     model = _Model(problem, retiming_coefficients(base, P, wrench, basis), ref, J, jerk0, cap,
                    S1_MIN_FRACTION * lo)  # fmt: skip
-    xs, ret, iterations = _solve(model, problem.x0, int(max_iterations))
+    if form == "spline" and cap is None:  # a rough first solve places the breakpoints
+        xs, ret, iterations, masks = _solve(
+            model, problem.x0, int(max_iterations), FIRST_TOL, rounds=1
+        )
+        if iterations < max_iterations:
+            model, xs, ret, iterations = _refine(model, xs, ret, iterations,
+                                                 int(max_iterations), t, T, knots, lo, hi,
+                                                 tmap, masks)  # fmt: skip
+        problem = model.problem
+    else:
+        xs, ret, iterations, _ = _solve(model, problem.x0, int(max_iterations))
+        problem = model.problem
     model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
     factor, points, form_info = _factor_of(problem, xs[:-1], t, T)
     info = OptimizerInfo(
@@ -296,22 +315,19 @@ class _Problem:
     breaks: Array | None = None  # the spline's breakpoints, in t/T
 
 
-def spline_breaks(t: Array, speed: Array, T: float, knots: int) -> Array:
+def refined_breaks(t: Array, deficit: Array, T: float, knots: int) -> Array:
     """Breakpoints of the spline form (``knots - SPLINE_DEGREE + 1`` values from 0 to ``T``),
-    denser where the motors are slow.
+    denser where a first solve left the torque below its peak.
 
-    Near a rest (the ends, a turnaround) the optimal C_t dips sharply: the original timing
-    crawls there while the torque is low, so the re-timing runs through it. Uniform
-    breakpoints spend most coefficients where C_t is smooth. The density is
-    ``1 + BREAK_GAIN * max(0, 1 - v / (BREAK_SLOW v_max))`` with ``v`` the motor speed norm
-    per sample; the breakpoints are its equal-mass quantiles in ``t``.
+    Where the peak is reached the C_t is already as good as the family allows; where it is
+    not (``deficit = 1 - max_m |y_m| / peak`` per sample, e.g. at a rest or where the torque
+    changes sign) the C_t lacks resolution. The density is ``1 + REFINE_GAIN deficit /
+    max(deficit)``; the breakpoints are its equal-mass quantiles in ``t``.
     """
-    v = speed / max(float(speed.max()), 1e-300)
-    rho = 1.0 + BREAK_GAIN * np.clip(1.0 - v / BREAK_SLOW, 0.0, None)
+    rho = 1.0 + REFINE_GAIN * deficit / max(float(deficit.max()), 1e-300)
     tt = t - t[0]
     mass = np.r_[0.0, np.cumsum(0.5 * (rho[1:] + rho[:-1]) * np.diff(tt))]
-    q = np.linspace(0.0, mass[-1], knots - SPLINE_DEGREE + 1)
-    b = np.interp(q, mass, tt)
+    b = np.interp(np.linspace(0.0, mass[-1], knots - SPLINE_DEGREE + 1), mass, tt)
     b[0], b[-1] = 0.0, T
     return b
 
@@ -418,6 +434,42 @@ class _Model:
         return out[0], (out[2] if len(out) > 2 else None), out[1].ravel()
 
 
+def _refine(
+    model: _Model,
+    xs: Array,
+    ret: str,
+    iterations: int,
+    max_iterations: int,
+    t: Array,
+    T: float,
+    knots: int,
+    lo: float,
+    hi: float,
+    tmap: TimeMap,
+    masks: Masks,
+) -> tuple[_Model, Array, str, int]:
+    """The spline form's second solve, on :func:`refined_breaks` from the first solution
+    ``xs``, warm-started by the least-squares fit of its C_t; the better of the two (its
+    peak over every sample, the jerk cap kept) with the iterations of both."""
+    first = model.problem
+    assert first.design is not None
+    y, jerk, _ = model.evaluate(xs[:-1])
+    ym = np.abs(y).max(axis=1)
+    breaks = refined_breaks(t, 1.0 - ym / ym.max(), T, knots)
+    problem = _spline_problem(t, T, knots, lo, hi, first.design @ xs[:-1], tmap, breaks)
+    second = replace(model, problem=problem, full=None)
+    xs2, ret2, it2, _ = _solve(second, problem.x0, max_iterations - iterations, masks=masks)
+    y2, jerk2, _ = second.evaluate(xs2[:-1])
+
+    def within_cap(j: Array | None) -> bool:
+        return j is None or float(np.abs(j).max()) <= (model.cap or np.inf) * (1 + JERK_RTOL)
+
+    better = float(np.abs(y2).max()) < float(ym.max()) and within_cap(jerk2)
+    if better or not within_cap(jerk):
+        return second, xs2, ret2, iterations + it2
+    return model, xs, ret, iterations + it2
+
+
 def _active_rows(model: _Model, x: Array, z: float) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
     """The rows the solution ``x`` (peak ``sqrt(z)``) brings within :data:`ACTIVE_FRACTION`
     of the model's limits, with :data:`ACTIVE_PAD` neighbouring samples each side:
@@ -443,10 +495,20 @@ def _padded(hit: NDArray[np.bool_]) -> NDArray[np.bool_]:
     return out
 
 
-def _solve(model: _Model, x0: Array, max_iterations: int) -> tuple[Array, str, int]:
+Masks = tuple[NDArray[np.bool_], NDArray[np.bool_]]
+
+
+def _solve(
+    model: _Model,
+    x0: Array,
+    max_iterations: int,
+    tol: float = 1e-8,
+    masks: Masks | None = None,
+    rounds: int = 0,
+) -> tuple[Array, str, int, Masks]:
     """IPOPT on ``min Z`` s.t. ``y^2 <= Z``, the jerk cap and ``s1 >= s1_min`` at every
-    sample: ``(x, status, iterations)``, ``x`` ending with ``Z``; stops on
-    ``max_iterations`` (summed over the rounds), never on the clock.
+    sample: ``(x, status, iterations, rows)``, ``x`` ending with ``Z``; stops on
+    ``max_iterations`` (summed over the rounds), never on the clock; ``tol`` IPOPT's.
 
     Active set: IPOPT's cost per iteration grows with the rows (its KKT system), and the
     smooth C_t families cannot put a peak between samples that are close enough. The first
@@ -454,22 +516,28 @@ def _solve(model: _Model, x0: Array, max_iterations: int) -> tuple[Array, str, i
     :data:`ACTIVE_ROUNDS` rounds, the rows (per sample and motor) the solution violates or
     nearly reaches (:func:`_active_rows`) are added and the problem re-solved from that
     solution. Which rows enter depends only on the iterates: the result is deterministic.
+    ``masks`` (torque rows, jerk rows) replace the first solve's rows, ``rounds`` (> 0) the
+    number of solves; the rows of the last solve and those its solution reaches come back.
     """
     n = model.problem.maps[0].shape[0]
-    mask_y = np.zeros((n, 4), dtype=bool)
-    mask_y[np.r_[np.arange(0, n, ACTIVE_STRIDE), n - 1]] = True
-    mask_j = mask_y.copy() if model.cap is not None else np.zeros_like(mask_y)
+    if masks is None:
+        mask_y = np.zeros((n, 4), dtype=bool)
+        mask_y[np.r_[np.arange(0, n, ACTIVE_STRIDE), n - 1]] = True
+        mask_j = mask_y.copy() if model.cap is not None else np.zeros_like(mask_y)
+    else:
+        mask_y, mask_j = masks
     x, used, ret = x0, 0, "unknown"
     xs = np.r_[x0, np.nan]
-    for _ in range(ACTIVE_ROUNDS):
-        xs, ret, it = _solve_rows(model, x, max_iterations - used, mask_y, mask_j)
+    for _ in range(rounds or ACTIVE_ROUNDS):
+        xs, ret, it = _solve_rows(model, x, max_iterations - used, mask_y, mask_j, tol)
         used += it
         x = xs[:-1]
         hit_y, hit_j = _active_rows(model, x, float(xs[-1]))
-        if not ((hit_y & ~mask_y).any() or (hit_j & ~mask_j).any()) or used >= max_iterations:
-            break
+        done = not ((hit_y & ~mask_y).any() or (hit_j & ~mask_j).any())
         mask_y, mask_j = mask_y | hit_y, mask_j | hit_j
-    return xs, ret, used
+        if done or used >= max_iterations:
+            break
+    return xs, ret, used, (mask_y, mask_j)
 
 
 def _solve_rows(
@@ -478,6 +546,7 @@ def _solve_rows(
     max_iterations: int,
     mask_y: NDArray[np.bool_],
     mask_j: NDArray[np.bool_],
+    tol: float,
 ) -> tuple[Array, str, int]:
     """One IPOPT solve with the torque rows ``mask_y`` (N, 4), the ``s1`` rows of the samples
     they touch and the jerk rows ``mask_j`` (:func:`_solve`)."""
@@ -506,8 +575,8 @@ def _solve_rows(
         "print_time": False,
         "ipopt.print_level": 0,
         "ipopt.sb": "yes",
-        "ipopt.tol": 1e-8,
-        "ipopt.acceptable_tol": 1e-6,
+        "ipopt.tol": tol,
+        "ipopt.acceptable_tol": 100.0 * tol,
         "ipopt.max_iter": max_iterations,
         # fewer iterations than the monotone default on the Adept cycle (26 vs 33 free,
         # 26 vs 42 at jerk ratio 2), the same optimum
