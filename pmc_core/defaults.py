@@ -61,7 +61,7 @@ AUTO_GAIN_TORQUE = 0.35
 
 #: Iteration budget of one optimal C_t solve: IPOPT's ``max_iter``. The solve stops on it,
 #: never on the wall clock, so an answer does not depend on the machine's load. The Adept
-#: cycle converges in 65-85 iterations free (the rough and the refined solve) and 60-120
+#: cycle converges in 50-55 iterations free (the rough and the refined solve) and 60-120
 #: with a jerk cap at 1-4 Hz, summed over the active-set solves (bench/bench_perf.py);
 #: 200 leaves at least 1.7 times that.
 DEFAULT_MAX_ITERATIONS = 200

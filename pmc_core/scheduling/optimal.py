@@ -115,6 +115,11 @@ ACTIVE_ROUNDS = 4
 #: starts from a least-squares fit that breaks the cap, and was no better (bench_optimal).
 FIRST_TOL = 1e-3
 REFINE_GAIN = 4.0
+#: Active-set solves of the second (it starts from the first's rows). A third and fourth
+#: round added a few rows for 15-30 iterations and moved the peak by 1e-4 (bench_optimal);
+#: rows left out can only raise the measured peak, which the candidate's check sees. The
+#: jerk cap needs every round: a row left out breaks the cap and the candidate is refused.
+REFINE_ROUNDS = 2
 
 
 def _check_options(
@@ -458,7 +463,9 @@ def _refine(
     breaks = refined_breaks(t, 1.0 - ym / ym.max(), T, knots)
     problem = _spline_problem(t, T, knots, lo, hi, first.design @ xs[:-1], tmap, breaks)
     second = replace(model, problem=problem, full=None)
-    xs2, ret2, it2, _ = _solve(second, problem.x0, max_iterations - iterations, masks=masks)
+    xs2, ret2, it2, _ = _solve(
+        second, problem.x0, max_iterations - iterations, masks=masks, rounds=REFINE_ROUNDS
+    )
     y2, jerk2, _ = second.evaluate(xs2[:-1])
 
     def within_cap(j: Array | None) -> bool:
