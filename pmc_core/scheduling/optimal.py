@@ -16,7 +16,9 @@ exactly differentiable function of the parameters of ``C``, and the optimum's to
 one :func:`~pmc_core.scheduling.schedule` itself would report for that grid. The motor jerk
 follows the same way (:func:`pmc_core.scheduling.retime_profiles`).
 
-Minimax in epigraph form, solved by IPOPT through casadi (MX graph, exact Hessian)::
+Minimax in epigraph form, solved by IPOPT through casadi (MX graph, exact Hessian), on an
+active set of the rows (per sample and motor: those the solution reaches, added in rounds,
+:func:`_solve`)::
 
     min Z   s.t.  (tau_km / tau_ref)^2 <= Z                      every sample k, motor m
                   (jerk_km / jerk_0)^2 <= max_jerk_ratio^2       (optional)
@@ -29,6 +31,9 @@ Two forms of ``C``:
     knots over ``[0, T]``. ``B_j >= 0`` and ``sum_j B_j = 1``, so ``ct_min <= w_j <= ct_max``
     bounds ``C`` everywhere (the convex-hull property) with simple bounds, and the cycle time
     is one linear equality. Warm start: the least-squares fit of the automatic ``C_t``.
+    Without a jerk cap it is solved twice: roughly on uniform knots, then on knots placed
+    densest where that solution leaves the peak unreached (a rest, a sign change of the
+    torque), where uniform knots lack the resolution (:func:`refined_breaks`).
 ``form="eq2"``
     The paper's eq. 2 with ``bumps`` critical points ``(t_i/T, A_i, B_i/T)``, normalised on the
     grid as :func:`~pmc_core.scheduling.scale_steps` does; warm start: the automatic points.
@@ -94,6 +99,27 @@ S1_MIN_FRACTION = 0.5
 #: divided by the number of bumps, so ``1 + sum A_i exp(..) >= 0.05``: C_t > 0 without a
 #: constraint per sample (those are added only for explicit ``ct_bounds``).
 _EQ2_BOUNDS = ((0.0, 1.0), (-0.95, 20.0), (0.01, 2.0))
+#: Active set of the solve (:func:`_solve`): the first solve has the rows of every
+#: this-many-th sample, ...
+ACTIVE_STRIDE = 5
+#: ... then a sample's torque (jerk) rows enter when the solution's peak over its motors
+#: reaches this fraction of the model's peak (of the jerk cap), ...
+ACTIVE_FRACTION = 0.99995
+#: ... with this many neighbours each side; at most this many solves in all.
+ACTIVE_PAD = 2
+ACTIVE_ROUNDS = 4
+#: Without a jerk cap the spline form is solved twice: first on uniform breakpoints, once
+#: (one active-set round) to IPOPT's tolerance FIRST_TOL, then on breakpoints with up to
+#: ``1 + REFINE_GAIN`` times the uniform density where the first left the peak unreached
+#: (:func:`refined_breaks`), starting from the first's rows. With a cap the second solve
+#: starts from a least-squares fit that breaks the cap, and was no better (bench_optimal).
+FIRST_TOL = 1e-3
+REFINE_GAIN = 4.0
+#: Active-set solves of the second (it starts from the first's rows). A third and fourth
+#: round added a few rows for 15-30 iterations and moved the peak by 1e-4 (bench_optimal);
+#: rows left out can only raise the measured peak, which the candidate's check sees. The
+#: jerk cap needs every round: a row left out breaks the cap and the candidate is refused.
+REFINE_ROUNDS = 2
 
 
 def _check_options(
@@ -217,14 +243,27 @@ def optimal_schedule(
     ref = max(float(np.abs(y_orig).max()), 1e-12)
     tmap = TimeMap(t)
     if form == "spline":
-        problem = _spline_problem(t, T, knots, lo, hi, auto.ct, tmap)
+        problem = _spline_problem(
+            t, T, knots, lo, hi, auto.ct, tmap, np.linspace(0.0, T, knots - 2)
+        )
     else:
         problem = _eq2_problem(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, tmap)
     # ---- epigraph of the peak (module doc), on the active samples
     cap = max_jerk_ratio if max_jerk_ratio is not None and jerk0 > 0 else None
     model = _Model(problem, retiming_coefficients(base, P, wrench, basis), ref, J, jerk0, cap,
                    S1_MIN_FRACTION * lo)  # fmt: skip
-    xs, ret, iterations = _solve(model, problem.x0, int(max_iterations))
+    if form == "spline" and cap is None:  # a rough first solve places the breakpoints
+        xs, ret, iterations, masks = _solve(
+            model, problem.x0, int(max_iterations), FIRST_TOL, rounds=1
+        )
+        if iterations < max_iterations:
+            model, xs, ret, iterations = _refine(model, xs, ret, iterations,
+                                                 int(max_iterations), t, T, knots, lo, hi,
+                                                 tmap, masks)  # fmt: skip
+        problem = model.problem
+    else:
+        xs, ret, iterations, _ = _solve(model, problem.x0, int(max_iterations))
+        problem = model.problem
     model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
     factor, points, form_info = _factor_of(problem, xs[:-1], t, T)
     info = OptimizerInfo(
@@ -278,14 +317,40 @@ class _Problem:
     lbx: Array
     ubx: Array
     design: Array | None = None  # the spline's design matrix (N-1, knots)
+    breaks: Array | None = None  # the spline's breakpoints, in t/T
+
+
+def refined_breaks(t: Array, deficit: Array, T: float, knots: int) -> Array:
+    """Breakpoints of the spline form (``knots - SPLINE_DEGREE + 1`` values from 0 to ``T``),
+    denser where a first solve left the torque below its peak.
+
+    Where the peak is reached the C_t is already as good as the family allows; where it is
+    not (``deficit = 1 - max_m |y_m| / peak`` per sample, e.g. at a rest or where the torque
+    changes sign) the C_t lacks resolution. The density is ``1 + REFINE_GAIN deficit /
+    max(deficit)``; the breakpoints are its equal-mass quantiles in ``t``.
+    """
+    rho = 1.0 + REFINE_GAIN * deficit / max(float(deficit.max()), 1e-300)
+    tt = t - t[0]
+    mass = np.r_[0.0, np.cumsum(0.5 * (rho[1:] + rho[:-1]) * np.diff(tt))]
+    b = np.interp(np.linspace(0.0, mass[-1], knots - SPLINE_DEGREE + 1), mass, tt)
+    b[0], b[-1] = 0.0, T
+    return b
 
 
 def _spline_problem(
-    t: Array, T: float, knots: int, lo: float, hi: float, auto_ct: Array, tmap: TimeMap
+    t: Array,
+    T: float,
+    knots: int,
+    lo: float,
+    hi: float,
+    auto_ct: Array,
+    tmap: TimeMap,
+    breaks: Array,
 ) -> _Problem:
-    """The spline form, warm-started by the least-squares fit of the automatic C_t."""
+    """The spline form on ``breaks``, warm-started by the least-squares fit of the automatic
+    C_t."""
     dt = np.diff(t)
-    Bm = spline_basis(t[:-1] - t[0], T, knots)
+    Bm = spline_basis(t[:-1] - t[0], T, knots, breaks)
     w0 = np.linalg.lstsq(Bm, auto_ct, rcond=None)[0]
     w0 = np.clip(w0, lo, hi)
     w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
@@ -295,7 +360,7 @@ def _spline_problem(
     g = [ca.mtimes(ca.DM(dt @ Bm).T, x) - T]
     return _Problem(
         "spline", x, x, maps, g, [0.0], [0.0], w0, np.full(knots, lo), np.full(knots, hi),
-        design=Bm,
+        design=Bm, breaks=breaks / T,
     )  # fmt: skip
 
 
@@ -345,40 +410,170 @@ class _Model:
     jerk0: float
     cap: float | None
     s1_min: float
+    full: Any = None  # the casadi Function behind evaluate(), built on first use
 
-    def s(self, rows: Array | None) -> list[Any]:
+    def s(self, rows: NDArray[np.intp] | None) -> list[Any]:
         """``[s1, s2, s3]`` at ``rows`` (every sample for ``None``) as casadi expressions."""
         sel = slice(None) if rows is None else rows
         return [ca.mtimes(casadi_sparse(M[sel]), self.problem.lin) for M in self.problem.maps]
 
-    def rows_g(self, rows: Array | None) -> tuple[Any, Any | None, Any]:
+    def rows_g(
+        self, rows: NDArray[np.intp] | None, jerk: bool = True
+    ) -> tuple[Any, Any | None, Any]:
         """``(y, jerk or None, s1)`` at ``rows``: the scaled signal (n, 4), the jerk ratio
-        (n, 4) and ``s1`` (n,)."""
+        (n, 4; only with a cap and ``jerk``) and ``s1`` (n,)."""
         s1, s2, s3 = self.s(rows)
         y = motor_torque_expr(self.abcf, s1, s2, self.ref, rows)
-        jerk = None
-        if self.cap is not None:
-            jerk = motor_jerk_expr(self.J, self.jerk0, s1, s2, s3, rows)
-        return y, jerk, s1
+        jexpr = None
+        if self.cap is not None and jerk:
+            jexpr = motor_jerk_expr(self.J, self.jerk0, s1, s2, s3, rows)
+        return y, jexpr, s1
+
+    def evaluate(self, x: Array) -> tuple[Array, Array | None, Array]:
+        """``(y, jerk or None, s1)`` of :meth:`rows_g` at every sample, as numbers at ``x``."""
+        if self.full is None:
+            y, jerk, s1 = self.rows_g(None)
+            outs = [y, s1] + ([] if jerk is None else [jerk])
+            object.__setattr__(self, "full", ca.Function("full", [self.problem.x], outs))
+        out = [np.asarray(v) for v in self.full(x)]
+        return out[0], (out[2] if len(out) > 2 else None), out[1].ravel()
 
 
-def _solve(model: _Model, x0: Array, max_iterations: int) -> tuple[Array, str, int]:
-    """IPOPT on ``min Z`` s.t. ``y^2 <= Z``, the jerk cap and ``s1 >= s1_min`` at every
-    sample: ``(x, status, iterations)``, ``x`` ending with ``Z``; stops on
-    ``max_iterations``, never on the clock."""
-    problem = model.problem
-    y, jerk, s1 = model.rows_g(None)
-    n = y.shape[0]
-    n4 = y.shape[0] * y.shape[1]
-    Z = ca.MX.sym("Z")
-    g = [ca.vec(y**2) - Z, s1]
-    lbg: list[Any] = [np.full(n4, -np.inf), np.full(n, model.s1_min)]
-    ubg: list[Any] = [np.zeros(n4), np.full(n, np.inf)]
+def _refine(
+    model: _Model,
+    xs: Array,
+    ret: str,
+    iterations: int,
+    max_iterations: int,
+    t: Array,
+    T: float,
+    knots: int,
+    lo: float,
+    hi: float,
+    tmap: TimeMap,
+    masks: Masks,
+) -> tuple[_Model, Array, str, int]:
+    """The spline form's second solve, on :func:`refined_breaks` from the first solution
+    ``xs``, warm-started by the least-squares fit of its C_t; the better of the two (its
+    peak over every sample, the jerk cap kept) with the iterations of both."""
+    first = model.problem
+    assert first.design is not None
+    y, jerk, _ = model.evaluate(xs[:-1])
+    ym = np.abs(y).max(axis=1)
+    breaks = refined_breaks(t, 1.0 - ym / ym.max(), T, knots)
+    problem = _spline_problem(t, T, knots, lo, hi, first.design @ xs[:-1], tmap, breaks)
+    second = replace(model, problem=problem, full=None)
+    xs2, ret2, it2, _ = _solve(
+        second, problem.x0, max_iterations - iterations, masks=masks, rounds=REFINE_ROUNDS
+    )
+    y2, jerk2, _ = second.evaluate(xs2[:-1])
+
+    def within_cap(j: Array | None) -> bool:
+        return j is None or float(np.abs(j).max()) <= (model.cap or np.inf) * (1 + JERK_RTOL)
+
+    better = float(np.abs(y2).max()) < float(ym.max()) and within_cap(jerk2)
+    if better or not within_cap(jerk):
+        return second, xs2, ret2, iterations + it2
+    return model, xs, ret, iterations + it2
+
+
+def _active_rows(model: _Model, x: Array, z: float) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """The rows the solution ``x`` (peak ``sqrt(z)``) brings within :data:`ACTIVE_FRACTION`
+    of the model's limits, with :data:`ACTIVE_PAD` neighbouring samples each side:
+    ``(torque rows, jerk rows)`` as masks (N, 4) over the samples and motors (the ``s1``
+    floor, one row per sample, goes with a sample's torque rows; a sample near it gets all
+    four)."""
+    y, jerk, s1 = model.evaluate(x)
+    hit_y = np.abs(y) >= ACTIVE_FRACTION * np.sqrt(max(z, 0.0))
+    hit_y |= (s1 <= 2.0 * model.s1_min)[:, None]
+    hit_j = np.zeros_like(hit_y)
     if jerk is not None:
         assert model.cap is not None
-        g.append(ca.vec(jerk**2))
-        lbg.append(np.full(n4, -np.inf))
-        ubg.append(np.full(n4, model.cap**2))
+        hit_j = np.abs(jerk) >= ACTIVE_FRACTION * model.cap
+    return _padded(hit_y), _padded(hit_j)
+
+
+def _padded(hit: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """``hit`` (N, 4) widened by :data:`ACTIVE_PAD` samples each side, per motor."""
+    out = hit.copy()
+    for k in range(1, ACTIVE_PAD + 1):
+        out[k:] |= hit[:-k]
+        out[:-k] |= hit[k:]
+    return out
+
+
+Masks = tuple[NDArray[np.bool_], NDArray[np.bool_]]
+
+
+def _solve(
+    model: _Model,
+    x0: Array,
+    max_iterations: int,
+    tol: float = 1e-8,
+    masks: Masks | None = None,
+    rounds: int = 0,
+) -> tuple[Array, str, int, Masks]:
+    """IPOPT on ``min Z`` s.t. ``y^2 <= Z``, the jerk cap and ``s1 >= s1_min`` at every
+    sample: ``(x, status, iterations, rows)``, ``x`` ending with ``Z``; stops on
+    ``max_iterations`` (summed over the rounds), never on the clock; ``tol`` IPOPT's.
+
+    Active set: IPOPT's cost per iteration grows with the rows (its KKT system), and the
+    smooth C_t families cannot put a peak between samples that are close enough. The first
+    solve takes the rows of every :data:`ACTIVE_STRIDE`-th sample; then, for at most
+    :data:`ACTIVE_ROUNDS` rounds, the rows (per sample and motor) the solution violates or
+    nearly reaches (:func:`_active_rows`) are added and the problem re-solved from that
+    solution. Which rows enter depends only on the iterates: the result is deterministic.
+    ``masks`` (torque rows, jerk rows) replace the first solve's rows, ``rounds`` (> 0) the
+    number of solves; the rows of the last solve and those its solution reaches come back.
+    """
+    n = model.problem.maps[0].shape[0]
+    if masks is None:
+        mask_y = np.zeros((n, 4), dtype=bool)
+        mask_y[np.r_[np.arange(0, n, ACTIVE_STRIDE), n - 1]] = True
+        mask_j = mask_y.copy() if model.cap is not None else np.zeros_like(mask_y)
+    else:
+        mask_y, mask_j = masks
+    x, used, ret = x0, 0, "unknown"
+    xs = np.r_[x0, np.nan]
+    for _ in range(rounds or ACTIVE_ROUNDS):
+        xs, ret, it = _solve_rows(model, x, max_iterations - used, mask_y, mask_j, tol)
+        used += it
+        x = xs[:-1]
+        hit_y, hit_j = _active_rows(model, x, float(xs[-1]))
+        done = not ((hit_y & ~mask_y).any() or (hit_j & ~mask_j).any())
+        mask_y, mask_j = mask_y | hit_y, mask_j | hit_j
+        if done or used >= max_iterations:
+            break
+    return xs, ret, used, (mask_y, mask_j)
+
+
+def _solve_rows(
+    model: _Model,
+    x0: Array,
+    max_iterations: int,
+    mask_y: NDArray[np.bool_],
+    mask_j: NDArray[np.bool_],
+    tol: float,
+) -> tuple[Array, str, int]:
+    """One IPOPT solve with the torque rows ``mask_y`` (N, 4), the ``s1`` rows of the samples
+    they touch and the jerk rows ``mask_j`` (:func:`_solve`)."""
+    problem = model.problem
+    rows_y = np.flatnonzero(mask_y.any(axis=1))
+    y, _, s1 = model.rows_g(rows_y, jerk=False)
+    pick = np.flatnonzero(mask_y[rows_y].T.ravel())  # ca.vec stacks the motors' columns
+    yv = ca.vec(y)[pick.tolist()]
+    Z = ca.MX.sym("Z")
+    g = [yv**2 - Z, s1]
+    lbg: list[Any] = [np.full(pick.size, -np.inf), np.full(rows_y.size, model.s1_min)]
+    ubg: list[Any] = [np.zeros(pick.size), np.full(rows_y.size, np.inf)]
+    rows_j = np.flatnonzero(mask_j.any(axis=1))
+    if model.cap is not None and rows_j.size:
+        _, jerk, _ = model.rows_g(rows_j)
+        assert jerk is not None
+        pj = np.flatnonzero(mask_j[rows_j].T.ravel())
+        g.append(ca.vec(jerk)[pj.tolist()] ** 2)
+        lbg.append(np.full(pj.size, -np.inf))
+        ubg.append(np.full(pj.size, model.cap**2))
     g += problem.g
     lbg.append(np.array(problem.lbg))
     ubg.append(np.array(problem.ubg))
@@ -387,13 +582,18 @@ def _solve(model: _Model, x0: Array, max_iterations: int) -> tuple[Array, str, i
         "print_time": False,
         "ipopt.print_level": 0,
         "ipopt.sb": "yes",
-        "ipopt.tol": 1e-8,
-        "ipopt.acceptable_tol": 1e-6,
+        "ipopt.tol": tol,
+        "ipopt.acceptable_tol": 100.0 * tol,
         "ipopt.max_iter": max_iterations,
+        # fewer iterations than the monotone default on the Adept cycle (26 vs 33 free,
+        # 26 vs 42 at jerk ratio 2), the same optimum
+        "ipopt.mu_strategy": "adaptive",
+        # the bounds of C_t (simple bounds of the spline form) hold exactly, not to 1e-8
+        "ipopt.bound_relax_factor": 0.0,
     }
     solver = ca.nlpsol("optimal_ct", "ipopt", nlp, opts)  # type: ignore[arg-type]
     # a feasible start for Z: the start's own peak (the cap may make it infeasible)
-    fz = ca.Function("fz", [problem.x], [ca.mmax(y**2)])
+    fz = ca.Function("fz", [problem.x], [ca.mmax(yv**2)])
     z0 = float(fz(x0)) * 1.01
     sol = solver(
         x0=np.r_[x0, z0],
@@ -414,14 +614,13 @@ def _factor_of(
     form's fields of :class:`OptimizerInfo`."""
     dt = np.diff(t)
     if problem.form == "spline":
-        assert problem.design is not None
-        knots = problem.design.shape[1]
+        assert problem.design is not None and problem.breaks is not None
         return (
             problem.design @ xs,
             [],
             {
                 "coefficients": xs.tolist(),
-                "knots": np.linspace(0.0, 1.0, knots - SPLINE_DEGREE + 1).tolist(),
+                "knots": problem.breaks.tolist(),
                 "degree": SPLINE_DEGREE,
             },
         )
