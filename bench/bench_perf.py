@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pmc_core import PoseTrajectory, adept_cycle, schedule
+from pmc_core import PoseTrajectory, adept_cycle, motor_torques, schedule
 from pmc_core.dynamics import inverse_dynamics
 from pmc_core.params import limit_vector
 from pmc_core.topp.bound import min_peak_bound

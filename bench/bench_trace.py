@@ -90,17 +90,12 @@ def main() -> None:
         off.stop()
     cost = p50["on"] - p50["off"] + meta_us / 1e3
     print(f"N = 1001 schedule, full answer, {args.requests} requests each, alternating")
-    print(
-        f"  telemetry on  (json log, ids, metrics): p50 {p50['on']:.3f} ms  p99 {p99['on']:.3f} ms"
-    )
-    print(
-        f"  telemetry off                          : p50 {p50['off']:.3f} ms  p99 {p99['off']:.3f} ms"
-    )
+    for name, label in (("on", "on  (json log, ids, metrics)"), ("off", "off")):
+        print(f"  telemetry {label:29s}: p50 {p50[name]:.3f} ms  p99 {p99[name]:.3f} ms")
     print(f"  meta (build + encode, in-process)      : {meta_us:.1f} us")
-    print(
-        f"  cost per request: {cost:.3f} ms (p50 difference + meta); target <= 0.1 ms "
-        f"{'ok' if cost <= 0.1 else 'MISSED'}; ratio on/off {p50['on'] / p50['off']:.3f}"
-    )
+    verdict = "ok" if cost <= 0.1 else "MISSED"
+    print(f"  cost per request: {cost:.3f} ms (p50 difference + meta); target <= 0.1 ms "
+          f"{verdict}; ratio on/off {p50['on'] / p50['off']:.3f}")  # fmt: skip
     print(f"  log lines written by the telemetry-on server: {lines}")
 
 
