@@ -43,7 +43,12 @@ log = logging.getLogger("app")
 
 _ROBOT_FIELDS = frozenset(f.name for f in fields(PMCParameters))
 # Library argument names -> where they sit in the request.
-_FIELD_PATHS = {"poses": "trajectory.poses", "times": "trajectory.times", "payload": "payload"}
+_FIELD_PATHS = {
+    "poses": "trajectory.poses",
+    "motors": "trajectory.motors",
+    "times": "trajectory.times",
+    "payload": "payload",
+}
 _HTTP_CODES = {
     400: "bad_request",
     401: "unauthorized",

@@ -6,13 +6,16 @@ arrays). Bodies orjson rejects are re-read by :mod:`json`, which also accepts th
 get its error naming the sample index instead of a bare decode error.
 
 :class:`CsvOrJSONRoute` (``/v1/schedule`` and the plot routes) also takes a ``text/csv`` body
-(a PLC log, a spreadsheet export): it becomes the same JSON body before validation
-(:func:`csv_body`); :data:`CSV_OPENAPI` documents it on each route that takes it.
+(a PLC log of poses ``t,x,y,z,phi`` or of motor angles ``t,psi1,psi2,psi3,psi4``, a
+spreadsheet export): it becomes the same JSON body before validation (:func:`csv_body`);
+:data:`CSV_OPENAPI` documents it on each route that takes it, and
+:data:`CSV_OUTPUT_OPENAPI` the ``output`` options of ``/v1/schedule``'s in the query.
 """
 
 from __future__ import annotations
 
 import json
+import typing
 from collections.abc import Callable, Coroutine, Mapping
 from typing import Any
 
@@ -22,7 +25,14 @@ from fastapi.routing import APIRoute
 from pydantic import BaseModel
 from starlette.concurrency import run_in_threadpool
 
-from pmc_core.io.csv import CsvError, parse_csv, rows_trajectory
+from pmc_core.io.csv import (
+    MOTOR_CSV_HEADER,
+    CsvError,
+    motor_csv_trajectory,
+    parse_csv,
+    parse_motor_csv,
+    rows_trajectory,
+)
 from pmc_core.units import ANGLE_TO_RAD, LENGTH_TO_M, pose_scale
 
 from .errors import ApiError
@@ -32,6 +42,8 @@ __all__ = [
     "CSV_DEFAULTS",
     "CSV_OPENAPI",
     "CSV_OPTIONS",
+    "CSV_OUTPUT",
+    "CSV_OUTPUT_OPENAPI",
     "CSV_QUERY",
     "CsvOrJSONRoute",
     "FastJSONRoute",
@@ -68,11 +80,15 @@ class FastJSONRoute(APIRoute):
 
 #: Query parameters of a ``text/csv`` body (a JSON body has these fields in itself).
 CSV_OPTIONS = ("basis", "cycle_time", "gain", "payload")
+#: Query parameters of a ``text/csv`` body that are the JSON body's ``output.<name>``
+#: (``/v1/schedule``: the fixed-period setpoints; routes without ``output`` ignore them).
+CSV_OUTPUT = ("period", "samples", "fields", "decimals", "offset", "limit")
 #: Where each query parameter of a ``text/csv`` body sits in the JSON body.
 CSV_BODY_FIELD: dict[str, tuple[str, ...]] = {
     "length_unit": ("units", "length"),
     "angle_unit": ("units", "angle"),
     **{name: (name,) for name in CSV_OPTIONS},
+    **{name: ("output", name) for name in CSV_OUTPUT},
 }
 #: Every query parameter of a ``text/csv`` body.
 CSV_QUERY = frozenset(CSV_BODY_FIELD)
@@ -138,9 +154,66 @@ CSV_OPENAPI: dict[str, Any] = {
 }
 
 
-def csv_body(data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
+_OUTPUT_TYPES = {"period": "number", "samples": "integer", "decimals": "integer",
+                 "offset": "integer", "limit": "integer", "fields": "string"}  # fmt: skip
+#: OpenAPI of the ``output`` query parameters of a ``text/csv`` body (``/v1/schedule``).
+CSV_OUTPUT_OPENAPI: dict[str, Any] = {
+    **CSV_OPENAPI,
+    "parameters": CSV_OPENAPI["parameters"]
+    + [
+        {
+            "name": name,
+            "in": "query",
+            "required": False,
+            "description": f"text/csv bodies: as the JSON body's 'output.{name}'"
+            + (" (comma-separated, e.g. psi,psi_dot)" if name == "fields" else "")
+            + "; any of them asks for setpoints. "
+            + _CSV_NOTE.format(field=f"'output.{name}'"),
+            "schema": {"type": _OUTPUT_TYPES[name]},
+        }
+        for name in CSV_OUTPUT
+    ],
+}
+
+
+def _csv_header(text: str) -> tuple[str, ...]:
+    """The lower-cased cells of the first line that is neither blank nor a comment."""
+    for raw in text.splitlines():
+        line = raw.strip().lstrip("\ufeff")
+        if line and not line.startswith("#"):
+            return tuple(c.strip().lower() for c in line.split(","))
+    return ()
+
+
+def _csv_trajectory(text: str, units: Mapping[str, Any]) -> dict[str, Any]:
+    """The body's ``trajectory`` of a CSV, in the request's units as written: poses, or
+    motor angles when the header is ``t,psi1,psi2,psi3,psi4``; checked with the library's
+    defaults so that its errors name the CSV line."""
+    if _csv_header(text) == MOTOR_CSV_HEADER:
+        times, psi, _ = parse_motor_csv(text, source="body")  # as written
+        motor_csv_trajectory(text, angle_unit=units["angle"], source="body")  # lines
+        return {"times": times, "motors": psi}
+    times, poses, lines = parse_csv(text, source="body")  # as written, in the request units
+    scale = pose_scale(units["length"], units["angle"])
+    rows_trajectory(times, poses * scale, lines, source="body")  # checked, with line numbers
+    return {"times": times, "poses": poses}
+
+
+def _query_value(name: str, value: str) -> Any:
+    """A query string as the JSON body would carry it; unparsable strings stay strings,
+    so that the schema's own error names the field."""
+    if name in ("basis", "fields"):
+        return [f.strip() for f in value.split(",")] if name == "fields" else value
+    try:
+        return float(value) if name in ("period", *CSV_OPTIONS) else int(value)
+    except ValueError:
+        return value
+
+
+def csv_body(data: bytes, query: Mapping[str, str], *, output: bool = False) -> dict[str, Any]:
     """The JSON body of a ``text/csv`` request: trajectory from the CSV (checked, errors with
-    the line), units and options from the query; critical points 'auto'."""
+    the line), units and options from the query (``output``: also ``output.<name>`` from
+    :data:`CSV_OUTPUT`); critical points 'auto'."""
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -156,33 +229,41 @@ def csv_body(data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
             source="query",
             field="units",
         )
-    times, poses, lines = parse_csv(text, source="body")  # as written, in the request units
-    scale = pose_scale(units["length"], units["angle"])
-    rows_trajectory(times, poses * scale, lines, source="body")  # checked, with line numbers
-    body: dict[str, Any] = {"trajectory": {"times": times, "poses": poses}, "units": units}
+    body: dict[str, Any] = {"trajectory": _csv_trajectory(text, units), "units": units}
     for name in CSV_OPTIONS:
         if name in query:
-            value: Any = query[name]
-            try:
-                value = value if name == "basis" else float(value)
-            except ValueError:
-                pass  # the schema's own error names the field
-            body[name] = value
+            body[name] = _query_value(name, query[name])
+    if output and any(name in query for name in CSV_OUTPUT):
+        body["output"] = {n: _query_value(n, query[n]) for n in CSV_OUTPUT if n in query}
     return body
 
 
+def _submodel(annotation: Any) -> type[BaseModel] | None:
+    """The model class inside a field's annotation (``Output | None`` -> ``Output``)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _submodel(arg)
+        if found is not None:
+            return found
+    return None
+
+
 def _body_value(body: Any, model: type[BaseModel] | None, path: tuple[str, ...]) -> Any:
-    """The value at ``path`` of a raw JSON body, or the model's default when it is absent."""
+    """The value at ``path`` of a raw JSON body, or the model's default where it is absent
+    (at any depth: ``output`` given without ``fields`` has the default fields)."""
     value: Any = body
-    for key in path:
+    cls = model
+    for depth, key in enumerate(path):
+        field = cls.model_fields.get(key) if cls is not None else None
         if isinstance(value, dict) and key in value:
             value = value[key]
+            cls = _submodel(field.annotation) if field is not None else None
             continue
-        field = model.model_fields.get(path[0]) if model is not None else None
         if field is None:
             return None
         default = field.get_default(call_default_factory=True)
-        for sub in path[1:]:
+        for sub in path[depth + 1 :]:
             default = getattr(default, sub, None)
         return default
     return value
@@ -196,6 +277,8 @@ def _agrees(query: str, body: Any) -> bool:
             return float(query) == float(body)
         except ValueError:
             return False
+    if isinstance(body, list):  # output.fields: comma-separated in the query
+        return [f.strip() for f in query.split(",")] == body
     return query == body
 
 
@@ -206,8 +289,10 @@ def json_body_query(query: Any, body: Any = None, model: type[BaseModel] | None 
     for name in sorted(CSV_QUERY):
         if name not in query:
             continue
-        values = query.getlist(name) if hasattr(query, "getlist") else [query[name]]
         path = CSV_BODY_FIELD[name]
+        if model is not None and path[0] not in model.model_fields:
+            continue  # not a parameter of this route (output.* beside a compare body)
+        values = query.getlist(name) if hasattr(query, "getlist") else [query[name]]
         where = ".".join(path)
         if len(values) > 1:
             raise ApiError(
@@ -256,6 +341,7 @@ class CsvOrJSONRoute(FastJSONRoute):
             if isinstance(annotation, type) and issubclass(annotation, BaseModel)
             else None
         )  # the body model: its defaults are what a query value must agree with
+        output = model is not None and "output" in model.model_fields
 
         async def csv_or_json_handler(request: Request) -> Response:
             ctype = request.headers.get("content-type", "").split(";")[0].strip().lower()
@@ -273,7 +359,9 @@ class CsvOrJSONRoute(FastJSONRoute):
                 if raw is not None:
                     json_body_query(request.query_params, raw, model)
                 return await handler(_replayed(request, data, None))
-            doc = await run_in_threadpool(csv_body, await request.body(), request.query_params)
+            doc = await run_in_threadpool(
+                csv_body, await request.body(), request.query_params, output=output
+            )
             payload = orjson.dumps(doc, option=orjson.OPT_SERIALIZE_NUMPY)
             return await handler(_replayed(request, payload, b"application/json"))
 

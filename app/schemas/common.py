@@ -13,7 +13,8 @@ from __future__ import annotations
 import inspect
 from typing import Annotated, Any
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationInfo, field_validator
+from pydantic_core import PydanticCustomError
 
 from pmc_core.defaults import MIN_SAMPLES
 from pmc_core.scheduling import Basis
@@ -30,6 +31,7 @@ __all__ = [
     "MotorLimits",
     "RequestModel",
     "Trajectory",
+    "TrajectoryInput",
     "Units",
     "Vec4",
     "Vec6",
@@ -124,6 +126,47 @@ class Trajectory(RequestModel):
     )
 
 
+class TrajectoryInput(RequestModel):
+    """A sampled trajectory of a request: poses, or the motor angles a PLC logs."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE_TRAJECTORY]})
+
+    times: list[float] = Field(
+        ...,
+        description="strictly increasing sample times (s), N >= 5",
+        json_schema_extra={"minItems": MIN_SAMPLES},
+    )
+    poses: list[Vec4] | None = Field(
+        None,
+        description="N poses [xc, yc, zc, phi] in the request's units (default m, rad); "
+        "workspace xc > 0, yc > 0, zc < 0. Exactly one of poses and motors",
+        json_schema_extra={"minItems": MIN_SAMPLES},
+    )
+    motors: list[Vec4] | None = Field(
+        None,
+        validate_default=True,
+        description="instead of poses: N motor angles [psi_1L, psi_1R, psi_2L, psi_2R] in the "
+        "request's angle unit (a motor-axis log); the poses are their closed-form forward "
+        "kinematics, validated as pose input is",
+        json_schema_extra={"minItems": MIN_SAMPLES},
+    )
+
+    @field_validator("motors")
+    @classmethod
+    def _poses_or_motors(cls, value: list[Any] | None, info: ValidationInfo) -> list[Any] | None:
+        if "poses" not in info.data:  # poses itself is invalid: its own error is the one
+            return value
+        if value is not None and info.data["poses"] is not None:
+            raise PydanticCustomError(
+                "poses_or_motors", "give trajectory.poses or trajectory.motors, not both"
+            )
+        if value is None and info.data["poses"] is None:
+            raise PydanticCustomError(
+                "missing", "give trajectory.poses (or trajectory.motors, motor angles)"
+            )
+        return value
+
+
 class CriticalPoint(RequestModel):
     """One bump of the time-step scaling function C_t (eq. 1-2, paper Table 1)."""
 
@@ -147,5 +190,7 @@ class ErrorBody(BaseModel):
     detail: dict[str, Any] = Field(
         default_factory=dict,
         description="field (request path, e.g. trajectory.poses), index (first offending "
-        "sample), limb (1 or 2), reason, and other specifics",
+        "sample), limb (1 or 2), reason (of unreachable_pose: unreachable, singular, "
+        "assembly_mode, forearm_horizontal, outside_quadrant, not_finite), and other "
+        "specifics",
     )

@@ -15,7 +15,7 @@ from pmc_core.defaults import (
 )
 
 from .common import EXAMPLE_TRAJECTORY, MotorLimits, Units
-from .schedule import ScheduleRequest
+from .schedule import ScheduleOptions
 
 __all__ = [
     "COMPARE_EXAMPLES",
@@ -46,8 +46,9 @@ COMPARE_EXAMPLES: dict[str, dict[str, Any]] = {
 }
 
 
-class CompareToppraRequest(ScheduleRequest):
-    """Body of ``POST /v1/compare/toppra``: the ``/v1/schedule`` body plus TOPP-RA options."""
+class CompareToppraRequest(ScheduleOptions):
+    """Body of ``POST /v1/compare/toppra``: the ``/v1/schedule`` body (without its PLC
+    setpoint options ``output`` and ``axis_limits``) plus TOPP-RA options."""
 
     torque_limit: MotorLimits = Field(
         None,

@@ -14,10 +14,11 @@ from pmc_core.defaults import (
     COS_BETA_MAX,
     CYCLE_TIME_MAX_ITERATIONS,
     DEFAULT_KNOTS,
+    FOREARM_SIN_MIN,
     MAX_ITERATIONS_LIMIT,
 )
 
-from .common import EXAMPLE_TRAJECTORY, MotorLimits, RequestModel, Trajectory, Units, Vec6
+from .common import EXAMPLE_TRAJECTORY, MotorLimits, RequestModel, TrajectoryInput, Units, Vec6
 
 __all__ = [
     "CYCLE_TIME_EXAMPLES",
@@ -48,7 +49,7 @@ CYCLE_TIME_EXAMPLES: dict[str, dict[str, Any]] = {
 class MinimumCycleTimeRequest(RequestModel):
     """Body of ``POST /v1/cycle-time/minimum``: a path, the robot and the motor limits."""
 
-    trajectory: Trajectory = Field(
+    trajectory: TrajectoryInput = Field(
         ..., description="the pose path; its timing is the shape the unscheduled method scales"
     )
     robot: dict[str, float] = Field(
@@ -63,6 +64,12 @@ class MinimumCycleTimeRequest(RequestModel):
     )
     units: Units = Field(default_factory=Units)
     cos_beta_max: float = Field(COS_BETA_MAX, gt=0.0, lt=1.0, description="singularity margin")
+    forearm_sin_min: float = Field(
+        FOREARM_SIN_MIN,
+        gt=0.0,
+        lt=1.0,
+        description="parallel-singularity margin: forearms within it of horizontal are rejected",
+    )
     torque_limit: MotorLimits = Field(
         None, description="motor torque limit (N*m), one for all or one per motor; default "
         "robot.tau_max (10 N*m)",

@@ -19,11 +19,13 @@ from .common import (
     CriticalPoint,
     RequestModel,
     Trajectory,
+    TrajectoryInput,
     Units,
     Vec4,
     Vec6,
     signature_defaults,
 )
+from .setpoints import AxisLimits, AxisLimitsCheck, Output, SetpointsPage
 
 __all__ = [
     "SCHEDULE_DEFAULTS",
@@ -35,8 +37,10 @@ __all__ = [
     "Peaks",
     "Rms",
     "RmsStats",
+    "ScheduleOptions",
     "ScheduleRequest",
     "ScheduleResponse",
+    "ScheduleSetpoints",
     "ScheduleSummary",
 ]
 
@@ -47,10 +51,10 @@ SCHEDULE_DEFAULTS: dict[str, Any] = {
 }
 
 
-class ScheduleRequest(RequestModel):
-    """Body of ``POST /v1/schedule``: a trajectory and the scheduling options."""
+class ScheduleOptions(RequestModel):
+    """A trajectory and the scheduling options (``POST /v1/compare/toppra`` adds its own)."""
 
-    trajectory: Trajectory
+    trajectory: TrajectoryInput
     cycle_time: float | None = Field(
         SCHEDULE_DEFAULTS["cycle_time"],
         gt=0.0,
@@ -106,6 +110,30 @@ class ScheduleRequest(RequestModel):
         gt=0.0,
         lt=1.0,
         description="singularity margin: poses with |cos beta_i| above it are rejected",
+    )
+    forearm_sin_min: float = Field(
+        SCHEDULE_DEFAULTS["forearm_sin_min"],
+        gt=0.0,
+        lt=1.0,
+        description="parallel-singularity margin: poses whose forearm is within it of "
+        "horizontal (-D_h,i / l below it) are rejected (reason 'forearm_horizontal')",
+    )
+
+
+class ScheduleRequest(ScheduleOptions):
+    """Body of ``POST /v1/schedule``: a trajectory, the scheduling options and, for a PLC,
+    the fixed-period setpoints (``output``) and the drives' per-axis limits."""
+
+    output: Output | None = Field(
+        None,
+        description="fixed-period motor setpoints of the scheduled motion: the answer's "
+        "'setpoints' (a page of them), or the cam table with Accept: text/csv",
+    )
+    axis_limits: AxisLimits | None = Field(
+        None,
+        description="per-motor velocity, acceleration, jerk and torque limits of the drives: "
+        "the answer's 'axis_limits' checks the original and the scheduled motion against "
+        "them ({} checks the defaults: velocity robot omega_max, torque robot tau_max)",
     )
 
 
@@ -197,6 +225,16 @@ class ScheduleSummary(BaseModel):
     optimizer: dict[str, Any] | None = Field(
         None, description="'optimal' only: the optimiser's report (pmc_core.optimal_schedule)"
     )
+    axis_limits: AxisLimitsCheck | None = Field(
+        None, description="only when the body gives axis_limits: the per-axis check"
+    )
+
+
+class ScheduleSetpoints(ScheduleSummary):
+    """What a PLC executes: ``include=setpoints`` (needs ``output``), the summary and a page
+    of fixed-period setpoints, no dense arrays."""
+
+    setpoints: SetpointsPage
 
 
 class Joints(BaseModel):
@@ -221,3 +259,6 @@ class ScheduleResponse(ScheduleSummary):
         None, description="motor torques before scheduling (N*m); only with basis 'torque'"
     )
     rms: Rms
+    setpoints: SetpointsPage | None = Field(
+        None, description="only when the body gives output: the page of setpoints"
+    )

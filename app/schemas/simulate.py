@@ -21,7 +21,7 @@ from pmc_core.defaults import (
     PLANT_SUBSTEPS,
 )
 
-from .common import RequestModel, Trajectory, Units, Vec4
+from .common import RequestModel, TrajectoryInput, Units, Vec4
 from .trajectories import ADEPT_DEFAULTS
 
 __all__ = [
@@ -117,7 +117,7 @@ class SimulateRequest(RequestModel):
     the controller. LQR defaults: Q = diag(1e6 x4, 1e2 x4) on [sigma_p; sigma_v] ((m/s)^-2),
     R = 1 x4 ((N m)^-2), N = 0; observer poles 3x the dominant closed-loop pole magnitudes."""
 
-    trajectory: Trajectory | None = Field(
+    trajectory: TrajectoryInput | None = Field(
         None, description="desired pose trajectory; exactly one of trajectory and adept"
     )
     adept: AdeptSpec | None = Field(None, description="the Adept cycle at a frequency")

@@ -18,12 +18,12 @@ from numpy.typing import NDArray
 from starlette.background import BackgroundTask
 
 from pmc_core import ParameterError, PMCParameters, PoseTrajectory
-from pmc_core.defaults import COS_BETA_MAX
-from pmc_core.units import pose_scale
+from pmc_core.defaults import COS_BETA_MAX, FOREARM_SIN_MIN
+from pmc_core.units import ANGLE_TO_RAD, pose_scale
 
 from ..core.context import note_samples
 from ..core.errors import ApiError
-from ..schemas.common import CriticalPoint, Trajectory, Units
+from ..schemas.common import CriticalPoint, TrajectoryInput, Units
 
 __all__ = [
     "TRIM_SAMPLES",
@@ -119,22 +119,48 @@ def check_samples(counts: Mapping[str, int], max_samples: int) -> None:
         )
 
 
-def trajectory_samples(trajectory: Trajectory, field: str = "trajectory") -> dict[str, int]:
+def trajectory_samples(trajectory: TrajectoryInput, field: str = "trajectory") -> dict[str, int]:
     """Sample counts of a request's trajectory for :func:`check_samples`, by request field."""
-    return {f"{field}.times": len(trajectory.times), f"{field}.poses": len(trajectory.poses)}
+    counts = {f"{field}.times": len(trajectory.times)}
+    for name in ("poses", "motors"):
+        rows = getattr(trajectory, name)
+        if rows is not None:
+            counts[f"{field}.{name}"] = len(rows)
+    return counts
 
 
 def build_trajectory(
-    trajectory: Trajectory,
+    trajectory: TrajectoryInput,
     units: Units,
     params: PMCParameters,
     cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
 ) -> PoseTrajectory:
-    """The request's trajectory in SI units, validated by the library."""
+    """The request's trajectory in SI units, validated by the library: its poses, or the
+    forward kinematics of its motor angles (:meth:`pmc_core.PoseTrajectory.from_motors`,
+    whose errors name ``trajectory.motors``)."""
+    if trajectory.motors is not None:
+        psi = np.asarray(trajectory.motors, dtype=float).reshape(-1, 4)  # rows of 4 (schema)
+        if units.angle != "rad":
+            psi = psi * ANGLE_TO_RAD[units.angle]
+        return PoseTrajectory.from_motors(
+            trajectory.times,
+            psi,
+            params,
+            cos_beta_max=cos_beta_max,
+            forearm_sin_min=forearm_sin_min,
+            field="motors",
+        )
     poses = np.asarray(trajectory.poses, dtype=float).reshape(-1, 4)  # rows of 4 (schema)
     if units.length != "m" or units.angle != "rad":
         poses = poses * pose_scale(units.length, units.angle)
-    return PoseTrajectory(trajectory.times, poses, params, cos_beta_max=cos_beta_max)
+    return PoseTrajectory(
+        trajectory.times,
+        poses,
+        params,
+        cos_beta_max=cos_beta_max,
+        forearm_sin_min=forearm_sin_min,
+    )
 
 
 def library_points(points: str | Sequence[CriticalPoint]) -> Any:

@@ -35,7 +35,9 @@ def compare_request(req: CompareToppraRequest, *, max_samples: int) -> ToppraCom
 
     check_samples(trajectory_samples(req.trajectory), max_samples)
     params = request_robot(req.robot, req.payload)
-    trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
+    trajectory = build_trajectory(
+        req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
+    )
     return compare_toppra(  # a spent compute_limit raises ComputeLimitError: 504 (core.errors)
         trajectory,
         critical_points=library_points(req.critical_points),

@@ -30,7 +30,9 @@ def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) ->
 
     check_samples(trajectory_samples(req.trajectory), max_samples)
     params = request_robot(req.robot, req.payload)
-    trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
+    trajectory = build_trajectory(
+        req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
+    )
     r = minimum_cycle_time(
         trajectory, params=params, wrench=optional_array(req.wrench),
         torque_limit=req.torque_limit, velocity_limit=req.velocity_limit,

@@ -18,6 +18,14 @@ from .common import (
     request_robot,
     trajectory_samples,
 )
+from .setpoints import (
+    Media,
+    axis_limits_answer,
+    cam_table,
+    check_request,
+    resample_request,
+    setpoints_page,
+)
 
 __all__ = ["encode_schedule", "run_schedule", "schedule_request"]
 
@@ -30,7 +38,9 @@ def schedule_request(req: ScheduleRequest, *, max_samples: int) -> ScheduleResul
     """
     check_samples(trajectory_samples(req.trajectory), max_samples)
     params = request_robot(req.robot, req.payload)
-    trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
+    trajectory = build_trajectory(
+        req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
+    )
     return schedule(
         trajectory,
         critical_points=library_points(req.critical_points),
@@ -43,10 +53,31 @@ def schedule_request(req: ScheduleRequest, *, max_samples: int) -> ScheduleResul
     )
 
 
-def run_schedule(req: ScheduleRequest, *, max_samples: int, summary: bool = False) -> bytes:
-    """The schedule of :func:`schedule_request`, encoded as the JSON answer."""
+def run_schedule(
+    req: ScheduleRequest, *, max_samples: int, include: str = "full", media: Media = "json"
+) -> bytes:
+    """The schedule of :func:`schedule_request`, encoded as the answer of ``include``
+    (``full``, ``summary`` or ``setpoints``) in ``media``: JSON, or the cam table.
+
+    With ``output`` the schedule is resampled at fixed ticks (``setpoints``, the cam table,
+    and where ``axis_limits`` is checked); ``axis_limits`` adds the per-axis check.
+    """
+    check_request(req, include=include, media=media)
     result = schedule_request(req, max_samples=max_samples)
-    return encode(encode_schedule(result, req, summary=summary))
+    sp = None
+    if req.output is not None:
+        sp = resample_request(result, req, max_samples=max_samples)
+        if media == "csv":
+            return cam_table(sp, req)
+    answer = encode_schedule(result, req, summary=include != "full")
+    if sp is not None and include != "summary":
+        answer["setpoints"] = setpoints_page(sp, req)
+    if req.axis_limits is not None:
+        pair = None
+        if sp is not None:
+            pair = (resample_request(result, req, max_samples=max_samples, original=True), sp)
+        answer["axis_limits"] = axis_limits_answer(result, req, pair)
+    return encode(answer)
 
 
 def encode_schedule(
