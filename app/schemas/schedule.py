@@ -137,6 +137,24 @@ class ScheduleRequest(ScheduleOptions):
     )
 
 
+#: :data:`EXAMPLE_TRAJECTORY` as a motor-axis log: its motor angles (rad, 6 decimals).
+EXAMPLE_MOTORS: dict[str, Any] = {
+    "times": EXAMPLE_TRAJECTORY["times"],
+    "motors": [
+        [23.130502, -23.993388, 247.917938, 134.150814],
+        [25.461068, -23.884871, 245.594822, 134.049748],
+        [36.300303, -30.136213, 234.680304, 140.225808],
+        [50.302602, -44.151894, 220.636482, 154.199966],
+        [56.438963, -55.106111, 214.382609, 165.036671],
+        [56.31186, -57.455264, 214.505242, 167.381352],
+        [56.438963, -55.106111, 214.382609, 165.036671],
+        [50.302602, -44.151894, 220.636482, 154.199966],
+        [36.300303, -30.136213, 234.680304, 140.225808],
+        [25.461068, -23.884871, 245.594822, 134.049748],
+        [23.130502, -23.993388, 247.917938, 134.150814],
+    ],
+}
+
 #: Bodies of ``POST /v1/schedule`` for the docs' "Try it out" (each one a 200; a test posts them).
 SCHEDULE_EXAMPLES: dict[str, dict[str, Any]] = {
     "adept": {
@@ -163,6 +181,23 @@ SCHEDULE_EXAMPLES: dict[str, dict[str, Any]] = {
             "payload": 0.5,
             "units": {"length": "m", "angle": "rad"},
         },
+    },
+    "plc": {
+        "summary": "PLC setpoints: 4 ms ticks of the motor angles, axis limits",
+        "description": "include=setpoints for no dense arrays, Accept: text/csv for the cam "
+        "table; the first 50 ticks of 251, 6 decimals, acceleration limit 2000 rad/s^2 per "
+        "motor",
+        "value": {
+            "trajectory": EXAMPLE_TRAJECTORY,
+            "output": {"period": 0.004, "fields": ["psi", "psi_dot"], "decimals": 6, "limit": 50},
+            "axis_limits": {"acceleration": 2000.0, "torque": [8.0, 8.0, 9.0, 9.0]},
+        },
+    },
+    "motors": {
+        "summary": "A motor-axis log instead of poses",
+        "description": "the same cycle as motor angles psi_1L, psi_1R, psi_2L, psi_2R (rad): "
+        "the poses are their forward kinematics",
+        "value": {"trajectory": EXAMPLE_MOTORS},
     },
 }
 

@@ -43,6 +43,8 @@ def test_schedule_request_defaults_equal_library_signature():
     assert req.gain is lib["gain"]  # None: the library picks its gain per basis
     assert req.cos_beta_max == _library_defaults(PoseTrajectory.__init__)["cos_beta_max"]
     assert req.cos_beta_max == COS_BETA_MAX
+    assert req.forearm_sin_min == _library_defaults(PoseTrajectory.__init__)["forearm_sin_min"]
+    assert req.output is None and req.axis_limits is None  # no setpoints unless asked
     assert req.robot == {} and req.payload is None  # -> PMCParameters() unchanged
     assert req.units == Units(length="m", angle="rad")  # the library's SI units
 
