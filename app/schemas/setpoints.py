@@ -24,10 +24,15 @@ __all__ = [
     "AxisLimits",
     "AxisLimitsCheck",
     "AxisLimitsReport",
+    "MAX_PAGE",
     "Output",
     "SetpointField",
     "SetpointsPage",
 ]
+
+#: Largest ``offset`` and ``limit``: a PLC's DINT (the answer echoes ``offset``; beyond 64
+#: bits it could not even be encoded).
+MAX_PAGE = 2**31 - 1
 
 #: A field of a setpoint page or a cam table (:data:`pmc_core.io.setpoints.SETPOINT_FIELDS`).
 SetpointField = Literal["poses", "psi", "psi_dot", "psi_ddot", "torque"]
@@ -66,10 +71,14 @@ class Output(RequestModel):
         description="round the times and every number of the fields to this many decimals "
         "(period is not rounded); default: full precision",
     )
-    offset: int = Field(0, ge=0, description="first tick of the page (0-based)")
+    offset: int = Field(
+        0, ge=0, le=MAX_PAGE, description="first tick of the page (0-based); past the end: "
+        "an empty page",
+    )  # fmt: skip
     limit: int | None = Field(
         None,
         ge=1,
+        le=MAX_PAGE,
         description="ticks in the page; default: to the end. Pages are stateless: the same "
         "request with another offset recomputes and answers the next page, identical to the "
         "same slice of the whole",

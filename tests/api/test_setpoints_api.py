@@ -214,6 +214,8 @@ def test_accept_negotiation(client, small):
         ({"period": 0.004, "fields": []}, "output.fields", 422),
         ({"period": 0.004, "limit": 0}, "output.limit", 422),
         ({"period": 0.004, "offset": -1}, "output.offset", 422),
+        ({"period": 0.004, "offset": 2**31}, "output.offset", 422),
+        ({"period": 0.004, "limit": 10**30}, "output.limit", 422),
         ({"period": 0.004, "decimals": 18}, "output.decimals", 422),
         ({"period": 0.004, "speed": 1}, "output.speed", 422),
         ({"period": 1e-9}, "output.period", 413),  # 10^9 ticks: the sample limit
@@ -221,7 +223,7 @@ def test_accept_negotiation(client, small):
     ],
 )
 def test_bad_output_names_its_field(client, small, output, field, status):
-    r = post_json(client, "/v1/schedule", {**small, "output": output})
+    r = client.post("/v1/schedule", json={**small, "output": output})  # json: ints > 64 bits
     code = "too_many_samples" if status == 413 else r.json().get("code")
     data = check_error(r, status, code, field=field)
     if output.get("period") == 0.003:  # the library's message: the two nearest periods
