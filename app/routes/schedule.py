@@ -21,6 +21,7 @@ from ..schemas.schedule import (
 from ..services.common import release_task
 from ..services.schedule import run_schedule
 from ..services.setpoints import CSV_MEDIA, choose_media
+from ..store import StoreDep
 
 __all__ = ["router"]
 
@@ -58,18 +59,21 @@ _INCLUDE = (
             "cam table",
             "content": {"text/csv": _CAM_TABLE},
         },
+        404: {"model": ErrorBody, "description": "robot names no stored profile or revision"},
         406: {
             "model": ErrorBody,
             "description": "Accept allows only text/csv, and the body has no output",
         },
         413: {"model": ErrorBody, "description": "body, sample or tick count over the limit"},
         422: {"model": ErrorBody, "description": "invalid trajectory, pose or option"},
+        503: {"model": ErrorBody, "description": "the robot profile database is unavailable"},
     },
     openapi_extra=CSV_OUTPUT_OPENAPI,
 )
 async def schedule_trajectory(
     body: Annotated[ScheduleRequest, Body(openapi_examples=SCHEDULE_EXAMPLES)],
     settings: SettingsDep,
+    store: StoreDep,
     include: Annotated[
         Literal["full", "summary", "setpoints"], Query(description=_INCLUDE)
     ] = "full",
@@ -92,7 +96,12 @@ async def schedule_trajectory(
     """
     media = choose_media(accept, has_output=body.output is not None)
     content = await run_in_threadpool(
-        run_schedule, body, max_samples=settings.max_samples, include=include, media=media
+        run_schedule,
+        body,
+        max_samples=settings.max_samples,
+        store=store,
+        include=include,
+        media=media,
     )
     return Response(
         content,

@@ -14,7 +14,7 @@ from pmc_core.defaults import (
     MIN_SEGMENT_INTERVALS,
 )
 
-from .common import EXAMPLE_TRAJECTORY, MotorLimits, Units
+from .common import EXAMPLE_TRAJECTORY, Meta, MotorLimits, Units
 from .schedule import ScheduleOptions
 
 __all__ = [
@@ -144,3 +144,4 @@ class CompareToppraResponse(BaseModel):
         "toppra_fixed_duration, min_peak_bound",
     )
     units: Units
+    meta: Meta

@@ -18,7 +18,18 @@ from pmc_core.defaults import (
     MAX_ITERATIONS_LIMIT,
 )
 
-from .common import EXAMPLE_TRAJECTORY, MotorLimits, RequestModel, TrajectoryInput, Units, Vec6
+from .common import (
+    EXAMPLE_TRAJECTORY,
+    ROBOT_DESCRIPTION,
+    BodyMeta,
+    Meta,
+    MotorLimits,
+    RequestModel,
+    RobotSpec,
+    TrajectoryInput,
+    Units,
+    Vec6,
+)
 
 __all__ = [
     "CYCLE_TIME_EXAMPLES",
@@ -52,17 +63,13 @@ class MinimumCycleTimeRequest(RequestModel):
     trajectory: TrajectoryInput = Field(
         ..., description="the pose path; its timing is the shape the unscheduled method scales"
     )
-    robot: dict[str, float] = Field(
-        default_factory=dict,
-        description="overrides of the default robot parameters, by the names of docs/model.md "
-        "section 4, "
-        "SI units (see GET /v1/robots/default)",
-    )
+    robot: RobotSpec = Field(default_factory=dict, description=ROBOT_DESCRIPTION)
     payload: float | None = Field(None, ge=0.0, description="payload at C (kg)")
     wrench: Vec6 | None = Field(
         None, description="constant external wrench [n_x, n_y, n_z, f_x, f_y, f_z] (N*m, N)"
     )
     units: Units = Field(default_factory=Units)
+    meta: BodyMeta = None
     cos_beta_max: float = Field(COS_BETA_MAX, gt=0.0, lt=1.0, description="singularity margin")
     forearm_sin_min: float = Field(
         FOREARM_SIN_MIN,
@@ -121,3 +128,4 @@ class MinimumCycleTimeResponse(BaseModel):
     torque_limit: list[float] = Field(..., description="N*m, per motor")
     velocity_limit: list[float] = Field(..., description="rad/s, per motor")
     units: Units
+    meta: Meta

@@ -15,9 +15,13 @@ from pmc_core.defaults import MAX_ITERATIONS_LIMIT
 
 from .common import (
     EXAMPLE_TRAJECTORY,
+    ROBOT_DESCRIPTION,
     Basis,
+    BodyMeta,
     CriticalPoint,
+    Meta,
     RequestModel,
+    RobotSpec,
     Trajectory,
     TrajectoryInput,
     Units,
@@ -83,12 +87,10 @@ class ScheduleOptions(RequestModel):
         "so the same request gives the same numbers on an idle and on a loaded server",
     )
     basis: Basis = Field(SCHEDULE_DEFAULTS["basis"], description="signal the automatic rule lowers")
-    robot: dict[str, float] = Field(
+    robot: RobotSpec = Field(
         default_factory=dict,
-        description="overrides of the default robot parameters, by the names of docs/model.md "
-        "section 4, "
-        "SI units (see GET /v1/robots/default)",
-        examples=[{"tau_max": 8.0}],
+        description=ROBOT_DESCRIPTION,
+        examples=[{"tau_max": 8.0}, "cell-7", "cell-7@3"],
     )
     payload: float | None = Field(
         None, ge=0.0, description="payload at C (kg); overrides robot.payload (default 0)"
@@ -99,6 +101,7 @@ class ScheduleOptions(RequestModel):
         "peppermill at C, world frame: one constant wrench or one per sample",
     )
     units: Units = Field(default_factory=Units)
+    meta: BodyMeta = None
     gain: float | None = Field(
         SCHEDULE_DEFAULTS["gain"],
         ge=0.0,
@@ -263,11 +266,12 @@ class ScheduleSummary(BaseModel):
     axis_limits: AxisLimitsCheck | None = Field(
         None, description="only when the body gives axis_limits: the per-axis check"
     )
+    meta: Meta
 
 
 class ScheduleSetpoints(ScheduleSummary):
     """What a PLC executes: ``include=setpoints`` (needs ``output``), the summary and a page
-    of fixed-period setpoints, no dense arrays."""
+    of fixed-period setpoints, no dense arrays; ``meta`` as on every answer."""
 
     setpoints: SetpointsPage
 

@@ -21,7 +21,16 @@ from pmc_core.defaults import (
     PLANT_SUBSTEPS,
 )
 
-from .common import RequestModel, TrajectoryInput, Units, Vec4
+from .common import (
+    ROBOT_DESCRIPTION,
+    BodyMeta,
+    Meta,
+    RequestModel,
+    RobotSpec,
+    TrajectoryInput,
+    Units,
+    Vec4,
+)
 from .trajectories import ADEPT_DEFAULTS
 
 __all__ = [
@@ -122,6 +131,7 @@ class SimulateRequest(RequestModel):
     )
     adept: AdeptSpec | None = Field(None, description="the Adept cycle at a frequency")
     units: Units = Field(default_factory=Units, description="units of trajectory.poses")
+    meta: BodyMeta = None
     controller: Literal["pid", "lqr"] = Field(
         DEFAULT_CONTROLLER,
         description="LQR + observer + feed-forward (eq. 17), or the PID baseline",
@@ -185,10 +195,7 @@ class SimulateRequest(RequestModel):
     )
     noise: NoiseSpec = Field(default_factory=NoiseSpec)
     mismatch: MismatchSpec = Field(default_factory=MismatchSpec)
-    robot: dict[str, float] = Field(
-        default_factory=dict,
-        description="overrides of the default robot parameters (the plant), SI units",
-    )
+    robot: RobotSpec = Field(default_factory=dict, description=f"the plant. {ROBOT_DESCRIPTION}")
     max_points: int = Field(
         500,
         ge=2,
@@ -248,3 +255,4 @@ class SimulateResponse(BaseModel):
 
     summary: SimulateSummary
     series: SimulateSeries | None = None
+    meta: Meta

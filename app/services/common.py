@@ -1,5 +1,5 @@
-"""What every service shares: the robot and the trajectory of a request, the sample limit,
-JSON encoding and giving a large request's memory back.
+"""What every service shares: the robot and the trajectory of a request, the answer's
+``meta``, the sample limit, JSON encoding and giving a large request's memory back.
 
 No numerics of its own: poses are scaled into SI/radians on the way in
 (:func:`pmc_core.units.pose_scale`); everything else is the library's.
@@ -9,24 +9,40 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import time
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import orjson
 from numpy.typing import NDArray
+from pydantic import BaseModel
 from starlette.background import BackgroundTask
 
 from pmc_core import ParameterError, PMCParameters, PoseTrajectory
+from pmc_core import __version__ as LIBRARY_VERSION
 from pmc_core.defaults import COS_BETA_MAX, FOREARM_SIN_MIN
 from pmc_core.units import ANGLE_TO_RAD, pose_scale
 
-from ..core.context import note_samples
+from .. import __version__ as SERVICE_VERSION
+from ..core.context import current_request, note_samples
 from ..core.errors import ApiError
 from ..schemas.common import CriticalPoint, TrajectoryInput, Units
+from ..store import (
+    DEFAULT_ROBOT,
+    RobotStore,
+    UnknownRevision,
+    default_sha256,
+    parameters_sha256,
+)
 
 __all__ = [
     "TRIM_SAMPLES",
+    "RequestRobot",
+    "build_meta",
+    "default_robot",
+    "request_options",
     "build_trajectory",
     "check_samples",
     "encode",
@@ -35,6 +51,7 @@ __all__ = [
     "release_memory",
     "release_task",
     "request_robot",
+    "resolve_robot",
     "trajectory_samples",
 ]
 
@@ -84,12 +101,15 @@ def encode(content: Any) -> bytes:
     return orjson.dumps(content, default=_default, option=_ORJSON_OPTS)
 
 
-def request_robot(robot: dict[str, float], payload: float | None = None) -> PMCParameters:
+def request_robot(
+    robot: Mapping[str, float], payload: float | None = None, *, field: str = "robot"
+) -> PMCParameters:
     """The robot of a request: the default parameters with the body's ``robot`` overrides and
     its top-level ``payload`` (which wins over ``robot.payload``).
 
-    A bad value is a :class:`~pmc_core.ParameterError` naming ``robot.<name>`` (``payload``
-    when the top-level payload is at fault).
+    A bad value is a :class:`~pmc_core.ParameterError` naming ``<field>.<name>`` (``payload``
+    when the top-level payload is at fault); ``field`` is where the overrides sit in the
+    body (``robot``, or ``parameters`` of a stored profile).
     """
     overrides: dict[str, Any] = dict(robot)
     if payload is not None:
@@ -100,7 +120,96 @@ def request_robot(robot: dict[str, float], payload: float | None = None) -> PMCP
         name = exc.field or ""
         if name == "payload" and payload is not None:
             raise
-        raise ParameterError(f"robot.{exc.message}", field=f"robot.{name}") from exc
+        raise ParameterError(f"{field}.{exc.message}", field=f"{field}.{name}") from exc
+
+
+@dataclass(frozen=True)
+class RequestRobot:
+    """The robot a request is computed for, and what ``meta.robot`` says of it."""
+
+    params: PMCParameters
+    name: str | None
+    revision: int | None
+    sha256: str
+
+
+def resolve_robot(
+    robot: Mapping[str, float] | str,
+    payload: float | None,
+    store: RobotStore,
+    *,
+    field: str = "robot",
+) -> RequestRobot:
+    """The robot of a body's ``robot``: overrides of the defaults (a dict, name and revision
+    ``None``), or a stored profile's name (``"cell-7"``, ``"cell-7@3"``; ``"default"`` is the
+    built-in set), with the top-level ``payload`` on top. Blocking (the store): call it in
+    the thread pool. Unknown names are 404 ``unknown_robot`` / ``unknown_revision`` naming
+    ``field``."""
+    if not isinstance(robot, str):
+        if not robot and payload is None:
+            return RequestRobot(PMCParameters(), None, None, default_sha256())
+        params = request_robot(robot, payload, field=field)
+        return RequestRobot(params, None, None, parameters_sha256(params))
+    name, _, rev = robot.partition("@")
+    if name == DEFAULT_ROBOT:
+        if rev:
+            raise UnknownRevision(name, int(rev), field)
+        params, revision, sha = PMCParameters(), None, default_sha256()
+    else:
+        profile = store.resolve(name, int(rev) if rev else None, field)
+        params, revision, sha = profile.parameters, profile.revision, profile.sha256
+    if payload is not None and payload != params.payload:
+        params = params.replace(payload=payload)  # a bad payload names `payload`
+        sha = parameters_sha256(params)
+    return RequestRobot(params, name, revision, sha)
+
+
+#: Body fields that are data, not options: ``meta.options`` leaves them out.
+_DATA_FIELDS = frozenset({"trajectory", "robot", "meta", "log", "payload"})
+
+
+def request_options(req: BaseModel | None, **resolved: Any) -> dict[str, Any]:
+    """Every option of a request body after defaults (the trajectory, the robot and other
+    data left out; a per-sample wrench as its sample count), with ``resolved`` values (what
+    a default of ``None`` stood for) put over them. Keys sorted, so equal requests give
+    equal options."""
+    options: dict[str, Any] = {}
+    if req is not None:
+        options = req.model_dump(mode="json", exclude=set(_DATA_FIELDS))
+        wrench = options.get("wrench")
+        if isinstance(wrench, list) and wrench and isinstance(wrench[0], list):
+            options["wrench"] = {"per_sample": len(wrench)}
+    options.update(resolved)
+    return dict(sorted(options.items()))
+
+
+def build_meta(
+    robot: RequestRobot | None,
+    options: Mapping[str, Any] | None = None,
+    *,
+    started: float | None = None,
+    method_ms: Mapping[str, float] | None = None,
+) -> dict[str, Any]:
+    """``meta`` of an answer: the request's id, the versions, the robot it was computed for
+    (name, revision, sha256 of the parameters used), the effective options
+    (:func:`request_options`) and the computation's wall time since ``started``
+    (:func:`time.perf_counter`; default: since the request arrived)."""
+    info = current_request()
+    if started is None:
+        started = info.started if info is not None else time.perf_counter()
+    meta: dict[str, Any] = {
+        "request_id": info.request_id if info is not None else None,
+        "service_version": SERVICE_VERSION,
+        "library_version": LIBRARY_VERSION,
+        "robot": None
+        if robot is None
+        else {"name": robot.name, "revision": robot.revision, "sha256": robot.sha256},
+        "options": dict(options or {}),
+        "computed_ms": round((time.perf_counter() - started) * 1e3, 3),
+    }
+    if method_ms is not None:
+        meta["method_ms"] = {k: round(float(v), 3) for k, v in method_ms.items()}
+    return meta
 
 
 def check_samples(counts: Mapping[str, int], max_samples: int) -> None:
@@ -173,3 +282,8 @@ def library_points(points: str | Sequence[CriticalPoint]) -> Any:
 def optional_array(value: Any) -> NDArray[np.float64] | None:
     """``value`` as a float array, or ``None`` (the library's default) for ``None``."""
     return None if value is None else np.asarray(value, dtype=float)
+
+
+def default_robot() -> RequestRobot:
+    """The built-in robot, as ``meta.robot`` names it (``default``, no revision)."""
+    return RequestRobot(PMCParameters(), DEFAULT_ROBOT, None, default_sha256())

@@ -3,17 +3,21 @@ casadi loads on the first request, not in every idle worker."""
 
 from __future__ import annotations
 
+import time
 from typing import TYPE_CHECKING, Any
 
 from pmc_core.io.json import cycle_time_json
 
 from ..schemas.cycle_time import MinimumCycleTimeRequest
+from ..store import RobotStore
 from .common import (
+    build_meta,
     build_trajectory,
     check_samples,
     encode,
     optional_array,
-    request_robot,
+    request_options,
+    resolve_robot,
     trajectory_samples,
 )
 
@@ -23,13 +27,17 @@ if TYPE_CHECKING:
 __all__ = ["encode_cycle_time", "run_minimum_cycle_time"]
 
 
-def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) -> bytes:
+def run_minimum_cycle_time(
+    req: MinimumCycleTimeRequest, *, max_samples: int, store: RobotStore
+) -> bytes:
     """Validate, compute with the library's defaults for everything not given, encode."""
     # toppra (with matplotlib) and casadi load on the first request, not in every idle worker
     from pmc_core.topp.cycle_time import minimum_cycle_time
 
+    started = time.perf_counter()
     check_samples(trajectory_samples(req.trajectory), max_samples)
-    params = request_robot(req.robot, req.payload)
+    robot = resolve_robot(req.robot, req.payload, store)
+    params = robot.params
     trajectory = build_trajectory(
         req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
     )
@@ -40,7 +48,12 @@ def run_minimum_cycle_time(req: MinimumCycleTimeRequest, *, max_samples: int) ->
         max_iterations=req.max_iterations,
         toppra=req.toppra,
     )  # fmt: skip
-    return encode(encode_cycle_time(r, req))
+    answer = encode_cycle_time(r, req)
+    options = request_options(
+        req, torque_limit=answer.get("torque_limit"), velocity_limit=answer.get("velocity_limit")
+    )
+    answer["meta"] = build_meta(robot, options, started=started, method_ms=r.method_ms)
+    return encode(answer)
 
 
 def encode_cycle_time(r: MinimumCycleTime, req: MinimumCycleTimeRequest) -> dict[str, Any]:

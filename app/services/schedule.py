@@ -3,19 +3,25 @@ answer. Angles go back into the request's unit on the way out."""
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 from pmc_core import ScheduleResult, schedule
+from pmc_core.defaults import AUTO_GAIN, AUTO_GAIN_TORQUE
 from pmc_core.io.json import schedule_json
 
 from ..schemas.schedule import ScheduleRequest
+from ..store import RobotStore
 from .common import (
+    RequestRobot,
+    build_meta,
     build_trajectory,
     check_samples,
     encode,
     library_points,
     optional_array,
-    request_robot,
+    request_options,
+    resolve_robot,
     trajectory_samples,
 )
 from .setpoints import (
@@ -23,25 +29,30 @@ from .setpoints import (
     axis_limits_answer,
     cam_table,
     check_request,
+    effective_axis_limits,
     resample_request,
     setpoints_page,
 )
 
-__all__ = ["encode_schedule", "run_schedule", "schedule_request"]
+__all__ = ["encode_schedule", "run_schedule", "schedule_options", "schedule_request"]
 
 
-def schedule_request(req: ScheduleRequest, *, max_samples: int) -> ScheduleResult:
-    """Validate and schedule with the library's defaults for everything not given.
+def schedule_request(
+    req: ScheduleRequest, *, max_samples: int, store: RobotStore
+) -> tuple[ScheduleResult, RequestRobot]:
+    """Validate and schedule with the library's defaults for everything not given; the
+    result and the robot it was computed for (a stored profile when ``robot`` is a name).
 
     Shared by ``/v1/schedule`` and ``/v1/schedule/plot``, so the figure of a body is the
     figure of the very schedule the JSON endpoint answers for it.
     """
     check_samples(trajectory_samples(req.trajectory), max_samples)
-    params = request_robot(req.robot, req.payload)
+    robot = resolve_robot(req.robot, req.payload, store)
+    params = robot.params
     trajectory = build_trajectory(
         req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
     )
-    return schedule(
+    result = schedule(
         trajectory,
         critical_points=library_points(req.critical_points),
         basis=req.basis,
@@ -51,19 +62,27 @@ def schedule_request(req: ScheduleRequest, *, max_samples: int) -> ScheduleResul
         max_jerk_ratio=req.max_jerk_ratio,
         max_iterations=req.max_iterations,
     )
+    return result, robot
 
 
 def run_schedule(
-    req: ScheduleRequest, *, max_samples: int, include: str = "full", media: Media = "json"
+    req: ScheduleRequest,
+    *,
+    max_samples: int,
+    store: RobotStore,
+    include: str = "full",
+    media: Media = "json",
 ) -> bytes:
     """The schedule of :func:`schedule_request`, encoded as the answer of ``include``
-    (``full``, ``summary`` or ``setpoints``) in ``media``: JSON, or the cam table.
+    (``full``, ``summary`` or ``setpoints``) in ``media``: JSON with ``meta``, or the cam
+    table.
 
     With ``output`` the schedule is resampled at fixed ticks (``setpoints``, the cam table,
     and where ``axis_limits`` is checked); ``axis_limits`` adds the per-axis check.
     """
+    started = time.perf_counter()
     check_request(req, include=include, media=media)
-    result = schedule_request(req, max_samples=max_samples)
+    result, robot = schedule_request(req, max_samples=max_samples, store=store)
     sp = None
     if req.output is not None:
         sp = resample_request(result, req, max_samples=max_samples)
@@ -77,7 +96,31 @@ def run_schedule(
         if sp is not None:
             pair = (resample_request(result, req, max_samples=max_samples, original=True), sp)
         answer["axis_limits"] = axis_limits_answer(result, req, pair)
+    answer["meta"] = build_meta(robot, schedule_options(req, result), started=started)
     return encode(answer)
+
+
+def schedule_options(req: ScheduleRequest, result: ScheduleResult) -> dict[str, Any]:
+    """``meta.options`` of a schedule: the body's options with what their defaults stood for
+    (the automatic rule's gain for the basis, the cycle time, the critical-point method, the
+    axis limits that default to the robot's ``omega_max`` and ``tau_max``). ``output`` is
+    the body's as given (its defaults filled in)."""
+    points = req.critical_points
+    gain = req.gain if req.gain is not None else (
+        AUTO_GAIN_TORQUE if req.basis == "torque" else AUTO_GAIN
+    )  # fmt: skip
+    resolved: dict[str, Any] = {}
+    if req.axis_limits is not None:
+        resolved["axis_limits"] = effective_axis_limits(
+            req.axis_limits, result.trajectory.params, req.units.angle
+        )
+    return request_options(
+        req,
+        gain=gain if points == "auto" else req.gain,
+        cycle_time=float(result.times[-1] - result.times[0]),
+        critical_point_method=points if isinstance(points, str) else "explicit",
+        **resolved,
+    )
 
 
 def encode_schedule(

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any, Literal, TypeVar
 
 import numpy as np
 
-from pmc_core import ParameterError, ScheduleResult
+from pmc_core import ParameterError, PMCParameters, ScheduleResult
 from pmc_core.io.setpoints import axis_limits_json, setpoints_json, to_cam_csv
 from pmc_core.units import ANGLE_TO_RAD
 
@@ -37,6 +37,7 @@ __all__ = [
     "cam_table",
     "check_request",
     "choose_media",
+    "effective_axis_limits",
     "resample_request",
     "setpoints_page",
 ]
@@ -203,6 +204,21 @@ def _limits_rad(spec: AxisLimits, angle_unit: str) -> dict[str, Any]:
             arr = np.asarray(value, dtype=float)
             out[name] = arr if name == "torque" or a == 1.0 else arr * a
     return out
+
+
+def effective_axis_limits(
+    spec: AxisLimits, params: PMCParameters, angle_unit: str
+) -> dict[str, Any]:
+    """The body's ``axis_limits`` as checked, for ``meta.options``: four limits per quantity
+    (the schema broadcasts one), velocity and torque defaulting to the robot's ``omega_max``
+    (in the request's angle unit per s) and ``tau_max``; acceleration and jerk ``None`` (not
+    checked) unless given."""
+    given = spec.model_dump(mode="json")
+    if given["velocity"] is None:
+        given["velocity"] = [float(params.omega_max) / ANGLE_TO_RAD[angle_unit]] * 4
+    if given["torque"] is None:
+        given["torque"] = [float(params.tau_max)] * 4
+    return dict(sorted(given.items()))
 
 
 def axis_limits_answer(

@@ -49,6 +49,8 @@ from numpy.typing import NDArray
 from .solve import FRICTION_MAX_ITERATIONS, FRICTION_RTOL, Deadline, Segment, Solution
 
 Array = NDArray[np.float64]
+#: Row / column indices of the sparse constraint matrix.
+Index = NDArray[np.intp]
 
 __all__ = [
     "CONVEX_TOL",
@@ -97,13 +99,13 @@ def fastest_duration(segs: list[Segment]) -> float:
 class _Coo:
     """Sparse rows collected as coordinates, and their right-hand sides."""
 
-    rows: list[Array] = field(default_factory=list)
-    cols: list[Array] = field(default_factory=list)
+    rows: list[Index] = field(default_factory=list)
+    cols: list[Index] = field(default_factory=list)
     vals: list[Array] = field(default_factory=list)
     b: list[Array] = field(default_factory=list)
     n: int = 0
 
-    def add(self, row: Array, col: Array, val: Array | float) -> None:
+    def add(self, row: Index, col: Index, val: Array | float) -> None:
         """Entries at (``row`` + the first new row, ``col``); ``col < 0`` marks a fixed zero."""
         row, col = np.broadcast_arrays(np.asarray(row), np.asarray(col))
         keep = col >= 0
@@ -162,7 +164,7 @@ class _Program:
 
     def _torque(
         self, coo: _Coo, seg: Segment, j: int, interpolation: bool, b_motor: float
-    ) -> Array:
+    ) -> Index:
         """Rows ``sign tau_ik - t <= -sign c_ik`` of segment ``j``; the gridpoint of each."""
         n, x0 = self.n[j], self.x0[j]
         a, b, half = seg.torque.a, seg.torque.b, 0.5 / np.diff(seg.grid)[:, None]

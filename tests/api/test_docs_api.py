@@ -100,8 +100,11 @@ def test_every_body_example_of_every_operation_answers(client):
             if media is None:
                 continue
             assert media.get("examples"), f"{method} {path}: no example body"
+            url = path.replace("{name}", "try-it-example")  # a name nobody stored
+            # the read-only built-in robot's PUT documents its 409 as its only answer
+            ok = {int(s) for s in op["responses"] if s.startswith("2")} or {409}
             for name, ex in media["examples"].items():
-                r = client.request(method, path, json=ex["value"])
-                assert r.status_code == 200, (path, name, r.text)
+                r = client.request(method, url, json=ex["value"])
+                assert r.status_code in ok, (path, name, r.status_code, r.text)
                 posted += 1
     assert posted >= 12

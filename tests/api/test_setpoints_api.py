@@ -174,6 +174,28 @@ def test_cam_table_page(client, small):
     np.testing.assert_allclose(data[:, 0], 0.004 * np.arange(100, 105), atol=1e-12)
 
 
+def test_meta_options_carry_output_and_axis_limits(client, small):
+    out = {"period": 0.004, "fields": ["psi", "torque"]}
+    body = {**small, "output": out, "axis_limits": {"acceleration": 2000.0, "torque": [8, 8, 9, 9]}}
+    for include in ("setpoints", "full", "summary"):
+        meta = post_json(client, f"/v1/schedule?include={include}", body).json()["meta"]
+        options = meta["options"]
+        assert options["output"] == {
+            **out, "samples": None, "decimals": None, "offset": 0, "limit": None
+        }  # fmt: skip
+        # the effective limits: velocity defaults to omega_max (rad/s here), torque as given
+        assert options["axis_limits"] == {
+            "acceleration": [2000.0] * 4, "jerk": None, "torque": [8.0, 8.0, 9.0, 9.0],
+            "velocity": [628.0] * 4,
+        }  # fmt: skip
+    deg = {**body, "units": {"length": "m", "angle": "deg"}, "axis_limits": {}}
+    options = post_json(client, "/v1/schedule?include=summary", deg).json()["meta"]["options"]
+    assert options["axis_limits"]["velocity"] == pytest.approx([np.degrees(628.0)] * 4)
+    assert options["axis_limits"]["torque"] == [10.0] * 4
+    plain = post_json(client, "/v1/schedule?include=summary", small).json()["meta"]["options"]
+    assert plain["output"] is None and plain["axis_limits"] is None
+
+
 def test_accept_negotiation(client, small):
     body = {**small, "output": {"period": 0.01}}
     both = "text/csv, application/json;q=0.5"
@@ -522,7 +544,7 @@ def test_spec_documents_setpoints(client):
         p = next(p for p in op["parameters"] if p["name"] == name)
         assert "default" not in p["schema"], name  # CSV-only: no spec default
     schemas = spec["components"]["schemas"]
-    assert "setpoints" in schemas["ScheduleSetpoints"]["required"]
+    assert {"setpoints", "meta"} <= set(schemas["ScheduleSetpoints"]["required"])
     assert {"poses", "motors"} <= set(schemas["TrajectoryInput"]["properties"])
     # compare has no PLC options: its body has no output
     assert "output" not in schemas["CompareToppraRequest"]["properties"]
@@ -537,4 +559,4 @@ def test_the_plc_example_answers_setpoints_and_the_cam_table(client):
     assert set(data["axis_limits"]) == {"original", "scheduled"}
     cam = {k: v for k, v in plc.items() if k != "axis_limits"}
     r = post_json(client, "/v1/schedule", cam, headers={"accept": "text/csv"})
-    assert r.status_code == 200 and r.text.splitlines()[4].startswith("t,psi1,")
+    assert r.status_code == 200 and _cam(r.text)[1][:2] == ["t", "psi1"]

@@ -49,9 +49,27 @@ def docs_server(
     srv.stop()
 
 
-def _documented_types(op: dict[str, Any]) -> set[str]:
-    ok = next(v for k, v in op["responses"].items() if k.startswith("2"))
-    return set(ok.get("content", {})) or {"application/json"}
+def _example_path(path: str, op: dict[str, Any]) -> str:
+    """The path Swagger UI requests: its path parameters filled with the spec's examples."""
+    for param in op.get("parameters", []):
+        if param["in"] == "path":
+            value = next(iter(param["examples"].values()))["value"]
+            path = path.replace("{" + param["name"] + "}", str(value))
+    return path
+
+
+def _expected(path: str, op: dict[str, Any]) -> tuple[set[int], set[str]]:
+    """The statuses an answer from "Try it out" may have, and its content types: the
+    documented 2xx; for the robot routes, whose path example is the read-only built-in robot
+    ``default``, also its documented 404 (no revision 1) and 409 (read-only)."""
+    codes = {int(c) for c in op["responses"] if c.isdigit()}
+    ok = {c for c in codes if 200 <= c < 300}
+    if path.startswith("/v1/robots/") and path != "/v1/robots/default" or not ok:
+        ok |= codes & {404, 409}
+    types: set[str] = set()
+    for c in ok:
+        types |= set(op["responses"][str(c)].get("content", {}))
+    return ok, types or {"application/json"}
 
 
 def _authorize(page: Any, key: str) -> None:
@@ -69,7 +87,7 @@ def test_every_operation_answers_from_try_it_out(docs_server, tmp_path) -> None:
     srv, key = docs_server
     spec = httpx.get(f"{srv.url}/openapi.json").json()
     ops = {
-        op["operationId"]: (method.upper(), path, _documented_types(op))
+        op["operationId"]: (method.upper(), _example_path(path, op), *_expected(path, op))
         for path, item in spec["paths"].items()
         for method, op in item.items()
     }
@@ -87,7 +105,7 @@ def test_every_operation_answers_from_try_it_out(docs_server, tmp_path) -> None:
             for i in range(blocks.count()):
                 block = blocks.nth(i)
                 op_id = str(block.get_attribute("id")).split("-", 2)[2]
-                method, path, types = ops[op_id]
+                method, path, statuses, types = ops[op_id]
                 block.locator(".opblock-summary").first.click()
                 try_out = block.locator("button.try-out__btn")
                 if try_out.count() and try_out.first.inner_text().strip() == "Try it out":
@@ -102,11 +120,11 @@ def test_every_operation_answers_from_try_it_out(docs_server, tmp_path) -> None:
                 response = info.value
                 ctype = response.headers.get("content-type", "").split(";")[0]
                 answered[op_id] = (response.status, ctype)
-                assert 200 <= response.status < 300, (op_id, response.status, response.text())
-                assert ctype in types, (op_id, ctype, types)
+                assert response.status in statuses, (op_id, response.status, response.text())
+                assert response.status == 204 or ctype in types, (op_id, ctype, types)
                 # the page shows the answer's code too
-                block.locator(".live-responses-table tbody .response-col_status").first.wait_for()
                 shown = block.locator(".live-responses-table tbody .response-col_status").first
+                shown.wait_for()
                 assert shown.inner_text().strip().startswith(str(response.status))
                 if op_id == "schedule_trajectory":
                     shot = block.screenshot()

@@ -74,10 +74,12 @@ def _model(pkg: ModuleType, schema: dict[str, Any]) -> Any:
     return getattr(importlib.import_module(f"{PACKAGE}.models"), schema["$ref"].split("/")[-1])
 
 
-def _expected_types(pkg: ModuleType, op: dict[str, Any]) -> tuple[type, ...]:
-    """The Python types the spec's 2xx answer parses into."""
+def _expected_types(pkg: ModuleType, op: dict[str, Any], status: int) -> tuple[type, ...]:
+    """The Python types the spec's answer of ``status`` parses into."""
     types_module = importlib.import_module(f"{PACKAGE}.types")
-    content = next(v for k, v in op["responses"].items() if k.startswith("2"))["content"]
+    content = op["responses"][str(status)].get("content")
+    if content is None:
+        return (type(None),)
     media, body = next(iter(content.items()))
     if media == "application/json":
         schema = body["schema"]
@@ -111,13 +113,23 @@ def test_every_operation_through_the_generated_client(generated, keyed_server, m
     tag = _snake(op["tags"][0]).replace("-", "_").replace(" ", "_")
     module = importlib.import_module(f"{PACKAGE}.api.{tag}.{op['operationId']}")
     kwargs: dict[str, Any] = {}
+    for param in op.get("parameters", []):  # path parameters: the example the spec shows
+        if param["in"] == "path":
+            kwargs[param["name"]] = next(iter(param["examples"].values()))["value"]
     body = op.get("requestBody", {}).get("content", {}).get("application/json")
     if body is not None:
         example = next(iter(body["examples"].values()))["value"]
         kwargs["body"] = _model(pkg, body["schema"]).from_dict(example)
     response = module.sync_detailed(client=client, **kwargs)
-    assert 200 <= response.status_code < 300, (response.status_code, response.content[:300])
-    expected = _expected_types(pkg, op)
+    codes = {int(c) for c in op["responses"] if c.isdigit()}
+    ok = {c for c in codes if 200 <= c < 300}
+    if path.startswith("/v1/robots/") and path != "/v1/robots/default" or not ok:
+        ok |= codes & {404, 409}  # the example is the read-only built-in robot
+    assert response.status_code in ok, (response.status_code, response.content[:300])
+    if response.status_code >= 300:
+        expected: tuple[type, ...] = (_model(pkg, {"$ref": "#/ErrorBody"}),)
+    else:
+        expected = _expected_types(pkg, op, response.status_code)
     assert isinstance(response.parsed, expected), (type(response.parsed), expected)
     if expected[0].__name__ == "File":
         assert response.content.startswith(b"\x89PNG"), response.content[:16]
