@@ -32,11 +32,13 @@ router = APIRouter(tags=["scheduling"], route_class=CsvOrJSONRoute)
 _CAM_TABLE = {
     "schema": {
         "type": "string",
-        "description": "with an output and Accept: text/csv: '#' comment lines (tick count, "
+        "description": "with an output and Accept: text/csv: '#' comment lines (the JSON "
+        "answer's meta, one '# meta.<key>: <compact JSON>' line per key; then tick count, "
         "period, motor order, units), the header t,psi1,psi2,psi3,psi4,psi_dot1,... (the "
         "output's fields, motors 1L, 1R, 2L, 2R), one tick a line",
     },
-    "example": "# pmc cam table: 251 ticks, period 0.004 s, ticks 0..250\n"
+    "example": '# meta.request_id: "3f2a..."\n# meta.service_version: "..."\n# ...\n'
+    "# pmc cam table: 251 ticks, period 0.004 s, ticks 0..250\n"
     "# motor columns 1..4 are motors 1L, 1R, 2L, 2R\n# units: t s; psi rad\n# ...\n"
     "t,psi1,psi2,psi3,psi4\n0.000000,-0.623370,-0.623370,-0.510596,-0.510596\n...",
 }
@@ -56,7 +58,7 @@ _INCLUDE = (
     responses={
         200: {
             "description": "JSON (by include), or with an output and Accept: text/csv the "
-            "cam table",
+            "cam table (meta as '# meta.<key>: <JSON>' lines, then the units, then the header)",
             "content": {"text/csv": _CAM_TABLE},
         },
         404: {"model": ErrorBody, "description": "robot names no stored profile or revision"},

@@ -47,6 +47,7 @@ __all__ = [
     "check_samples",
     "encode",
     "library_points",
+    "meta_comment_lines",
     "optional_array",
     "release_memory",
     "release_task",
@@ -210,6 +211,15 @@ def build_meta(
     if method_ms is not None:
         meta["method_ms"] = {k: round(float(v), 3) for k, v in method_ms.items()}
     return meta
+
+
+def meta_comment_lines(meta: Mapping[str, Any]) -> bytes:
+    """``meta`` for a CSV answer: one ``# meta.<key>: <value>`` line per key, in ``meta``'s
+    order, each value as compact JSON (so a reader gets back exactly the JSON answer's
+    ``meta`` with ``json.loads``). Comment lines, which every CSV reader of the library and
+    ``numpy.loadtxt(comments="#")`` skip."""
+    return b"".join(b"# meta." + key.encode() + b": " + encode(value) + b"\n"
+                    for key, value in meta.items())  # fmt: skip
 
 
 def check_samples(counts: Mapping[str, int], max_samples: int) -> None:

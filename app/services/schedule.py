@@ -19,6 +19,7 @@ from .common import (
     check_samples,
     encode,
     library_points,
+    meta_comment_lines,
     optional_array,
     request_options,
     resolve_robot,
@@ -75,7 +76,7 @@ def run_schedule(
 ) -> bytes:
     """The schedule of :func:`schedule_request`, encoded as the answer of ``include``
     (``full``, ``summary`` or ``setpoints``) in ``media``: JSON with ``meta``, or the cam
-    table.
+    table with the same ``meta`` as ``#`` lines above it.
 
     With ``output`` the schedule is resampled at fixed ticks (``setpoints``, the cam table,
     and where ``axis_limits`` is checked); ``axis_limits`` adds the per-axis check.
@@ -87,7 +88,9 @@ def run_schedule(
     if req.output is not None:
         sp = resample_request(result, req, max_samples=max_samples)
         if media == "csv":
-            return cam_table(sp, req)
+            table = cam_table(sp, req)
+            meta = build_meta(robot, schedule_options(req, result), started=started)
+            return meta_comment_lines(meta) + table
     answer = encode_schedule(result, req, summary=include != "full")
     if sp is not None and include != "summary":
         answer["setpoints"] = setpoints_page(sp, req)

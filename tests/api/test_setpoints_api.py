@@ -11,6 +11,7 @@ and numpy's ``argmax`` of the library's setpoints for where a limit is first exc
 from __future__ import annotations
 
 import io
+import json
 from typing import Any
 
 import numpy as np
@@ -25,9 +26,10 @@ from pmc_core import (
     resample,
     schedule,
 )
+from pmc_core.io.csv import parse_motor_csv
 from pmc_core.io.setpoints import DEFAULT_SETPOINT_FIELDS, MAX_DECIMALS, SETPOINT_FIELDS
 
-from .helpers import adept_body, check_error, post_json
+from .helpers import UNSTABLE_META, adept_body, check_error, post_json
 
 N = 201  # samples of the Adept cycle (T = 1 s): quick, and 4 ms ticks fall between samples
 
@@ -48,9 +50,10 @@ def _sp(r: Any) -> dict[str, Any]:
 
 
 def _cam(text: str) -> tuple[list[str], list[str], np.ndarray]:
-    """Comment lines, header and the numbers of a cam table."""
+    """The table's own comment lines (not ``meta``'s), header and the numbers of a cam
+    table."""
     lines = text.splitlines()
-    comments = [ln for ln in lines if ln.startswith("#")]
+    comments = [ln for ln in lines if ln.startswith("#") and not ln.startswith("# meta.")]
     rest = [ln for ln in lines if not ln.startswith("#")]
     data = np.loadtxt(io.StringIO("\n".join(rest[1:])), delimiter=",", ndmin=2)
     return comments, rest[0].split(","), data
@@ -172,6 +175,47 @@ def test_cam_table_page(client, small):
     )
     assert data.shape == (5, 5) and "ticks 100..104" in comments[0]
     np.testing.assert_allclose(data[:, 0], 0.004 * np.arange(100, 105), atol=1e-12)
+
+
+def _csv_meta(text: str) -> dict[str, Any]:
+    """The ``# meta.<key>: <JSON>`` lines of a CSV answer, as the JSON answer's ``meta``."""
+    meta: dict[str, Any] = {}
+    for line in text.splitlines():
+        if line.startswith("# meta."):
+            key, _, value = line[len("# meta.") :].partition(": ")
+            meta[key] = json.loads(value)
+    return meta
+
+
+def test_cam_table_carries_the_json_meta(client, small):
+    # a stored-profile-free robot override and axis limits: meta.robot and options not trivial
+    out = {"period": 0.004, "fields": ["psi"], "decimals": 6, "offset": 10, "limit": 20}
+    body = {**small, "robot": {"tau_max": 9.0}, "output": out}
+    js = post_json(client, "/v1/schedule?include=setpoints", body).json()
+    r = post_json(
+        client, "/v1/schedule", body, headers={"accept": "text/csv", "x-request-id": "cam-1"}
+    )
+    assert r.status_code == 200, r.text
+    lines = r.text.splitlines()
+    meta_lines = [ln for ln in lines if ln.startswith("# meta.")]
+    assert lines[: len(meta_lines)] == meta_lines  # first, above the units and the header
+    meta = _csv_meta(r.text)
+    assert list(meta) == list(js["meta"])  # one line per key, in the JSON answer's order
+    assert meta["request_id"] == "cam-1" and meta["computed_ms"] >= 0
+    assert {k: v for k, v in meta.items() if k not in UNSTABLE_META} == {
+        k: v for k, v in js["meta"].items() if k not in UNSTABLE_META
+    }
+    assert meta["options"]["output"] == {**out, "samples": None}
+    # the units lines are still there, and every reader still reads the table
+    comments, header, data = _cam(r.text)
+    assert any("psi rad" in c for c in comments) and header == ["t", "psi1", "psi2", "psi3", "psi4"]
+    times, psi, _ = parse_motor_csv(r.text)  # pmc_core.io.csv: # lines skipped
+    np.testing.assert_allclose(times, js["setpoints"]["times"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(psi, js["setpoints"]["psi"], rtol=0, atol=1e-12)
+    no_header = "\n".join(ln for ln in lines if ln != ",".join(header))
+    loaded = np.loadtxt(io.StringIO(no_header), delimiter=",", comments="#", ndmin=2)
+    np.testing.assert_array_equal(loaded, data)
+    assert loaded.shape == (20, 5)
 
 
 def test_meta_options_carry_output_and_axis_limits(client, small):
