@@ -14,6 +14,7 @@ from pmc_core.defaults import (
     COS_BETA_MAX,
     CYCLE_TIME_MAX_ITERATIONS,
     DEFAULT_KNOTS,
+    FOREARM_SIN_MIN,
     MAX_ITERATIONS_LIMIT,
 )
 
@@ -25,7 +26,7 @@ from .common import (
     MotorLimits,
     RequestModel,
     RobotSpec,
-    Trajectory,
+    TrajectoryInput,
     Units,
     Vec6,
 )
@@ -59,7 +60,7 @@ CYCLE_TIME_EXAMPLES: dict[str, dict[str, Any]] = {
 class MinimumCycleTimeRequest(RequestModel):
     """Body of ``POST /v1/cycle-time/minimum``: a path, the robot and the motor limits."""
 
-    trajectory: Trajectory = Field(
+    trajectory: TrajectoryInput = Field(
         ..., description="the pose path; its timing is the shape the unscheduled method scales"
     )
     robot: RobotSpec = Field(default_factory=dict, description=ROBOT_DESCRIPTION)
@@ -70,6 +71,12 @@ class MinimumCycleTimeRequest(RequestModel):
     units: Units = Field(default_factory=Units)
     meta: BodyMeta = None
     cos_beta_max: float = Field(COS_BETA_MAX, gt=0.0, lt=1.0, description="singularity margin")
+    forearm_sin_min: float = Field(
+        FOREARM_SIN_MIN,
+        gt=0.0,
+        lt=1.0,
+        description="parallel-singularity margin: forearms within it of horizontal are rejected",
+    )
     torque_limit: MotorLimits = Field(
         None, description="motor torque limit (N*m), one for all or one per motor; default "
         "robot.tau_max (10 N*m)",

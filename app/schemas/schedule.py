@@ -23,11 +23,13 @@ from .common import (
     RequestModel,
     RobotSpec,
     Trajectory,
+    TrajectoryInput,
     Units,
     Vec4,
     Vec6,
     signature_defaults,
 )
+from .setpoints import AxisLimits, AxisLimitsCheck, Output, SetpointsPage
 
 __all__ = [
     "SCHEDULE_DEFAULTS",
@@ -39,8 +41,10 @@ __all__ = [
     "Peaks",
     "Rms",
     "RmsStats",
+    "ScheduleOptions",
     "ScheduleRequest",
     "ScheduleResponse",
+    "ScheduleSetpoints",
     "ScheduleSummary",
 ]
 
@@ -51,10 +55,10 @@ SCHEDULE_DEFAULTS: dict[str, Any] = {
 }
 
 
-class ScheduleRequest(RequestModel):
-    """Body of ``POST /v1/schedule``: a trajectory and the scheduling options."""
+class ScheduleOptions(RequestModel):
+    """A trajectory and the scheduling options (``POST /v1/compare/toppra`` adds its own)."""
 
-    trajectory: Trajectory
+    trajectory: TrajectoryInput
     cycle_time: float | None = Field(
         SCHEDULE_DEFAULTS["cycle_time"],
         gt=0.0,
@@ -110,7 +114,49 @@ class ScheduleRequest(RequestModel):
         lt=1.0,
         description="singularity margin: poses with |cos beta_i| above it are rejected",
     )
+    forearm_sin_min: float = Field(
+        SCHEDULE_DEFAULTS["forearm_sin_min"],
+        gt=0.0,
+        lt=1.0,
+        description="parallel-singularity margin: poses whose forearm is within it of "
+        "horizontal (-D_h,i / l below it) are rejected (reason 'forearm_horizontal')",
+    )
 
+
+class ScheduleRequest(ScheduleOptions):
+    """Body of ``POST /v1/schedule``: a trajectory, the scheduling options and, for a PLC,
+    the fixed-period setpoints (``output``) and the drives' per-axis limits."""
+
+    output: Output | None = Field(
+        None,
+        description="fixed-period motor setpoints of the scheduled motion: the answer's "
+        "'setpoints' (a page of them), or the cam table with Accept: text/csv",
+    )
+    axis_limits: AxisLimits | None = Field(
+        None,
+        description="per-motor velocity, acceleration, jerk and torque limits of the drives: "
+        "the answer's 'axis_limits' checks the original and the scheduled motion against "
+        "them ({} checks the defaults: velocity robot omega_max, torque robot tau_max)",
+    )
+
+
+#: :data:`EXAMPLE_TRAJECTORY` as a motor-axis log: its motor angles (rad, 6 decimals).
+EXAMPLE_MOTORS: dict[str, Any] = {
+    "times": EXAMPLE_TRAJECTORY["times"],
+    "motors": [
+        [23.130502, -23.993388, 247.917938, 134.150814],
+        [25.461068, -23.884871, 245.594822, 134.049748],
+        [36.300303, -30.136213, 234.680304, 140.225808],
+        [50.302602, -44.151894, 220.636482, 154.199966],
+        [56.438963, -55.106111, 214.382609, 165.036671],
+        [56.31186, -57.455264, 214.505242, 167.381352],
+        [56.438963, -55.106111, 214.382609, 165.036671],
+        [50.302602, -44.151894, 220.636482, 154.199966],
+        [36.300303, -30.136213, 234.680304, 140.225808],
+        [25.461068, -23.884871, 245.594822, 134.049748],
+        [23.130502, -23.993388, 247.917938, 134.150814],
+    ],
+}
 
 #: Bodies of ``POST /v1/schedule`` for the docs' "Try it out" (each one a 200; a test posts them).
 SCHEDULE_EXAMPLES: dict[str, dict[str, Any]] = {
@@ -138,6 +184,23 @@ SCHEDULE_EXAMPLES: dict[str, dict[str, Any]] = {
             "payload": 0.5,
             "units": {"length": "m", "angle": "rad"},
         },
+    },
+    "plc": {
+        "summary": "PLC setpoints: 4 ms ticks of the motor angles, axis limits",
+        "description": "include=setpoints for no dense arrays, Accept: text/csv for the cam "
+        "table; the first 50 ticks of 251, 6 decimals, acceleration limit 2000 rad/s^2 per "
+        "motor",
+        "value": {
+            "trajectory": EXAMPLE_TRAJECTORY,
+            "output": {"period": 0.004, "fields": ["psi", "psi_dot"], "decimals": 6, "limit": 50},
+            "axis_limits": {"acceleration": 2000.0, "torque": [8.0, 8.0, 9.0, 9.0]},
+        },
+    },
+    "motors": {
+        "summary": "A motor-axis log instead of poses",
+        "description": "the same cycle as motor angles psi_1L, psi_1R, psi_2L, psi_2R (rad): "
+        "the poses are their forward kinematics",
+        "value": {"trajectory": EXAMPLE_MOTORS},
     },
 }
 
@@ -200,7 +263,17 @@ class ScheduleSummary(BaseModel):
     optimizer: dict[str, Any] | None = Field(
         None, description="'optimal' only: the optimiser's report (pmc_core.optimal_schedule)"
     )
+    axis_limits: AxisLimitsCheck | None = Field(
+        None, description="only when the body gives axis_limits: the per-axis check"
+    )
     meta: Meta
+
+
+class ScheduleSetpoints(ScheduleSummary):
+    """What a PLC executes: ``include=setpoints`` (needs ``output``), the summary and a page
+    of fixed-period setpoints, no dense arrays; ``meta`` as on every answer."""
+
+    setpoints: SetpointsPage
 
 
 class Joints(BaseModel):
@@ -225,3 +298,6 @@ class ScheduleResponse(ScheduleSummary):
         None, description="motor torques before scheduling (N*m); only with basis 'torque'"
     )
     rms: Rms
+    setpoints: SetpointsPage | None = Field(
+        None, description="only when the body gives output: the page of setpoints"
+    )

@@ -27,7 +27,7 @@ from .common import (
     Meta,
     RequestModel,
     RobotSpec,
-    Trajectory,
+    TrajectoryInput,
     Units,
     Vec4,
 )
@@ -126,7 +126,7 @@ class SimulateRequest(RequestModel):
     the controller. LQR defaults: Q = diag(1e6 x4, 1e2 x4) on [sigma_p; sigma_v] ((m/s)^-2),
     R = 1 x4 ((N m)^-2), N = 0; observer poles 3x the dominant closed-loop pole magnitudes."""
 
-    trajectory: Trajectory | None = Field(
+    trajectory: TrajectoryInput | None = Field(
         None, description="desired pose trajectory; exactly one of trajectory and adept"
     )
     adept: AdeptSpec | None = Field(None, description="the Adept cycle at a frequency")

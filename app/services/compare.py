@@ -44,7 +44,9 @@ def compare_request(
     check_samples(trajectory_samples(req.trajectory), max_samples)
     robot = resolve_robot(req.robot, req.payload, store)
     params = robot.params
-    trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
+    trajectory = build_trajectory(
+        req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
+    )
     # a spent compute_limit raises ComputeLimitError: 504 (core.errors)
     comparison = compare_toppra(
         trajectory,

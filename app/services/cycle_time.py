@@ -38,7 +38,9 @@ def run_minimum_cycle_time(
     check_samples(trajectory_samples(req.trajectory), max_samples)
     robot = resolve_robot(req.robot, req.payload, store)
     params = robot.params
-    trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
+    trajectory = build_trajectory(
+        req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
+    )
     r = minimum_cycle_time(
         trajectory, params=params, wrench=optional_array(req.wrench),
         torque_limit=req.torque_limit, velocity_limit=req.velocity_limit,

@@ -19,10 +19,20 @@ from .common import (
     check_samples,
     encode,
     library_points,
+    meta_comment_lines,
     optional_array,
     request_options,
     resolve_robot,
     trajectory_samples,
+)
+from .setpoints import (
+    Media,
+    axis_limits_answer,
+    cam_table,
+    check_request,
+    effective_axis_limits,
+    resample_request,
+    setpoints_page,
 )
 
 __all__ = ["encode_schedule", "run_schedule", "schedule_options", "schedule_request"]
@@ -40,7 +50,9 @@ def schedule_request(
     check_samples(trajectory_samples(req.trajectory), max_samples)
     robot = resolve_robot(req.robot, req.payload, store)
     params = robot.params
-    trajectory = build_trajectory(req.trajectory, req.units, params, req.cos_beta_max)
+    trajectory = build_trajectory(
+        req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
+    )
     result = schedule(
         trajectory,
         critical_points=library_points(req.critical_points),
@@ -55,28 +67,62 @@ def schedule_request(
 
 
 def run_schedule(
-    req: ScheduleRequest, *, max_samples: int, store: RobotStore, summary: bool = False
+    req: ScheduleRequest,
+    *,
+    max_samples: int,
+    store: RobotStore,
+    include: str = "full",
+    media: Media = "json",
 ) -> bytes:
-    """The schedule of :func:`schedule_request`, encoded as the JSON answer with ``meta``."""
+    """The schedule of :func:`schedule_request`, encoded as the answer of ``include``
+    (``full``, ``summary`` or ``setpoints``) in ``media``: JSON with ``meta``, or the cam
+    table with the same ``meta`` as ``#`` lines above it.
+
+    With ``output`` the schedule is resampled at fixed ticks (``setpoints``, the cam table,
+    and where ``axis_limits`` is checked); ``axis_limits`` adds the per-axis check.
+    """
     started = time.perf_counter()
+    check_request(req, include=include, media=media)
     result, robot = schedule_request(req, max_samples=max_samples, store=store)
-    answer = encode_schedule(result, req, summary=summary)
+    sp = None
+    if req.output is not None:
+        sp = resample_request(result, req, max_samples=max_samples)
+        if media == "csv":
+            table = cam_table(sp, req)
+            meta = build_meta(robot, schedule_options(req, result), started=started)
+            return meta_comment_lines(meta) + table
+    answer = encode_schedule(result, req, summary=include != "full")
+    if sp is not None and include != "summary":
+        answer["setpoints"] = setpoints_page(sp, req)
+    if req.axis_limits is not None:
+        pair = None
+        if sp is not None:
+            pair = (resample_request(result, req, max_samples=max_samples, original=True), sp)
+        answer["axis_limits"] = axis_limits_answer(result, req, pair)
     answer["meta"] = build_meta(robot, schedule_options(req, result), started=started)
     return encode(answer)
 
 
 def schedule_options(req: ScheduleRequest, result: ScheduleResult) -> dict[str, Any]:
     """``meta.options`` of a schedule: the body's options with what their defaults stood for
-    (the automatic rule's gain for the basis, the cycle time, the critical-point method)."""
+    (the automatic rule's gain for the basis, the cycle time, the critical-point method, the
+    axis limits that default to the robot's ``omega_max`` and ``tau_max``). ``output`` is
+    the body's as given (its defaults filled in)."""
     points = req.critical_points
     gain = req.gain if req.gain is not None else (
         AUTO_GAIN_TORQUE if req.basis == "torque" else AUTO_GAIN
     )  # fmt: skip
+    resolved: dict[str, Any] = {}
+    if req.axis_limits is not None:
+        resolved["axis_limits"] = effective_axis_limits(
+            req.axis_limits, result.trajectory.params, req.units.angle
+        )
     return request_options(
         req,
         gain=gain if points == "auto" else req.gain,
         cycle_time=float(result.times[-1] - result.times[0]),
         critical_point_method=points if isinstance(points, str) else "explicit",
+        **resolved,
     )
 
 
