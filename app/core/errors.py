@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import logging
+from collections.abc import Mapping
 from dataclasses import fields
 from typing import Any
 
@@ -29,6 +30,7 @@ from pmc_core import PmcError, PMCParameters
 from .context import current_request
 
 __all__ = [
+    "LOG_FIELD_PATHS",
     "ApiError",
     "api_field",
     "error_body",
@@ -36,6 +38,7 @@ __all__ = [
     "install_error_handlers",
     "pmc_error_detail",
     "pmc_status",
+    "relocate",
     "unexpected_error",
     "validation_detail",
 ]
@@ -45,6 +48,15 @@ log = logging.getLogger("app")
 _ROBOT_FIELDS = frozenset(f.name for f in fields(PMCParameters))
 # Library argument names -> where they sit in the request.
 _FIELD_PATHS = {"poses": "trajectory.poses", "times": "trajectory.times", "payload": "payload"}
+#: The same for a motor log (``POST /v1/robots/{name}/identify``): the arguments of
+#: :func:`pmc_core.identify` (``times`` is the log's here, not a trajectory's).
+LOG_FIELD_PATHS = {
+    "times": "log.times",
+    "psi": "log.motors",
+    "torque": "log.torques",
+    "cutoff_hz": "cutoff_hz",
+}
+_SHAPE_FIELDS = frozenset({"trajectory.poses", "log.motors", "log.torques"})
 _HTTP_CODES = {
     400: "bad_request",
     401: "unauthorized",
@@ -88,6 +100,21 @@ def api_field(name: str | None) -> str | None:
     if name in _ROBOT_FIELDS:
         return f"robot.{name}"
     return name
+
+
+def relocate(exc: PmcError, paths: Mapping[str, str]) -> PmcError:
+    """``exc`` with its field (and the message's leading name) moved to the request path
+    ``paths`` gives it, for a route whose body does not use :data:`_FIELD_PATHS`' places:
+    ``psi[12]: NaN or inf`` becomes ``log.motors[12]: NaN or inf``. Raise the result."""
+    name = exc.field
+    if name is None or name not in paths:
+        return exc
+    where = paths[name]
+    exc.field = where
+    if exc.message.startswith(name) and exc.message[len(name) : len(name) + 1] in (":", "["):
+        exc.message = where + exc.message[len(name) :]
+        exc.args = (exc.message,)
+    return exc
 
 
 def error_body(code: str, message: str, detail: dict[str, Any] | None = None) -> dict[str, Any]:
@@ -191,7 +218,7 @@ def _validation_code(detail: dict[str, Any]) -> str:
     t = detail.get("type", "")
     if t == "json_invalid":
         return "invalid_json"
-    if detail.get("field") == "trajectory.poses" and t in ("too_short", "too_long"):
+    if detail.get("field") in _SHAPE_FIELDS and t in ("too_short", "too_long"):
         return "invalid_shape"
     if t == "missing":
         return "missing_field"

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Coroutine, Mapping
-from typing import Any
+from typing import Any, ClassVar
 
 import orjson
 from fastapi import Request, Response
@@ -189,7 +189,9 @@ def _body_value(body: Any, model: type[BaseModel] | None, path: tuple[str, ...])
 
 
 def _agrees(query: str, body: Any) -> bool:
-    if isinstance(body, bool) or body is None:
+    if isinstance(body, bool):
+        return query.lower() == str(body).lower()  # ?store=true beside "store": true
+    if body is None:
         return False
     if isinstance(body, (int, float)):
         try:
@@ -199,15 +201,21 @@ def _agrees(query: str, body: Any) -> bool:
     return query == body
 
 
-def json_body_query(query: Any, body: Any = None, model: type[BaseModel] | None = None) -> None:
+def json_body_query(
+    query: Any,
+    body: Any = None,
+    model: type[BaseModel] | None = None,
+    fields: Mapping[str, tuple[str, ...]] = CSV_BODY_FIELD,
+) -> None:
     """With a JSON body, a query parameter of ``text/csv`` bodies is accepted only when it
     agrees with the body's field (or its default): a 422 naming both when it conflicts, so
-    that a parameter the server does not read is never silently ignored."""
-    for name in sorted(CSV_QUERY):
+    that a parameter the server does not read is never silently ignored. ``fields`` maps
+    the route's CSV query parameters to their places in the JSON body."""
+    for name in sorted(fields):
         if name not in query:
             continue
         values = query.getlist(name) if hasattr(query, "getlist") else [query[name]]
-        path = CSV_BODY_FIELD[name]
+        path = fields[name]
         where = ".".join(path)
         if len(values) > 1:
             raise ApiError(
@@ -246,7 +254,17 @@ def _replayed(request: Request, body: bytes, content_type: bytes | None) -> Requ
 
 class CsvOrJSONRoute(FastJSONRoute):
     """JSON bodies as :class:`FastJSONRoute` parses them; a ``text/csv`` body becomes the same
-    JSON body (:func:`csv_body`) before validation, so both take one path from there."""
+    JSON body (:func:`csv_body`) before validation, so both take one path from there.
+
+    A subclass for another CSV format sets :attr:`csv_fields` (its query parameters and
+    where each sits in the JSON body) and overrides :meth:`csv_document`."""
+
+    csv_fields: ClassVar[Mapping[str, tuple[str, ...]]] = CSV_BODY_FIELD
+
+    @staticmethod
+    def csv_document(data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
+        """The JSON body of a ``text/csv`` request (blocking: run in the thread pool)."""
+        return csv_body(data, query)
 
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         handler = super().get_route_handler()
@@ -256,11 +274,12 @@ class CsvOrJSONRoute(FastJSONRoute):
             if isinstance(annotation, type) and issubclass(annotation, BaseModel)
             else None
         )  # the body model: its defaults are what a query value must agree with
+        fields, document = self.csv_fields, self.csv_document
 
         async def csv_or_json_handler(request: Request) -> Response:
             ctype = request.headers.get("content-type", "").split(";")[0].strip().lower()
             if ctype != "text/csv":
-                if not CSV_QUERY.intersection(request.query_params):
+                if not any(name in request.query_params for name in fields):
                     return await handler(request)
                 data = await request.body()
                 try:
@@ -271,9 +290,9 @@ class CsvOrJSONRoute(FastJSONRoute):
                     except (ValueError, RecursionError):
                         raw = None  # the handler answers the body's own decode error
                 if raw is not None:
-                    json_body_query(request.query_params, raw, model)
+                    json_body_query(request.query_params, raw, model, fields)
                 return await handler(_replayed(request, data, None))
-            doc = await run_in_threadpool(csv_body, await request.body(), request.query_params)
+            doc = await run_in_threadpool(document, await request.body(), request.query_params)
             payload = orjson.dumps(doc, option=orjson.OPT_SERIALIZE_NUMPY)
             return await handler(_replayed(request, payload, b"application/json"))
 

@@ -1,5 +1,8 @@
 """``/v1/robots``: the built-in ``default`` and the stored, revisioned robot profiles.
 
+``POST /v1/robots/{name}/identify`` identifies a robot from a motor log (JSON or text/csv),
+with the profile as the prior, and may store the result as its next revision.
+
 A profile is a named robot (``PUT /v1/robots/cell-7``); each PUT stores a new immutable
 revision 1, 2, ...; a body's ``robot`` names it (``"cell-7"``, ``"cell-7@3"``). Each answer
 of one revision carries ``ETag: "<name>@<revision>"``; ``If-Match`` with another one is 412.
@@ -13,8 +16,11 @@ from fastapi import APIRouter, Body, Header, Path
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
+from ..core.deps import SettingsDep
+from ..core.log_csv import LOG_CSV_OPENAPI, LogCsvOrJSONRoute
 from ..core.routing import FastJSONRoute
 from ..schemas.common import ErrorBody
+from ..schemas.identify import IDENTIFY_EXAMPLES, IdentifyRequest, IdentifyResponse
 from ..schemas.robots import (
     EXAMPLE_PROFILE,
     RobotList,
@@ -22,7 +28,8 @@ from ..schemas.robots import (
     RobotProfile,
     RobotProfileBody,
 )
-from ..services.common import encode
+from ..services.common import encode, release_task
+from ..services.identify import run_identify
 from ..services.robots import (
     default_answer,
     delete_robot,
@@ -230,3 +237,72 @@ async def get_robot_revision_route(
     """A revision never changes; deleted names keep theirs. ``default`` has none (404)."""
     p = await run_in_threadpool(get_revision, store, name, revision)
     return _profile(p, headers={"Cache-Control": "public, max-age=31536000, immutable"})
+
+
+async def identify_robot_route(
+    name: NamePath,
+    body: Annotated[IdentifyRequest, Body(openapi_examples=IDENTIFY_EXAMPLES)],
+    settings: SettingsDep,
+    store: StoreDep,
+    if_match: IfMatch = None,
+) -> Response:
+    """The base parameters of the 11-body model (docs/model.md section 3.5) from a motion
+    logged at a fixed period (motor angles and measured motor torques; record
+    ``GET /v1/trajectories/excitation`` on the robot), by ``pmc_core.identify`` with the
+    profile's latest revision as the prior (``default`` allowed): its geometry is taken as
+    known and its values keep what the log cannot tell apart. ``meta.robot`` names the prior.
+
+    With ``store: true`` the identified full parameter set becomes the profile's next
+    revision (201, ``ETag``, ``Location``, ``stored``); ``If-Match`` as for
+    ``PUT /v1/robots/{name}`` (412 and nothing stored when stale).
+
+    The body may also be ``text/csv`` (header ``t,psi1,psi2,psi3,psi4,tau1,tau2,tau3,tau4``),
+    with ``angle_unit``, ``cutoff_hz`` and ``store`` in the query; its errors name the line.
+    """
+    content, saved = await run_in_threadpool(
+        run_identify,
+        body,
+        name,
+        store=store,
+        max_samples=settings.max_samples,
+        if_match=if_match,
+    )
+    background = release_task(len(body.log.times))
+    if saved is None:
+        return Response(content, media_type="application/json", background=background)
+    headers = {"ETag": saved.etag, "Location": f"/v1/robots/{name}/revisions/{saved.revision}"}
+    return Response(
+        content,
+        status_code=201,
+        media_type="application/json",
+        headers=headers,
+        background=background,
+    )
+
+
+router.add_api_route(
+    "/{name}/identify",
+    identify_robot_route,
+    methods=["POST"],
+    operation_id="identify_robot",
+    summary="Identify a robot's parameters from a motor log",
+    response_model=IdentifyResponse,
+    responses={
+        200: {"description": "the identification (store: false)"},
+        201: {
+            "description": "the identification, stored as the profile's next revision",
+            "headers": {
+                **_ETAG,
+                "Location": {"description": "the new revision", "schema": {"type": "string"}},
+            },
+        },
+        404: _E404,
+        409: {"model": ErrorBody, "description": "store: true on the read-only 'default'"},
+        412: _E412,
+        413: {"model": ErrorBody, "description": "body or sample count over the limit"},
+        422: {"model": ErrorBody, "description": "invalid log (field and sample) or option"},
+        503: _E503,
+    },
+    openapi_extra=LOG_CSV_OPENAPI,
+    route_class_override=LogCsvOrJSONRoute,  # a JSON body or a text/csv motor log
+)

@@ -7,13 +7,16 @@ from typing import Any
 from pydantic import BaseModel
 
 from pmc_core import adept_cycle
+from pmc_core.identification.excitation import excitation_trajectory
 
 from .common import Trajectory, Units, signature_defaults
 
-__all__ = ["ADEPT_DEFAULTS", "AdeptResponse"]
+__all__ = ["ADEPT_DEFAULTS", "EXCITATION_DEFAULTS", "AdeptResponse"]
 
 #: Defaults of :func:`pmc_core.adept_cycle`.
 ADEPT_DEFAULTS: dict[str, Any] = signature_defaults(adept_cycle)
+#: Defaults of :func:`pmc_core.excitation_trajectory` (duration, period).
+EXCITATION_DEFAULTS: dict[str, Any] = signature_defaults(excitation_trajectory)
 
 
 class AdeptResponse(BaseModel):
