@@ -100,7 +100,11 @@ def test_every_body_example_of_every_operation_answers(client):
             if media is None:
                 continue
             assert media.get("examples"), f"{method} {path}: no example body"
-            url = path.replace("{name}", "try-it-example")  # a name nobody stored
+            # a name nobody stored; identify reads the profile, so it takes the path's own
+            # example, the built-in `default` ("Try it out" sends it too)
+            url = path.replace(
+                "{name}", "default" if path.endswith("/identify") else "try-it-example"
+            )
             # the read-only built-in robot's PUT documents its 409 as its only answer
             ok = {int(s) for s in op["responses"] if s.startswith("2")} or {409}
             for name, ex in media["examples"].items():

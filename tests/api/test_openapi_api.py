@@ -19,6 +19,8 @@ OPERATIONS = {
     ("put", "/v1/robots/{name}"): "put_robot",
     ("delete", "/v1/robots/{name}"): "delete_robot",
     ("get", "/v1/robots/{name}/revisions/{revision}"): "get_robot_revision",
+    ("post", "/v1/robots/{name}/identify"): "identify_robot",
+    ("get", "/v1/trajectories/excitation"): "get_excitation_trajectory",
     ("get", "/healthz"): "get_health",
     ("get", "/readyz"): "get_readiness",
     ("get", "/metrics"): "get_metrics",

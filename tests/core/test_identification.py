@@ -9,6 +9,7 @@ and the excitation motion against the workspace checks and the motor limits.
 import numpy as np
 import pytest
 import scipy.linalg
+from _identification import log_of, random_robot
 from _workspace import workspace_poses
 
 from pmc_core import (
@@ -32,16 +33,6 @@ from pmc_core.identification.excitation import (
     workspace_margins,
 )
 from pmc_core.identification.regressor import base_matrix, base_vector
-
-#: The inertial and friction parameters (geometry, g and the limits are known).
-INERTIAL = ("J_screw", "m_arm", "c_arm", "I_arm", "m_forearm", "m_nut", "m_pm", "I_pm", "b_motor")
-
-
-def random_robot(rng, spread=0.5, payload=0.75):
-    """Every inertial parameter within +-spread of the default, a payload in [0, payload] kg."""
-    d = PMCParameters().to_dict()
-    changes = {n: d[n] * rng.uniform(1 - spread, 1 + spread) for n in INERTIAL}
-    return PMCParameters(**{**d, **changes, "payload": rng.uniform(0.0, payload)})
 
 
 def random_state(n, seed):
@@ -129,13 +120,6 @@ def test_parameters_from_base_keeps_the_named_members():
     # a mass at C smaller than the stated payload: not physical, the prior's m_pm kept
     Q, bad = parameters_from_base({"m_C": 0.1}, prior.replace(payload=1.0))
     assert bad == ("m_C",) and Q.m_pm == prior.m_pm
-
-
-def log_of(tr, P, rng=None, noise=0.0, wrench=None):
-    tau = motor_torques(tr, params=P, wrench=wrench)
-    if rng is not None:
-        tau = tau + noise * np.abs(tau).max() * rng.normal(size=tau.shape)
-    return tr.times, tr.joints.psi, tau
 
 
 @pytest.fixture(scope="module")
