@@ -17,7 +17,7 @@ from __future__ import annotations
 import json
 import typing
 from collections.abc import Callable, Coroutine, Mapping
-from typing import Any
+from typing import Any, ClassVar
 
 import orjson
 from fastapi import Request, Response
@@ -270,7 +270,9 @@ def _body_value(body: Any, model: type[BaseModel] | None, path: tuple[str, ...])
 
 
 def _agrees(query: str, body: Any) -> bool:
-    if isinstance(body, bool) or body is None:
+    if isinstance(body, bool):
+        return query.lower() == str(body).lower()  # ?store=true beside "store": true
+    if body is None:
         return False
     if isinstance(body, (int, float)):
         try:
@@ -282,14 +284,20 @@ def _agrees(query: str, body: Any) -> bool:
     return query == body
 
 
-def json_body_query(query: Any, body: Any = None, model: type[BaseModel] | None = None) -> None:
+def json_body_query(
+    query: Any,
+    body: Any = None,
+    model: type[BaseModel] | None = None,
+    fields: Mapping[str, tuple[str, ...]] = CSV_BODY_FIELD,
+) -> None:
     """With a JSON body, a query parameter of ``text/csv`` bodies is accepted only when it
     agrees with the body's field (or its default): a 422 naming both when it conflicts, so
-    that a parameter the server does not read is never silently ignored."""
-    for name in sorted(CSV_QUERY):
+    that a parameter the server does not read is never silently ignored. ``fields`` maps
+    the route's CSV query parameters to their places in the JSON body."""
+    for name in sorted(fields):
         if name not in query:
             continue
-        path = CSV_BODY_FIELD[name]
+        path = fields[name]
         if model is not None and path[0] not in model.model_fields:
             continue  # not a parameter of this route (output.* beside a compare body)
         values = query.getlist(name) if hasattr(query, "getlist") else [query[name]]
@@ -331,7 +339,19 @@ def _replayed(request: Request, body: bytes, content_type: bytes | None) -> Requ
 
 class CsvOrJSONRoute(FastJSONRoute):
     """JSON bodies as :class:`FastJSONRoute` parses them; a ``text/csv`` body becomes the same
-    JSON body (:func:`csv_body`) before validation, so both take one path from there."""
+    JSON body (:func:`csv_body`) before validation, so both take one path from there.
+
+    A subclass for another CSV format sets :attr:`csv_fields` (its query parameters and
+    where each sits in the JSON body) and overrides :meth:`csv_document`."""
+
+    csv_fields: ClassVar[Mapping[str, tuple[str, ...]]] = CSV_BODY_FIELD
+
+    #: the body has ``output`` (``/v1/schedule``): the query may carry its fields too
+    csv_output: bool = False
+
+    def csv_document(self, data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
+        """The JSON body of a ``text/csv`` request (blocking: run in the thread pool)."""
+        return csv_body(data, query, output=self.csv_output)
 
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         handler = super().get_route_handler()
@@ -341,12 +361,13 @@ class CsvOrJSONRoute(FastJSONRoute):
             if isinstance(annotation, type) and issubclass(annotation, BaseModel)
             else None
         )  # the body model: its defaults are what a query value must agree with
-        output = model is not None and "output" in model.model_fields
+        self.csv_output = model is not None and "output" in model.model_fields
+        fields, document = self.csv_fields, self.csv_document
 
         async def csv_or_json_handler(request: Request) -> Response:
             ctype = request.headers.get("content-type", "").split(";")[0].strip().lower()
             if ctype != "text/csv":
-                if not CSV_QUERY.intersection(request.query_params):
+                if not any(name in request.query_params for name in fields):
                     return await handler(request)
                 data = await request.body()
                 try:
@@ -357,11 +378,9 @@ class CsvOrJSONRoute(FastJSONRoute):
                     except (ValueError, RecursionError):
                         raw = None  # the handler answers the body's own decode error
                 if raw is not None:
-                    json_body_query(request.query_params, raw, model)
+                    json_body_query(request.query_params, raw, model, fields)
                 return await handler(_replayed(request, data, None))
-            doc = await run_in_threadpool(
-                csv_body, await request.body(), request.query_params, output=output
-            )
+            doc = await run_in_threadpool(document, await request.body(), request.query_params)
             payload = orjson.dumps(doc, option=orjson.OPT_SERIALIZE_NUMPY)
             return await handler(_replayed(request, payload, b"application/json"))
 
