@@ -220,7 +220,7 @@ def _finished(url: str) -> int:
     """Requests to /v1/schedule the worker has finished (any status), from /metrics."""
     text = httpx.get(f"{url}/metrics", timeout=10).text
     return sum(
-        int(line.rsplit(" ", 1)[1])
+        int(float(line.rsplit(" ", 1)[1]))  # prometheus_client writes counts as 50.0
         for line in text.splitlines()
         if line.startswith("pmc_http_requests_total") and '"/v1/schedule"' in line
     )

@@ -45,7 +45,13 @@ async def swagger_ui(request: Request) -> HTMLResponse:
         swagger_css_url=f"{root}{ASSETS_PREFIX}/swagger-ui.css",
         swagger_favicon_url=f"{root}{ASSETS_PREFIX}/favicon.png",
         oauth2_redirect_url=f"{root}/docs/oauth2-redirect",
-        swagger_ui_parameters={"validatorUrl": None, "tryItOutEnabled": True},
+        # no syntax highlighting of answers: it froze the page for minutes on the 0.1-1 MB
+        # answers a schedule or a motion is
+        swagger_ui_parameters={
+            "validatorUrl": None,
+            "tryItOutEnabled": True,
+            "syntaxHighlight": False,
+        },
     )
 
 

@@ -73,6 +73,9 @@ async def get_excitation_trajectory(
             allow_inf_nan=False,
             description="length of the motion (s), >= 1 s; the 0.5 Hz fundamental is "
             "rounded to a whole number of periods in it",
+            # "Try it out" asks for a short motion (the default's 10 001 samples are a
+            # 0.7 MB answer for the docs page to render)
+            openapi_examples={"short": {"summary": "2 s", "value": 2.0}},
         ),
     ] = EXCITATION_DEFAULTS["duration"],
     period: Annotated[
@@ -81,6 +84,7 @@ async def get_excitation_trajectory(
             gt=0.0,
             allow_inf_nan=False,
             description="sampling period (s): the period the drives log at",
+            openapi_examples={"docs": {"summary": "10 ms", "value": 0.01}},
         ),
     ] = EXCITATION_DEFAULTS["period"],
 ) -> Response:

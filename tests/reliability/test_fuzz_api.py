@@ -33,7 +33,10 @@ pytestmark = pytest.mark.slow
 HOOKS = Path(__file__).with_name("st_hooks.py")
 SEED = 20261214
 #: Cases per operation of each run (the coverage phase adds its boundary cases on top).
-MAX_EXAMPLES = {"all": 50, "valid": 10}
+MAX_EXAMPLES = {"all": 50, "valid": 10, "identify": 5}
+#: The identification takes a log of at least 100 samples (three arrays, minItems 100):
+#: generating valid ones is slow, so it gets a run of its own with fewer cases.
+IDENTIFY = "identify_robot"
 CHECKS = "all"
 EXCLUDE = "positive_data_acceptance,not_a_server_error"
 VALID_CHECKS = (
@@ -69,9 +72,14 @@ def schemathesis_cmd(url: str, mode: str, report_dir: Path) -> list[str]:
         "--report-dir",
         str(report_dir),
     ]
+    if mode == "identify":
+        cmd += ["--include-operation-id", IDENTIFY, "--mode", "all", "--checks", CHECKS,
+                "--exclude-checks", EXCLUDE]  # fmt: skip
+    else:
+        cmd += ["--exclude-operation-id", IDENTIFY]
     if mode == "all":
         cmd += ["--mode", "all", "--checks", CHECKS, "--exclude-checks", EXCLUDE]
-    else:
+    elif mode == "valid":
         cmd += ["--mode", "positive", "--checks", VALID_CHECKS]
     return cmd
 
@@ -96,7 +104,7 @@ def run(url: str, mode: str, tmp: Path) -> tuple[subprocess.CompletedProcess[str
 def test_fuzz_every_v1_operation(served, tmp_path):
     srv = served(PMC_API_KEY=API_KEY)
     t0 = time.monotonic()
-    results = {mode: run(srv.url, mode, tmp_path) for mode in ("all", "valid")}
+    results = {mode: run(srv.url, mode, tmp_path) for mode in ("all", "valid", "identify")}
     wall = time.monotonic() - t0
     statuses: collections.Counter[str] = collections.Counter()
     ops: set[str] = set()
@@ -132,3 +140,4 @@ def test_fuzz_every_v1_operation(served, tmp_path):
         "POST /v1/simulate",
         "POST /v1/compare/toppra",
     } <= spec_ops, sorted(ops)
+    assert any("/identify" in op for op in ops), sorted(ops)

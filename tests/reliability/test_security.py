@@ -130,7 +130,8 @@ def test_an_unexpected_error_leaks_nothing(make_client):
     assert r.json() == {
         "code": "internal_error",
         "message": "internal server error; the error was logged",
-        "detail": {},
+        # only the request's id, by which the logged traceback is found
+        "detail": {"request_id": r.headers["x-request-id"]},
     }
     assert "secret" not in r.text and not leaks(r.text)
 
