@@ -39,7 +39,11 @@ from .schemas.common import ErrorBody
 from .services.health import warm_up
 from .store import RobotStore
 
-__all__ = ["create_app"]
+__all__ = ["GC_YOUNG", "create_app"]
+
+#: Allocations (less deallocations) of tracked objects between two collections of the
+#: youngest generation in a worker (CPython's default: 700); see :func:`_lifespan`.
+GC_YOUNG = 50_000
 
 DESCRIPTION = """\
 Velocity scheduling of the Peppermill Carrier (PMC): POST a pose trajectory, get a re-timed
@@ -67,6 +71,14 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
     # objects (a 25 ms pause, the p99 latency otherwise).
     gc.collect()
     gc.freeze()
+    # A 1001-sample body is ~1000 lists (orjson's, until the arrays replace them): at the
+    # default threshold (700) the youngest generation was collected 1-2 times per request,
+    # each time scanning the body's live lists and promoting them into the older
+    # generations, whose collections then scanned them again (~0.2 ms a request). With
+    # room for a whole body, a request's objects are mostly freed (by reference count)
+    # before a collection sees them; cyclic garbage waits at most GC_YOUNG allocations.
+    _, older, oldest = gc.get_threshold()
+    gc.set_threshold(GC_YOUNG, older, oldest)
     for basis, state in app.state.checks.items():
         if state != "ok":
             log.error("warm-up of basis %s %s", basis, state)

@@ -13,15 +13,27 @@ so the ratio is the number to read):
 * the optimal C_t at 1-4 Hz, free and at ``max_jerk_ratio`` 2, against the automatic
   schedule (peak / bound in the note; bench/bench_optimal.py has the same table against
   another tree);
+* ``POST /v1/schedule`` through a real server (:mod:`bench_service`'s raw-socket client,
+  one worker), full answer and ``include=summary``: p50 against the library call alone
+  (``schedule(PoseTrajectory(...))`` of the same samples, in this process); the target is
+  on the difference (<= 1.0 ms full, <= 0.4 ms summary);
+* two workers under Debian's wrk (4 connections, 2 threads, on the same 2 cores), full
+  answer: CPU-milliseconds per request (2 cores / rate) against the library call, the rate
+  and wrk's p99 in the note (target >= 800 req/s, p99 <= 15 ms);
 * then pyinstrument's top entries for ``schedule()``.
 
-More rows (HTTP) go into :data:`ROWS` as functions returning :class:`Row`.
-Run: ``.venv/bin/python bench/bench_perf.py [--no-profile] [--schedule-only]``
+More rows go into :data:`ROWS` as functions returning :class:`Row`.
+Run: ``.venv/bin/python bench/bench_perf.py [--no-profile] [--schedule-only] [--http-only]``
 """
 
 from __future__ import annotations
 
+import os
+import re
+import shutil
+import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -133,8 +145,90 @@ def optimal_rows() -> list[Row]:
     return rows
 
 
+def _library_p50(repeat: int = 200) -> float:
+    """p50 (s) of the library call a request makes: a new trajectory of the samples."""
+    tr = adept_cycle(1.0, N_SAMPLES)
+    times, poses = tr.times.copy(), tr.poses.copy()
+    out = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        schedule(PoseTrajectory(times, poses))
+        out.append(time.perf_counter() - t0)
+    return float(np.median(out))
+
+
+def http_rows(requests: int = 1000) -> list[Row]:
+    """p50 of ``POST /v1/schedule`` (one worker, raw-socket client) minus the library call,
+    measured alternately so that both see the same load on the machine."""
+    import bench_service as bs
+
+    body = bs.body_of(N_SAMPLES)
+    proc, port = bs.start(workers=1)
+    try:
+        rows = []
+        for query, target in ((b"", "diff <= 1.0 ms"), (b"?include=summary", "diff <= 0.4 ms")):
+            lat, lib = [], []
+            for _ in range(5):  # interleaved: the same background load on both
+                lat.append(bs.latencies(port, b"/v1/schedule" + query, body, requests // 5))
+                lib.append(_library_p50(requests // 25))
+            p50 = 1e3 * float(np.median(np.concatenate(lat)))
+            base = 1e3 * float(np.median(lib))
+            p99 = 1e3 * float(np.percentile(np.concatenate(lat), 99))
+            what = "full" if not query else "include=summary"
+            note = f"diff {p50 - base:.2f} ms, p99 {p99:.2f} ms"
+            rows.append(
+                Row(f"POST /v1/schedule {what}, p50, 1 worker", p50, "library call", base,
+                    target, note)
+            )  # fmt: skip
+        return rows
+    finally:
+        bs.stop(proc)
+
+
+_WRK_LATENCY = re.compile(r"^\s*(50|99)%\s+([\d.]+)(us|ms|s)\s*$", re.M)
+
+
+def wrk_rows(seconds: float = 8.0) -> list[Row]:
+    """Two workers, Debian's wrk with 4 connections (2 threads) posting the body."""
+    import bench_service as bs
+
+    wrk = shutil.which("wrk") or "/usr/bin/wrk"
+    if not os.path.exists(wrk):
+        return [Row("wrk: not installed", float("nan"), "-", float("nan"), "-")]
+    with tempfile.TemporaryDirectory() as tmp:
+        data = os.path.join(tmp, "body.json")
+        with open(data, "wb") as f:
+            f.write(bs.body_of(N_SAMPLES))
+        script = os.path.join(tmp, "post.lua")
+        with open(script, "w") as f:
+            f.write(
+                'wrk.method = "POST"\nwrk.headers["Content-Type"] = "application/json"\n'
+                f'local f = io.open("{data}", "rb")\nwrk.body = f:read("*a")\nf:close()\n'
+            )
+        proc, port = bs.start(workers=2)
+        try:
+            url = f"http://127.0.0.1:{port}/v1/schedule"
+            cmd = [wrk, "-t2", "-c4", "-d2s", "-s", script, url]
+            subprocess.run(cmd, capture_output=True, check=True)  # warm-up
+            cmd[3] = f"-d{seconds:g}s"
+            out = subprocess.run([*cmd, "--latency"], capture_output=True, text=True, check=True)
+        finally:
+            bs.stop(proc)
+    rate = float(re.search(r"Requests/sec:\s+([\d.]+)", out.stdout).group(1))  # type: ignore[union-attr]
+    scale = {"us": 1e-3, "ms": 1.0, "s": 1e3}
+    lat = {q: float(v) * scale[u] for q, v, u in _WRK_LATENCY.findall(out.stdout)}
+    base = 1e3 * _library_p50()
+    errors = re.search(r"Non-2xx or 3xx responses: (\d+)", out.stdout)
+    p50, p99 = lat.get("50", float("nan")), lat.get("99", float("nan"))
+    note = f"{rate:.0f} req/s, p50 {p50:.1f} ms, p99 {p99:.1f} ms"
+    if errors:
+        note += f", {errors.group(1)} non-2xx"
+    return [Row("2 workers, wrk -c4, full: CPU ms/request", 2e3 / rate, "library call", base,
+                ">= 800 req/s, p99 <= 15 ms", note)]  # fmt: skip
+
+
 #: The rows of the table, in order (others add theirs here).
-ROWS: list[Callable[[], list[Row]]] = [schedule_rows, bound_rows, optimal_rows]
+ROWS: list[Callable[[], list[Row]]] = [schedule_rows, bound_rows, optimal_rows, http_rows, wrk_rows]
 
 
 def profile_schedule(top: int = 10) -> str:
@@ -156,6 +250,8 @@ def main() -> None:
     schedule(adept_cycle(1.0, N_SAMPLES))  # warm imports
     print(f"{'what':<40} {'ms':>9} {'baseline':<15} {'ms':>9} {'ratio':>7}  target / note")
     rows = [schedule_rows] if "--schedule-only" in sys.argv else ROWS
+    if "--http-only" in sys.argv:
+        rows = [http_rows, wrk_rows]
     for make in rows:
         for r in make():
             print(
@@ -169,4 +265,5 @@ def main() -> None:
 
 if __name__ == "__main__":
     np.seterr(all="ignore")
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # bench_service
     main()

@@ -35,6 +35,7 @@ from pmc_core.io.csv import (
 )
 from pmc_core.units import ANGLE_TO_RAD, LENGTH_TO_M, pose_scale
 
+from .arrays import parse_arrays
 from .errors import ApiError
 
 __all__ = [
@@ -53,6 +54,9 @@ __all__ = [
 
 
 class _FastJSONRequest(Request):
+    #: ``trajectory`` fields parsed straight into arrays (:mod:`app.core.arrays`), if any
+    arrays: Mapping[str, int | None] | None = None
+
     async def json(self) -> Any:
         if not hasattr(self, "_json"):
             body = await self.body()
@@ -65,15 +69,32 @@ class _FastJSONRequest(Request):
                     raise
                 except (ValueError, RecursionError):  # not UTF-8, too deep, int too long
                     raise strict from None  # orjson's message says why
+            else:
+                if self.arrays is not None:
+                    parse_arrays(self._json, self.arrays)
         return self._json
+
+
+def _parsed_arrays(annotation: Any) -> Mapping[str, int | None] | None:
+    """The fields of the body's ``trajectory`` that parse into arrays: its model's
+    ``parsed_arrays`` (:class:`app.schemas.common.TrajectoryInput`), else None."""
+    model = _submodel(annotation)
+    field = model.model_fields.get("trajectory") if model is not None else None
+    sub = _submodel(field.annotation) if field is not None else None
+    arrays = getattr(sub, "parsed_arrays", None)
+    return arrays if isinstance(arrays, Mapping) else None
 
 
 class FastJSONRoute(APIRoute):
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         handler = super().get_route_handler()
+        annotation = self.body_field.field_info.annotation if self.body_field else None
+        request_class = type(
+            "_BodyRequest", (_FastJSONRequest,), {"arrays": _parsed_arrays(annotation)}
+        )
 
         async def fast_json_handler(request: Request) -> Response:
-            return await handler(_FastJSONRequest(request.scope, request.receive))
+            return await handler(request_class(request.scope, request.receive))
 
         return fast_json_handler
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Body, Header, Query
@@ -19,7 +20,7 @@ from ..schemas.schedule import (
     ScheduleSummary,
 )
 from ..services.common import release_task
-from ..services.schedule import run_schedule
+from ..services.schedule import run_schedule, runs_inline
 from ..services.setpoints import CSV_MEDIA, choose_media
 from ..store import StoreDep
 
@@ -97,7 +98,7 @@ async def schedule_trajectory(
     query; its errors name the CSV line.
     """
     media = choose_media(accept, has_output=body.output is not None)
-    content = await run_in_threadpool(
+    run = functools.partial(
         run_schedule,
         body,
         max_samples=settings.max_samples,
@@ -105,6 +106,7 @@ async def schedule_trajectory(
         include=include,
         media=media,
     )
+    content = run() if runs_inline(body) else await run_in_threadpool(run)
     return Response(
         content,
         media_type=CSV_MEDIA if media == "csv" else "application/json",

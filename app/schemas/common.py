@@ -11,7 +11,7 @@ the light functions the app imports anyway (:func:`pmc_core.schedule`,
 from __future__ import annotations
 
 import inspect
-from typing import Annotated, Any
+from typing import Annotated, Any, ClassVar
 
 from pydantic import (
     BaseModel,
@@ -22,6 +22,7 @@ from pydantic import (
     StringConstraints,
     Tag,
     ValidationInfo,
+    WrapValidator,
     field_validator,
 )
 from pydantic_core import PydanticCustomError
@@ -30,6 +31,7 @@ from pmc_core.defaults import MIN_SAMPLES
 from pmc_core.scheduling import Basis
 from pmc_core.units import AngleUnit, LengthUnit
 
+from ..core.arrays import keep_array
 from ..store import NAME_PATTERN, REF_PATTERN
 
 __all__ = [
@@ -182,20 +184,27 @@ class Trajectory(RequestModel):
 class TrajectoryInput(RequestModel):
     """A sampled trajectory of a request: poses, or the motor angles a PLC logs."""
 
+    # (not in the docstring, which is the spec's description) From a JSON body, times, poses
+    # and motors are float64 arrays of shape (N,) and (N, 4) when the parser could make them
+    # exactly (app.core.arrays), else the lists the annotations say; the services take either.
+
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [EXAMPLE_TRAJECTORY]})
 
-    times: list[float] = Field(
+    #: the fields the JSON route parses straight into arrays, with their row lengths
+    parsed_arrays: ClassVar[dict[str, int | None]] = {"times": None, "poses": 4, "motors": 4}
+
+    times: Annotated[list[float], WrapValidator(keep_array(None))] = Field(
         ...,
         description="strictly increasing sample times (s), N >= 5",
         json_schema_extra={"minItems": MIN_SAMPLES},
     )
-    poses: list[Vec4] | None = Field(
+    poses: Annotated[list[Vec4] | None, WrapValidator(keep_array(4))] = Field(
         None,
         description="N poses [xc, yc, zc, phi] in the request's units (default m, rad); "
         "workspace xc > 0, yc > 0, zc < 0. Exactly one of poses and motors",
         json_schema_extra={"minItems": MIN_SAMPLES},
     )
-    motors: list[Vec4] | None = Field(
+    motors: Annotated[list[Vec4] | None, WrapValidator(keep_array(4))] = Field(
         None,
         validate_default=True,
         description="instead of poses: N motor angles [psi_1L, psi_1R, psi_2L, psi_2R] in the "

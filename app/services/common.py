@@ -176,10 +176,16 @@ def request_options(req: BaseModel | None, **resolved: Any) -> dict[str, Any]:
     equal options."""
     options: dict[str, Any] = {}
     if req is not None:
-        options = req.model_dump(mode="json", exclude=set(_DATA_FIELDS))
-        wrench = options.get("wrench")
-        if isinstance(wrench, list) and wrench and isinstance(wrench[0], list):
-            options["wrench"] = {"per_sample": len(wrench)}
+        wrench = getattr(req, "wrench", None)
+        rows = (
+            len(wrench)
+            if isinstance(wrench, list) and wrench and isinstance(wrench[0], list)
+            else None
+        )
+        exclude = _DATA_FIELDS if rows is None else _DATA_FIELDS | {"wrench"}
+        options = req.model_dump(mode="json", exclude=set(exclude))  # no sample arrays
+        if rows is not None:
+            options["wrench"] = {"per_sample": rows}
     options.update(resolved)
     return dict(sorted(options.items()))
 

@@ -35,7 +35,32 @@ from .setpoints import (
     setpoints_page,
 )
 
-__all__ = ["encode_schedule", "run_schedule", "schedule_options", "schedule_request"]
+__all__ = [
+    "INLINE_SAMPLES",
+    "encode_schedule",
+    "runs_inline",
+    "run_schedule",
+    "schedule_options",
+    "schedule_request",
+]
+
+#: A schedule of at most this many samples is computed on the event loop, not in the thread
+#: pool: at N = 1001 it takes ~2 ms, and the hop to a worker thread and back adds 0.1-0.3 ms
+#: (two thread wake-ups, the GIL handed over twice), 10-20 % of the request.
+INLINE_SAMPLES = 2000
+
+
+def runs_inline(req: ScheduleRequest) -> bool:
+    """Whether :func:`run_schedule` of ``req`` is short enough to run on the event loop:
+    at most :data:`INLINE_SAMPLES` samples, the automatic or explicit critical points (not
+    the optimiser, up to seconds), no stored profile (a database query, which may wait),
+    no setpoints (their tick count is the body's choice)."""
+    return (
+        len(req.trajectory.times) <= INLINE_SAMPLES
+        and req.critical_points != "optimal"
+        and not isinstance(req.robot, str)
+        and req.output is None
+    )
 
 
 def schedule_request(
