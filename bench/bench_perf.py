@@ -37,14 +37,18 @@ import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from pmc_core import PoseTrajectory, adept_cycle, motor_torques, schedule
-from pmc_core.dynamics import inverse_dynamics
-from pmc_core.params import limit_vector
-from pmc_core.topp.bound import min_peak_bound
-from pmc_core.topp.solve import Deadline, build_segments
+BENCH = Path(__file__).resolve().parent
+sys.path[:0] = [str(BENCH.parent), str(BENCH)]  # this tree's pmc_core and app; bench_service
+
+from pmc_core import PoseTrajectory, adept_cycle, motor_torques, schedule  # noqa: E402
+from pmc_core.dynamics import inverse_dynamics  # noqa: E402
+from pmc_core.params import limit_vector  # noqa: E402
+from pmc_core.topp.bound import min_peak_bound  # noqa: E402
+from pmc_core.topp.solve import Deadline, build_segments  # noqa: E402
 
 N_SAMPLES = 1001
 GRIDPOINTS = (200, 1000, 4000)
@@ -258,12 +262,11 @@ def main() -> None:
                 f"{r.what:<40} {r.value_ms:9.3f} {r.baseline:<15} {r.baseline_ms:9.3f} "
                 f"{r.value_ms / r.baseline_ms:6.2f}x  {r.target} {r.note}"
             )
-    if "--no-profile" not in sys.argv:
+    if "--no-profile" not in sys.argv and "--http-only" not in sys.argv:
         print("\npyinstrument, 300 x schedule(new PoseTrajectory), N=1001, torque, auto:")
         print(profile_schedule())
 
 
 if __name__ == "__main__":
     np.seterr(all="ignore")
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # bench_service
     main()
