@@ -129,8 +129,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             CORSMiddleware,
             allow_origins=settings.cors_origin_list,
             allow_methods=["GET", "POST", "PUT", "DELETE"],
-            allow_headers=["Content-Type", "X-API-Key", "If-Match"],
-            expose_headers=["ETag", "Location", "X-Robot"],
+            allow_headers=["Content-Type", "X-API-Key", "If-Match", "X-Request-ID", "traceparent"],
+            expose_headers=["ETag", "Location", "X-Robot", "X-Request-ID"],
         )
     if settings.telemetry:  # outermost: ids and timing cover the 401s and 413s too
         app.add_middleware(

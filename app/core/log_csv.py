@@ -9,6 +9,7 @@ accepted, a conflicting one is a 422 naming both), and its errors name the line.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any, cast
 
@@ -107,7 +108,8 @@ def log_csv_body(data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
     if "cutoff_hz" in query:
         value: Any = query["cutoff_hz"]
         try:
-            value = float(value)
+            number = float(value)
+            value = number if math.isfinite(number) else value  # inf/nan: not null
         except ValueError:
             pass  # the schema's own error names the field
         body["cutoff_hz"] = value

@@ -15,6 +15,7 @@ spreadsheet export): it becomes the same JSON body before validation (:func:`csv
 from __future__ import annotations
 
 import json
+import math
 import typing
 from collections.abc import Callable, Coroutine, Mapping
 from typing import Any, ClassVar
@@ -226,9 +227,12 @@ def _query_value(name: str, value: str) -> Any:
     if name in ("basis", "fields"):
         return [f.strip() for f in value.split(",")] if name == "fields" else value
     try:
-        return float(value) if name in ("period", *CSV_OPTIONS) else int(value)
+        number = float(value) if name in ("period", *CSV_OPTIONS) else int(value)
     except ValueError:
         return value
+    # inf / nan stay strings: the JSON hop would write them as null, i.e. "the default",
+    # and the option would be silently dropped; as strings the schema's error names it
+    return number if math.isfinite(number) else value
 
 
 def csv_body(data: bytes, query: Mapping[str, str], *, output: bool = False) -> dict[str, Any]:

@@ -49,6 +49,13 @@ _IMAGE_RESPONSES: dict[int | str, dict[str, Any]] = {
     503: {"model": ErrorBody, "description": "the robot profile database is unavailable"},
 }
 
+#: The schedule body's examples that have a figure (not those asking for setpoints).
+PLOT_EXAMPLES = {
+    name: example
+    for name, example in SCHEDULE_EXAMPLES.items()
+    if not {"output", "axis_limits"} & set(example["value"])
+}
+
 FormatQuery = Annotated[
     Format | None, Query(description="image format; default: by the Accept header, else png")
 ]
@@ -75,7 +82,7 @@ def _image(data: bytes, fmt: str, robot: RequestRobot) -> Response:
     openapi_extra=CSV_OPENAPI,
 )
 async def plot_schedule(
-    body: Annotated[ScheduleRequest, Body(openapi_examples=SCHEDULE_EXAMPLES)],
+    body: Annotated[ScheduleRequest, Body(openapi_examples=PLOT_EXAMPLES)],
     settings: SettingsDep,
     store: StoreDep,
     kind: Annotated[

@@ -305,7 +305,11 @@ router.add_api_route(
         },
         404: _E404,
         409: {"model": ErrorBody, "description": "store: true on the read-only 'default'"},
-        412: _E412,
+        412: {
+            "model": ErrorBody,
+            "description": "store: true and If-Match is not the latest revision's ETag, or "
+            "(without If-Match) the profile got a new revision while the log was identified",
+        },
         413: {"model": ErrorBody, "description": "body or sample count over the limit"},
         422: {"model": ErrorBody, "description": "invalid log (field and sample) or option"},
         503: _E503,

@@ -102,7 +102,12 @@ def run_identify(
             f"{res.cutoff_hz:.6g} Hz, condition number {res.condition_number:.4g}, "
             f"status {res.status.value})"
         )
-        saved = store.put(name, res.parameters, description=description, if_match=if_match)
+        # without If-Match, the prior's own ETag: a PUT that lands while the log is being
+        # identified is a 412, not silently followed by a revision built on the older prior
+        guard = if_match
+        if guard is None and prior.revision is not None:
+            guard = etag(name, prior.revision)
+        saved = store.put(name, res.parameters, description=description, if_match=guard)
     answer["stored"] = None if saved is None else _stored(saved)
     options = request_options(req, cutoff_hz=res.cutoff_hz)
     answer["meta"] = build_meta(prior, options, started=started)

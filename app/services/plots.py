@@ -87,6 +87,13 @@ def render_schedule(
 ) -> tuple[bytes, RequestRobot]:
     """Schedule as ``POST /v1/schedule`` does, then draw ``kind``; the image and the robot."""
     plots = _plots()
+    for name in ("output", "axis_limits"):  # the figure would silently leave them out
+        if getattr(req, name, None) is not None:
+            raise ApiError(
+                422, "invalid_option",
+                f"{name}: not drawn; POST /v1/schedule answers setpoints and axis limits",
+                {"field": name},
+            )  # fmt: skip
     result, robot = schedule_request(req, max_samples=max_samples, store=store)
     kind = kind or ("torque" if result.torque_original is not None else "acceleration")
     if kind == "torque" and result.torque_original is None:

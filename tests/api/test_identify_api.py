@@ -337,3 +337,25 @@ def test_excitation_sample_limit_before_computing(make_client):
     assert time.perf_counter() - start < 0.5
     r = c.get("/v1/trajectories/excitation?duration=1e300&period=1e-300")
     check_error(r, 413, "too_many_samples")
+
+
+def test_a_put_during_identification_is_not_overwritten(client, log, monkeypatch):
+    """Without If-Match, storing is guarded by the prior's own ETag: a revision PUT while
+    the log is being identified is a 412, not followed by a revision built on the older
+    prior."""
+    import app.services.identify as service
+
+    client.put("/v1/robots/cell-12", json={"parameters": {}})
+    real = service.identify
+
+    def identify_while_someone_puts(*args, **kwargs):
+        result = real(*args, **kwargs)
+        r = client.put("/v1/robots/cell-12", json={"parameters": {"payload": 0.2}})
+        assert r.status_code == 201
+        return result
+
+    monkeypatch.setattr(service, "identify", identify_while_someone_puts)
+    r = post_json(client, URL.format("cell-12"), log_body(*log, store=True))
+    check_error(r, 412, "precondition_failed")
+    latest = client.get("/v1/robots/cell-12").json()
+    assert latest["revision"] == 2 and latest["parameters"]["payload"] == 0.2

@@ -10,6 +10,8 @@ from pmc_core import __version__ as core_version
 
 from .helpers import UNSTABLE_META, stable
 
+#: The example of the robot routes' path is the read-only built-in robot ``default``.
+READ_ONLY_ANSWERS = {("PUT", 409), ("DELETE", 409), ("GET", 404)}
 META_KEYS = {"request_id", "service_version", "library_version", "robot", "options", "computed_ms"}
 
 
@@ -38,7 +40,14 @@ def test_every_json_answer_of_every_operation_carries_meta(client):
             assert "image/" in r.headers["content-type"] or r.status_code == 204, url
             continue
         data = r.json()
-        if r.status_code >= 400:  # the read-only built-in robot: an error body
+        if r.status_code >= 400:
+            # only the read-only built-in robot's documented answers may be errors
+            assert (method, r.status_code) in READ_ONLY_ANSWERS and "default" in url, (
+                method,
+                url,
+                r.status_code,
+                r.text[:300],
+            )
             assert data["detail"]["request_id"] == f"meta-{seen}", url
             continue
         meta = data["meta"]

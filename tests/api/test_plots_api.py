@@ -249,3 +249,23 @@ def test_plot_routes_take_every_field_of_the_json_body(client, route):
         assert without_request_id(plot.json()) == without_request_id(answer.json())
     else:
         assert plot.status_code == 200
+
+
+@pytest.mark.parametrize("query", ["cycle_time=inf", "cycle_time=nan", "gain=inf", "payload=nan"])
+def test_a_non_finite_csv_query_option_is_refused_not_dropped(client, query):
+    """orjson writes inf/nan as null, the option's "default": ?cycle_time=inf with a CSV
+    body answered the default cycle time. Now a 422 naming the option."""
+    r = client.post(
+        f"/v1/schedule?include=summary&{query}",
+        content=_csv(),
+        headers={"content-type": "text/csv"},
+    )
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"]["field"] == query.split("=")[0]
+
+
+@pytest.mark.parametrize("extra", [{"output": {"period": 0.01}}, {"axis_limits": {"torque": 5.0}}])
+def test_the_figure_refuses_what_it_would_not_draw(client, extra):
+    r = client.post("/v1/schedule/plot?format=svg", json={**adept_body(SMALL), **extra})
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"]["field"] == next(iter(extra))

@@ -73,8 +73,10 @@ def schemathesis_cmd(url: str, mode: str, report_dir: Path) -> list[str]:
         str(report_dir),
     ]
     if mode == "identify":
+        # no coverage phase: its negative anyOf cases of the nested log schema crashed
+        # schemathesis 4.32 itself now and then ("AST constructor recursion depth mismatch")
         cmd += ["--include-operation-id", IDENTIFY, "--mode", "all", "--checks", CHECKS,
-                "--exclude-checks", EXCLUDE]  # fmt: skip
+                "--exclude-checks", EXCLUDE, "--phases", "examples,fuzzing"]  # fmt: skip
     else:
         cmd += ["--exclude-operation-id", IDENTIFY]
     if mode == "all":
