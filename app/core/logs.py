@@ -50,7 +50,7 @@ def logging_config(fmt: LogFormat = "text", level: str = "info") -> dict[str, An
     formatter: dict[str, Any]
     if fmt == "json":
         formatter = {
-            "()": "pythonjsonlogger.json.JsonFormatter",
+            "()": "pythonjsonlogger.orjson.OrjsonFormatter",
             "fmt": "%(levelname)s %(name)s %(message)s %(request_id)s",
             "rename_fields": {"levelname": "level", "name": "logger"},
             "timestamp": "time",
