@@ -38,7 +38,9 @@ MAX_EXAMPLES = {"all": 50, "valid": 10, "identify": 5}
 #: generating valid ones is slow, so it gets a run of its own with fewer cases.
 IDENTIFY = "identify_robot"
 CHECKS = "all"
-EXCLUDE = "positive_data_acceptance,not_a_server_error"
+#: use_after_free: a deleted robot's revisions stay readable on purpose (issue 15: an answer
+#: stays traceable to the robot revision it was computed for), which that check calls a bug.
+EXCLUDE = "positive_data_acceptance,not_a_server_error,use_after_free"
 VALID_CHECKS = (
     "status_code_conformance,content_type_conformance,"
     "response_schema_conformance,no_server_error,no_internal_leak"
@@ -104,7 +106,8 @@ def run(url: str, mode: str, tmp: Path) -> tuple[subprocess.CompletedProcess[str
 
 
 def test_fuzz_every_v1_operation(served, tmp_path):
-    srv = served(PMC_API_KEY=API_KEY)
+    # its own robot store: profiles other tests stored in the session's must not steer it
+    srv = served(PMC_API_KEY=API_KEY, PMC_DATA_DIR=str(tmp_path / "data"))
     t0 = time.monotonic()
     results = {mode: run(srv.url, mode, tmp_path) for mode in ("all", "valid", "identify")}
     wall = time.monotonic() - t0
