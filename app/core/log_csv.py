@@ -9,7 +9,6 @@ accepted, a conflicting one is a 422 naming both), and its errors name the line.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Any, cast
 
@@ -20,7 +19,7 @@ from pmc_core.io.csv import LOG_CSV_HEADER, CsvError, parse_log_csv
 from pmc_core.units import ANGLE_TO_RAD, AngleUnit
 
 from .errors import LOG_FIELD_PATHS, relocate
-from .routing import CsvOrJSONRoute
+from .routing import CsvOrJSONRoute, decode_csv, query_number
 
 __all__ = ["LOG_CSV_FIELDS", "LOG_CSV_OPENAPI", "LogCsvOrJSONRoute", "log_csv_body"]
 
@@ -81,10 +80,7 @@ LOG_CSV_OPENAPI: dict[str, Any] = {
 def log_csv_body(data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
     """The JSON body of a ``text/csv`` log: the log from the CSV (checked by the library,
     errors with the line and the body field), the options from the query."""
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source="body") from None
+    text = decode_csv(data)
     angle = query.get("angle_unit", "rad")
     if angle not in ANGLE_TO_RAD:
         raise CsvError(
@@ -106,13 +102,7 @@ def log_csv_body(data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
         "units": {"angle": "rad"},  # parse_log_csv gives radians
     }
     if "cutoff_hz" in query:
-        value: Any = query["cutoff_hz"]
-        try:
-            number = float(value)
-            value = number if math.isfinite(number) else value  # inf/nan: not null
-        except ValueError:
-            pass  # the schema's own error names the field
-        body["cutoff_hz"] = value
+        body["cutoff_hz"] = query_number(query["cutoff_hz"])
     if "store" in query:
         flag = query["store"].lower()
         body["store"] = {"true": True, "false": False}.get(flag, query["store"])

@@ -50,7 +50,9 @@ __all__ = [
     "CsvOrJSONRoute",
     "FastJSONRoute",
     "csv_body",
+    "decode_csv",
     "json_body_query",
+    "query_number",
 ]
 
 
@@ -221,28 +223,37 @@ def _csv_trajectory(text: str, units: Mapping[str, Any]) -> dict[str, Any]:
     return {"times": times, "poses": poses}
 
 
-def _query_value(name: str, value: str) -> Any:
-    """A query string as the JSON body would carry it; unparsable strings stay strings,
-    so that the schema's own error names the field."""
-    if name in ("basis", "fields"):
-        return [f.strip() for f in value.split(",")] if name == "fields" else value
+def query_number(value: str, kind: type[float] | type[int] = float) -> Any:
+    """A numeric query string as the JSON body would carry it. Unparsable strings stay
+    strings, so that the schema's own error names the field; so do inf and nan, which the
+    JSON hop would write as null, i.e. "the default", silently dropping the option."""
     try:
-        number = float(value) if name in ("period", *CSV_OPTIONS) else int(value)
+        number = kind(value)
     except ValueError:
         return value
-    # inf / nan stay strings: the JSON hop would write them as null, i.e. "the default",
-    # and the option would be silently dropped; as strings the schema's error names it
     return number if math.isfinite(number) else value
+
+
+def decode_csv(data: bytes) -> str:
+    """A ``text/csv`` body's text (a BOM dropped); not UTF-8 is a :class:`CsvError`."""
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source="body") from None
+
+
+def _query_value(name: str, value: str) -> Any:
+    """A query string as the JSON body would carry it (:func:`query_number`)."""
+    if name in ("basis", "fields"):
+        return [f.strip() for f in value.split(",")] if name == "fields" else value
+    return query_number(value, float if name in ("period", *CSV_OPTIONS) else int)
 
 
 def csv_body(data: bytes, query: Mapping[str, str], *, output: bool = False) -> dict[str, Any]:
     """The JSON body of a ``text/csv`` request: trajectory from the CSV (checked, errors with
     the line), units and options from the query (``output``: also ``output.<name>`` from
     :data:`CSV_OUTPUT`); critical points 'auto'."""
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source="body") from None
+    text = decode_csv(data)
     units = {
         "length": query.get("length_unit", CSV_DEFAULTS["length_unit"]),
         "angle": query.get("angle_unit", CSV_DEFAULTS["angle_unit"]),

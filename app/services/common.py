@@ -42,7 +42,9 @@ __all__ = [
     "RequestRobot",
     "build_meta",
     "default_robot",
+    "point_method",
     "request_options",
+    "request_trajectory",
     "build_trajectory",
     "check_samples",
     "encode",
@@ -286,6 +288,25 @@ def build_trajectory(
         cos_beta_max=cos_beta_max,
         forearm_sin_min=forearm_sin_min,
     )
+
+
+def request_trajectory(
+    req: Any, *, max_samples: int, store: RobotStore
+) -> tuple[PoseTrajectory, RequestRobot]:
+    """The prologue of every operation that takes ``trajectory``, ``units``, ``robot``,
+    ``payload``, ``cos_beta_max`` and ``forearm_sin_min``: the sample limit, the robot (a
+    stored profile when it is a name) and the validated trajectory in SI units."""
+    check_samples(trajectory_samples(req.trajectory), max_samples)
+    robot = resolve_robot(req.robot, req.payload, store)
+    trajectory = build_trajectory(
+        req.trajectory, req.units, robot.params, req.cos_beta_max, req.forearm_sin_min
+    )
+    return trajectory, robot
+
+
+def point_method(points: str | Sequence[CriticalPoint]) -> str:
+    """``meta.options.critical_point_method``: ``auto``, ``optimal`` or ``explicit``."""
+    return points if isinstance(points, str) else "explicit"
 
 
 def library_points(points: str | Sequence[CriticalPoint]) -> Any:

@@ -14,14 +14,12 @@ from ..store import RobotStore
 from .common import (
     RequestRobot,
     build_meta,
-    build_trajectory,
-    check_samples,
     encode,
     library_points,
     optional_array,
+    point_method,
     request_options,
-    resolve_robot,
-    trajectory_samples,
+    request_trajectory,
 )
 
 if TYPE_CHECKING:
@@ -41,12 +39,8 @@ def compare_request(
     """
     from pmc_core.topp import compare_toppra  # toppra loads here
 
-    check_samples(trajectory_samples(req.trajectory), max_samples)
-    robot = resolve_robot(req.robot, req.payload, store)
+    trajectory, robot = request_trajectory(req, max_samples=max_samples, store=store)
     params = robot.params
-    trajectory = build_trajectory(
-        req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
-    )
     # a spent compute_limit raises ComputeLimitError: 504 (core.errors)
     comparison = compare_toppra(
         trajectory,
@@ -75,7 +69,7 @@ def run_compare(req: CompareToppraRequest, *, max_samples: int, store: RobotStor
     points = req.critical_points
     options = request_options(
         req,
-        critical_point_method=points if isinstance(points, str) else "explicit",
+        critical_point_method=point_method(points),
         torque_limit=r.torque_limit.tolist(),
         velocity_limit=r.velocity_limit.tolist(),
     )

@@ -12,13 +12,10 @@ from ..schemas.cycle_time import MinimumCycleTimeRequest
 from ..store import RobotStore
 from .common import (
     build_meta,
-    build_trajectory,
-    check_samples,
     encode,
     optional_array,
     request_options,
-    resolve_robot,
-    trajectory_samples,
+    request_trajectory,
 )
 
 if TYPE_CHECKING:
@@ -35,12 +32,8 @@ def run_minimum_cycle_time(
     from pmc_core.topp.cycle_time import minimum_cycle_time
 
     started = time.perf_counter()
-    check_samples(trajectory_samples(req.trajectory), max_samples)
-    robot = resolve_robot(req.robot, req.payload, store)
+    trajectory, robot = request_trajectory(req, max_samples=max_samples, store=store)
     params = robot.params
-    trajectory = build_trajectory(
-        req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
-    )
     r = minimum_cycle_time(
         trajectory, params=params, wrench=optional_array(req.wrench),
         torque_limit=req.torque_limit, velocity_limit=req.velocity_limit,

@@ -15,15 +15,13 @@ from ..store import RobotStore
 from .common import (
     RequestRobot,
     build_meta,
-    build_trajectory,
-    check_samples,
     encode,
     library_points,
     meta_comment_lines,
     optional_array,
+    point_method,
     request_options,
-    resolve_robot,
-    trajectory_samples,
+    request_trajectory,
 )
 from .setpoints import (
     Media,
@@ -72,12 +70,7 @@ def schedule_request(
     Shared by ``/v1/schedule`` and ``/v1/schedule/plot``, so the figure of a body is the
     figure of the very schedule the JSON endpoint answers for it.
     """
-    check_samples(trajectory_samples(req.trajectory), max_samples)
-    robot = resolve_robot(req.robot, req.payload, store)
-    params = robot.params
-    trajectory = build_trajectory(
-        req.trajectory, req.units, params, req.cos_beta_max, req.forearm_sin_min
-    )
+    trajectory, robot = request_trajectory(req, max_samples=max_samples, store=store)
     result = schedule(
         trajectory,
         critical_points=library_points(req.critical_points),
@@ -146,7 +139,7 @@ def schedule_options(req: ScheduleRequest, result: ScheduleResult) -> dict[str, 
         req,
         gain=gain if points == "auto" else req.gain,
         cycle_time=float(result.times[-1] - result.times[0]),
-        critical_point_method=points if isinstance(points, str) else "explicit",
+        critical_point_method=point_method(points),
         **resolved,
     )
 

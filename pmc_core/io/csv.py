@@ -264,6 +264,14 @@ def _at_lines(
         raise CsvError(exc.message, line=line, source=source, field=exc.field, index=idx) from exc
 
 
+def _read_text(path: Path) -> str:
+    """A CSV file's text (a BOM dropped); not UTF-8 is a :class:`CsvError` naming the file."""
+    try:
+        return path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source=str(path)) from None
+
+
 def read_csv(
     path: str | Path,
     *,
@@ -283,10 +291,7 @@ def read_csv(
         The file cannot be read.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source=str(p)) from None
+    text = _read_text(p)
     return csv_trajectory(
         text,
         length_unit=length_unit,
@@ -348,10 +353,7 @@ def read_motor_csv(
 ) -> PoseTrajectory:
     """Read and validate a motor-axis CSV file (see :func:`motor_csv_trajectory`)."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source=str(p)) from None
+    text = _read_text(p)
     return motor_csv_trajectory(
         text,
         angle_unit=angle_unit,
@@ -482,8 +484,5 @@ def parse_log_csv(
 def read_log_csv(path: str | Path, *, angle_unit: AngleUnit = "rad") -> tuple[Array, Array, Array]:
     """:func:`parse_log_csv` of a file (errors start with ``<path> line <n>:``)."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise CsvError(f"not UTF-8 text ({exc.reason})", line=None, source=str(p)) from None
+    text = _read_text(p)
     return parse_log_csv(text, angle_unit=angle_unit, source=str(p))
