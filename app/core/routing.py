@@ -334,8 +334,6 @@ def json_body_query(
         if name not in query:
             continue
         path = fields[name]
-        if model is not None and path[0] not in model.model_fields:
-            continue  # not a parameter of this route (output.* beside a compare body)
         values = query.getlist(name) if hasattr(query, "getlist") else [query[name]]
         where = ".".join(path)
         if len(values) > 1:
@@ -398,7 +396,13 @@ class CsvOrJSONRoute(FastJSONRoute):
             else None
         )  # the body model: its defaults are what a query value must agree with
         self.csv_output = model is not None and "output" in model.model_fields
-        fields, document = self.csv_fields, self.csv_document
+        # the CSV query parameters this route's body has (no output.* beside a compare body)
+        fields = {
+            name: path
+            for name, path in self.csv_fields.items()
+            if model is None or path[0] in model.model_fields
+        }
+        document = self.csv_document
 
         async def csv_or_json_handler(request: Request) -> Response:
             ctype = request.headers.get("content-type", "").split(";")[0].strip().lower()
