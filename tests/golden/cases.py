@@ -1,7 +1,7 @@
 """The golden cases: every JSON route, and the library's schedule, on the Adept cycle.
 
 Recorded once before the layout refactor (``python -m tests.golden.cases``) and compared by
-``test_golden.py`` within 1e-12 relative after it: the move must not change an answer. A
+``test_golden.py`` after it (within round-off across CPUs): the move must not change an answer. A
 case whose answer changes on purpose (a fixed defect) is re-recorded in the same commit as
 the fix, which names it.
 
