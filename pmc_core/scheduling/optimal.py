@@ -426,7 +426,10 @@ def _factor_of(
     pts = xs.reshape(-1, 3)
     points = [(float(p[0]), float(p[1]), float(p[2])) for p in pts]
     tr = (t[:-1] - t[0]) / T
-    raw_np = 1.0 + sum(A * np.exp(-3.0 * ((tr - ti) / Bi) ** 2) for ti, A, Bi in points)
+    bumps = np.zeros_like(tr)  # summed in the order sum() did, bit for bit
+    for ti, A, Bi in points:
+        bumps += A * np.exp(-3.0 * ((tr - ti) / Bi) ** 2)
+    raw_np = 1.0 + bumps
     factor = raw_np * (T / float(raw_np @ dt))
     return factor, points, {"critical_points": [list(p) for p in points]}
 
