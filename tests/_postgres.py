@@ -42,10 +42,31 @@ def find_bindir() -> Path | None:
 
 @dataclass
 class PostgresServer:
-    """A running server: its socket directory and the superuser ``postgres``."""
+    """A running server: its socket directory and the superuser ``postgres``; it can be
+    stopped, started and restarted (``pg_ctl``) to test what the service does meanwhile."""
 
     socket_dir: Path
     bindir: Path
+    data_dir: Path
+    options: str
+
+    def pg_ctl(self, *args: str) -> None:
+        """``pg_ctl -D <data> -w <args>`` as the server's user (``start`` with its options)."""
+        extra = ["-o", self.options, "-l", str(self.socket_dir / "server.log")]
+        cmd = [str(self.bindir / "pg_ctl"), "-D", str(self.data_dir), "-w", "-t", "60", *args]
+        if args and args[0] in ("start", "restart"):
+            cmd += extra
+        subprocess.run(_as_user(cmd), check=True, capture_output=True, cwd=self.data_dir.parent)
+
+    def restart(self) -> None:
+        """``pg_ctl restart -m fast``: every client connection is closed by the server."""
+        self.pg_ctl("restart", "-m", "fast")
+
+    def stop(self) -> None:
+        self.pg_ctl("stop", "-m", "fast")
+
+    def start(self) -> None:
+        self.pg_ctl("start")
 
     def url(self, database: str = "postgres") -> str:
         """SQLAlchemy URL (psycopg 3) of ``database`` over the Unix socket."""
@@ -109,7 +130,7 @@ def postgres_server() -> Iterator[PostgresServer]:
         shutil.rmtree(root, ignore_errors=True)
         raise RuntimeError(f"PostgreSQL did not start: {exc.stderr}\n{text[-2000:]}") from exc
     try:
-        yield PostgresServer(sock, bindir)
+        yield PostgresServer(sock, bindir, data, opts)
     finally:
         subprocess.run(
             _as_user([str(bindir / "pg_ctl"), "-D", str(data), "-m", "fast", "-w", "stop"]),

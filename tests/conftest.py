@@ -28,11 +28,10 @@ def pytest_unconfigure(config: pytest.Config) -> None:
         shutil.rmtree(d, ignore_errors=True)
 
 
-@pytest.fixture(scope="session")
-def postgres() -> Iterator[PostgresServer]:
-    """A PostgreSQL server for the session (each xdist worker starts its own). Skipped with
-    the reason when PostgreSQL is not installed, except in CI (``CI`` set), where the
-    profiles must be tested on it: there it is an error."""
+def _started_postgres() -> Iterator[PostgresServer]:
+    """A started server, stopped afterwards. Skipped with the reason when PostgreSQL is not
+    installed, except in CI (``CI`` set), where the store must be tested on it: there it is
+    an error."""
     try:
         cm = postgres_server()
         server = cm.__enter__()
@@ -44,6 +43,18 @@ def postgres() -> Iterator[PostgresServer]:
         yield server
     finally:
         cm.__exit__(None, None, None)
+
+
+@pytest.fixture(scope="session")
+def postgres() -> Iterator[PostgresServer]:
+    """A PostgreSQL server for the session (each xdist worker starts its own)."""
+    yield from _started_postgres()
+
+
+@pytest.fixture
+def own_postgres() -> Iterator[PostgresServer]:
+    """A PostgreSQL server of the test's own, which it may stop, start and restart."""
+    yield from _started_postgres()
 
 
 @pytest.fixture(params=["sqlite", "postgresql"])

@@ -6,6 +6,7 @@ from __future__ import annotations
 from ..core.errors import ApiError
 
 __all__ = [
+    "RETRY_AFTER_S",
     "DatabaseUnavailable",
     "PreconditionFailed",
     "ReadOnlyRobot",
@@ -64,13 +65,23 @@ class PreconditionFailed(ApiError):
         )
 
 
-class DatabaseUnavailable(ApiError):
-    """503 ``database_unavailable``: the database did not answer."""
+#: ``Retry-After`` of a 503 ``database_unavailable`` (s): about what a restart takes.
+RETRY_AFTER_S = 2
 
-    def __init__(self, reason: str):
+
+class DatabaseUnavailable(ApiError):
+    """503 ``database_unavailable`` with ``Retry-After``: the database did not answer.
+
+    ``retryable``: the connection was dropped under the statement (a restarted server), so
+    an idempotent read may be tried once more on a new connection.
+    """
+
+    def __init__(self, reason: str, *, retryable: bool = False):
         super().__init__(
             503,
             "database_unavailable",
-            f"the robot profile database is unavailable ({reason})",
-            {"reason": reason},
+            f"the database is unavailable ({reason}); retry after {RETRY_AFTER_S} s",
+            {"reason": reason, "retry_after_s": RETRY_AFTER_S},
+            headers={"Retry-After": str(RETRY_AFTER_S)},
         )
+        self.retryable = retryable

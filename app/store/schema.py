@@ -26,10 +26,10 @@ from sqlalchemy import (
     Text,
 )
 
+from ..core.names import NAME_LENGTH
+
 __all__ = ["NAME_LENGTH", "SCHEMA_VERSION", "metadata", "revisions", "robots"]
 
-#: Longest robot name.
-NAME_LENGTH = 64
 #: The schema's revision (the tables below).
 SCHEMA_VERSION = 1
 

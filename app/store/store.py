@@ -14,6 +14,15 @@ is retried. So no revision is lost or stored twice, across threads, workers and 
 A revision never changes, so each worker keeps the revisions it has read
 (:meth:`RobotStore.resolve`, an LRU of ``cache_size`` entries); a request by name costs one
 indexed lookup of the latest revision number, a pinned ``name@rev`` none at all once cached.
+
+Database faults. A pooled PostgreSQL connection dies when the server restarts; the pool's
+liveness check (``pool_pre_ping``: a ping at each checkout, one round trip) finds it dead
+before the request uses it, invalidates the pool and reconnects. A read that still meets a
+disconnect (the server went away between the ping and the query) is retried once on a fresh
+connection (:data:`READ_ATTEMPTS`): reads are idempotent. Writes are not retried on a
+disconnect (the commit may or may not have happened): they answer 503. While the database
+does not answer, every operation that needs it answers 503 ``database_unavailable`` with
+``Retry-After`` (:data:`RETRY_AFTER_S`), never a 500.
 """
 
 from __future__ import annotations
@@ -23,12 +32,12 @@ import re
 import threading
 import time
 from collections import OrderedDict
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import orjson
 from sqlalchemy import Connection, Engine, create_engine, event, insert, select, text, update
@@ -38,6 +47,7 @@ from sqlalchemy.exc import DBAPIError, IntegrityError, SQLAlchemyError
 from pmc_core import PMCParameters
 
 from ..core.errors import ApiError
+from ..core.names import NAME_LENGTH, NAME_PATTERN, REF_PATTERN
 from .canonical import canonical_parameters, parameters_sha256
 from .errors import (
     DatabaseUnavailable,
@@ -46,7 +56,7 @@ from .errors import (
     UnknownRevision,
     UnknownRobot,
 )
-from .schema import NAME_LENGTH, metadata, revisions, robots
+from .schema import metadata, revisions, robots
 
 __all__ = [
     "DEFAULT_ROBOT",
@@ -58,12 +68,10 @@ __all__ = [
     "etag_matches",
 ]
 
+_T = TypeVar("_T")
+
 #: The built-in profile (the library's defaults): read-only, never stored.
 DEFAULT_ROBOT = "default"
-#: A profile name: 1-64 characters of letters, digits, '.', '_' and '-'.
-NAME_PATTERN = rf"^[A-Za-z0-9._-]{{1,{NAME_LENGTH}}}$"
-#: A name as a request's ``robot`` gives it: ``cell-7`` (latest) or ``cell-7@3`` (pinned).
-REF_PATTERN = rf"^[A-Za-z0-9._-]{{1,{NAME_LENGTH}}}(@[1-9][0-9]{{0,8}})?$"
 _NAME = re.compile(NAME_PATTERN)
 #: Attempts of a PUT that lost a race (IntegrityError, serialization failure, deadlock).
 MAX_ATTEMPTS = 50
@@ -71,6 +79,8 @@ MAX_ATTEMPTS = 50
 _RETRY_SQLSTATES = frozenset({"40001", "40P01"})
 #: Seconds a SQLite writer waits for the write lock before giving up.
 SQLITE_BUSY_TIMEOUT = 30.0
+#: Attempts of an idempotent read that met a dropped connection: the first, one retry.
+READ_ATTEMPTS = 2
 
 
 def etag(name: str, revision: int) -> str:
@@ -134,6 +144,11 @@ def _db_errors() -> Iterator[None]:
         raise DatabaseUnavailable(type(exc).__name__) from exc
 
 
+def _disconnected(exc: BaseException) -> bool:
+    """Whether a SQLAlchemy error is a dropped connection (the pool has invalidated it)."""
+    return isinstance(exc, DBAPIError) and bool(exc.connection_invalidated)
+
+
 def _sqlite_engine(url: str) -> Engine:
     engine = create_engine(
         url, connect_args={"check_same_thread": False, "timeout": SQLITE_BUSY_TIMEOUT}
@@ -143,8 +158,9 @@ def _sqlite_engine(url: str) -> Engine:
     def _connect(dbapi_conn: Any, _record: Any) -> None:
         dbapi_conn.isolation_level = None  # SQLAlchemy's "begin" below emits BEGIN itself
         cur = dbapi_conn.cursor()
-        cur.execute("PRAGMA journal_mode=WAL")  # readers never wait for the writer
+        # the wait first: switching to WAL takes a lock another worker may hold right now
         cur.execute(f"PRAGMA busy_timeout={int(SQLITE_BUSY_TIMEOUT * 1000)}")
+        cur.execute("PRAGMA journal_mode=WAL")  # readers never wait for the writer
         cur.execute("PRAGMA foreign_keys=ON")
         cur.close()
 
@@ -166,9 +182,11 @@ class RobotStore:
         if self.is_sqlite:
             self.engine = _sqlite_engine(url)
         else:
-            # no pre-ping (a round trip per checkout): a dead connection fails its statement,
-            # is invalidated, the request answers 503 and the next one reconnects
-            self.engine = create_engine(url, pool_recycle=3600, connect_args={"connect_timeout": 5})
+            # pre-ping: a connection a server restart has killed is found dead at checkout
+            # and replaced (with every other pooled one), instead of failing its request
+            self.engine = create_engine(
+                url, pool_pre_ping=True, pool_recycle=3600, connect_args={"connect_timeout": 5}
+            )
         # the hot lookup of latest_revision, in the driver's own parameter style
         self._autocommit_reads = self.url.get_backend_name() == "postgresql"
         self._named = self.engine.dialect.paramstyle in ("named", "pyformat")
@@ -239,6 +257,7 @@ class RobotStore:
         :class:`ReadOnlyRobot`.
         """
         self._check_writable(name)
+        self._ensure_schema()
         canonical = canonical_parameters(parameters)
         sha = parameters_sha256(parameters)
         for attempt in range(MAX_ATTEMPTS):
@@ -292,6 +311,7 @@ class RobotStore:
         """Delete the name: it answers :class:`UnknownRobot` from now on, but its revisions
         stay readable (:meth:`revision`). ``if_match`` as for :meth:`put`."""
         self._check_writable(name)
+        self._ensure_schema()
         with _db_errors(), self._write() as conn:
             row = conn.execute(
                 select(robots.c.latest_revision, robots.c.deleted)
@@ -314,11 +334,26 @@ class RobotStore:
         """The latest revision number of ``name``; :class:`UnknownRobot` if there is none
         (never stored or deleted). One primary-key lookup, on the DBAPI connection itself:
         it runs on every request by name, and SQLAlchemy's statement machinery costs ~5x
-        the query (0.2 ms against 0.04 ms on SQLite)."""
+        the query (0.2 ms against 0.04 ms on SQLite). A dropped connection is retried once
+        on a new one (:data:`READ_ATTEMPTS`)."""
+        self._ensure_schema()
+        for attempt in range(READ_ATTEMPTS):
+            try:
+                row = self._latest_row(name)
+                break
+            except DatabaseUnavailable as exc:
+                if not exc.retryable or attempt == READ_ATTEMPTS - 1:
+                    raise
+        if row is None:
+            raise UnknownRobot(name, field)
+        return int(row[0])
+
+    def _latest_row(self, name: str) -> Any:
         try:
             raw = self.engine.raw_connection()
         except Exception as exc:  # no connection: 503
             raise DatabaseUnavailable(type(exc).__name__) from exc
+        cur = None
         try:
             driver = raw.driver_connection
             if self._autocommit_reads:  # one round trip: no BEGIN, no ROLLBACK on return
@@ -331,14 +366,16 @@ class RobotStore:
                 cur.close()
             if self._autocommit_reads:
                 driver.autocommit = False  # type: ignore[union-attr]
+            return row
         except Exception as exc:  # a driver error: drop the connection, answer 503
+            dbapi = self.engine.dialect.loaded_dbapi
+            lost = isinstance(exc, dbapi.Error) and self.engine.dialect.is_disconnect(
+                exc, raw.driver_connection, cur
+            )
             raw.invalidate(exc)
-            raise DatabaseUnavailable(type(exc).__name__) from exc
+            raise DatabaseUnavailable(type(exc).__name__, retryable=lost) from exc
         finally:
             raw.close()
-        if row is None:
-            raise UnknownRobot(name, field)
-        return int(row[0])
 
     def latest(self, name: str) -> RobotProfile:
         """The latest revision of ``name`` (:class:`UnknownRobot` if none)."""
@@ -353,13 +390,17 @@ class RobotStore:
             if cached is not None:
                 self._cache.move_to_end(key)
                 return cached
-        with _db_errors(), self.engine.connect() as conn:
+
+        def read(conn: Connection) -> tuple[Any, bool]:
             row = conn.execute(
                 select(revisions).where(revisions.c.name == name, revisions.c.revision == revision)
             ).first()
             known = row is not None or (
                 conn.execute(select(robots.c.name).where(robots.c.name == name)).first() is not None
             )
+            return row, known
+
+        row, known = self._read(read)
         if row is None:
             if not known:
                 raise UnknownRobot(name, "name" if field == "revision" else field)
@@ -392,10 +433,30 @@ class RobotStore:
             .where(robots.c.deleted.is_(False))
             .order_by(revisions.c.name)
         )
-        with _db_errors(), self.engine.connect() as conn:
-            return [_profile(row) for row in conn.execute(query)]
+        return self._read(lambda conn: [_profile(row) for row in conn.execute(query)])
 
     # -- helpers -------------------------------------------------------------------------
+
+    def _ensure_schema(self) -> None:
+        """The schema, if startup could not create it (the database was down then)."""
+        if not self._schema_ready:
+            try:
+                self.open()
+            except (SQLAlchemyError, OSError) as exc:  # no server, no directory for the file
+                raise DatabaseUnavailable(type(exc).__name__) from exc
+
+    def _read(self, read: Callable[[Connection], _T]) -> _T:
+        """``read(conn)`` on a pooled connection; once more on a new one when the first
+        meets a dropped connection (reads are idempotent); 503 when the database is down."""
+        self._ensure_schema()
+        for attempt in range(READ_ATTEMPTS):
+            try:
+                with self.engine.connect() as conn:
+                    return read(conn)
+            except SQLAlchemyError as exc:
+                if not _disconnected(exc) or attempt == READ_ATTEMPTS - 1:
+                    raise DatabaseUnavailable(type(exc).__name__) from exc
+        raise AssertionError("unreachable")  # pragma: no cover
 
     @staticmethod
     def _check_writable(name: str) -> None:
