@@ -79,9 +79,9 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
     # before a collection sees them; cyclic garbage waits at most GC_YOUNG allocations.
     _, older, oldest = gc.get_threshold()
     gc.set_threshold(GC_YOUNG, older, oldest)
-    for basis, state in app.state.checks.items():
+    for check, state in app.state.checks.items():
         if state != "ok":
-            log.error("warm-up of basis %s %s", basis, state)
+            log.error("warm-up check %s %s", check, state)
     yield
     store.dispose()
     Metrics.worker_exit()

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Annotated
 
 from fastapi import APIRouter, Body
 from fastapi.responses import Response
-from starlette.concurrency import run_in_threadpool
 
+from ..core.budget import request_started, run_within_budget
 from ..core.deps import SettingsDep
 from ..core.routing import FastJSONRoute
 from ..schemas.common import ErrorBody
@@ -42,9 +43,15 @@ async def compare_toppra_route(
     (time-optimal, and at the cycle time with TOPPRAsd) under the same 11-body dynamics and
     motor limits, and find the smallest peak motor torque any re-timing can have at the cycle
     time. Infeasible limits, unreachable durations and solver failures are entries with a
-    ``status``, not errors; a spent compute budget answers 504.
+    ``status``, not errors; a spent compute budget answers 504: ``compute_limit`` is the
+    wall-clock time the request may take from its arrival, whatever the server's load.
     """
-    content = await run_in_threadpool(
-        run_compare, body, max_samples=settings.max_samples, store=store
+    started = request_started()
+    content = await run_within_budget(
+        body.compute_limit,
+        started,
+        functools.partial(
+            run_compare, body, max_samples=settings.max_samples, store=store, started=started
+        ),
     )
     return Response(content, media_type="application/json")

@@ -10,12 +10,14 @@ request's ``units`` (the axes say so). Scheduling, comparing and drawing are
 
 from __future__ import annotations
 
+import functools
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Body, Header, Query
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
+from ..core.budget import request_started, run_within_budget
 from ..core.deps import SettingsDep
 from ..core.routing import CSV_OPENAPI, CsvOrJSONRoute
 from ..schemas.common import ErrorBody
@@ -135,15 +137,16 @@ async def plot_compare_toppra(
     accept: AcceptHeader = None,
 ) -> Response:
     """The body of ``POST /v1/compare/toppra``; the answer is the largest motor torque
-    against normalised time per method, the bound and the torque limit as lines."""
+    against normalised time per method, the bound and the torque limit as lines.
+    ``compute_limit`` is the wall-clock time the request may take, the figure included."""
     fmt = choose_format(format, accept)
-    data, robot = await run_in_threadpool(
-        render_compare,
-        body,
-        fmt=fmt,
-        width=width,
-        height=height,
-        max_samples=settings.max_samples,
-        store=store,
-    )
+    started = request_started()
+    data, robot = await run_within_budget(
+        body.compute_limit,
+        started,
+        functools.partial(
+            render_compare, body, fmt=fmt, width=width, height=height,
+            max_samples=settings.max_samples, store=store, started=started,
+        ),
+    )  # fmt: skip
     return _image(data, fmt, robot)

@@ -76,9 +76,10 @@ class CompareToppraRequest(ScheduleOptions):
         DEFAULT_COMPUTE_LIMIT,
         gt=0.0,
         le=MAX_COMPUTE_LIMIT,
-        description="wall-clock budget (s); exceeding it answers 504. It never changes an "
-        "answered comparison: every method stops on an iteration count (max_iterations for "
-        "'optimal')",
+        description="wall-clock budget (s) of the request, from its arrival to its answer, "
+        "whatever the server's load; exceeding it answers 504 (within milliseconds). It never "
+        "changes an answered comparison: every method stops on an iteration count "
+        "(max_iterations for 'optimal')",
     )
 
 

@@ -29,10 +29,15 @@ __all__ = ["compare_request", "encode_comparison", "run_compare"]
 
 
 def compare_request(
-    req: CompareToppraRequest, *, max_samples: int, store: RobotStore
+    req: CompareToppraRequest,
+    *,
+    max_samples: int,
+    store: RobotStore,
+    started: float | None = None,
 ) -> tuple[ToppraComparison, RequestRobot]:
     """Validate and compare with the library's defaults for everything not given; the
-    comparison and the robot it was computed for.
+    comparison and the robot it was computed for. ``compute_limit`` counts from ``started``
+    (:func:`time.perf_counter` when the request arrived; default: now).
 
     Shared by ``/v1/compare/toppra`` and its ``/plot`` twin, so both answer the same
     comparison for the same body.
@@ -57,14 +62,22 @@ def compare_request(
         gain=req.gain,
         max_jerk_ratio=req.max_jerk_ratio,
         max_iterations=req.max_iterations,
+        started=started,
     )
     return comparison, robot
 
 
-def run_compare(req: CompareToppraRequest, *, max_samples: int, store: RobotStore) -> bytes:
-    """The comparison of :func:`compare_request`, encoded as the JSON answer with ``meta``."""
-    started = time.perf_counter()
-    r, robot = compare_request(req, max_samples=max_samples, store=store)
+def run_compare(
+    req: CompareToppraRequest,
+    *,
+    max_samples: int,
+    store: RobotStore,
+    started: float | None = None,
+) -> bytes:
+    """The comparison of :func:`compare_request`, encoded as the JSON answer with ``meta``;
+    the budget counts from ``started`` (when the request arrived; default: now)."""
+    started = time.perf_counter() if started is None else started
+    r, robot = compare_request(req, max_samples=max_samples, store=store, started=started)
     answer = encode_comparison(r, req)
     points = req.critical_points
     options = request_options(

@@ -117,10 +117,11 @@ def render_compare(
     height: int,
     max_samples: int,
     store: RobotStore,
+    started: float | None = None,
 ) -> tuple[bytes, RequestRobot]:
-    """Compare as ``POST /v1/compare/toppra`` does, then draw torque per method; the image
-    and the robot."""
+    """Compare as ``POST /v1/compare/toppra`` does (the budget from ``started``), then draw
+    torque per method; the image and the robot."""
     plots = _plots()
-    r, robot = compare_request(req, max_samples=max_samples, store=store)
+    r, robot = compare_request(req, max_samples=max_samples, store=store, started=started)
     data: bytes = plots.toppra_figure(r, fmt=fmt, width=width, height=height)
     return data, robot

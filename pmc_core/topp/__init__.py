@@ -8,10 +8,11 @@
 - :mod:`.compare`: :func:`compare_toppra`, the five methods measured alike;
 - :mod:`.cycle_time`: :func:`minimum_cycle_time`, the C_t methods and TOPP-RA's time optimum.
 
-Importing this package loads toppra (and with it matplotlib); :mod:`pmc_core` loads it on first
-use of these names.
+Importing this package loads toppra (without the matplotlib it imports for its own debugging
+plots: :mod:`.toppra_import`); :mod:`pmc_core` loads it on first use of these names.
 """
 
+from . import toppra_import  # noqa: F401, I001  (first: before any module imports toppra)
 from ..defaults import (
     DEFAULT_COMPUTE_LIMIT,
     DEFAULT_GRIDPOINTS,

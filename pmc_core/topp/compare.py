@@ -60,6 +60,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..deadline import Deadline, deadline_scope
 from ..defaults import (
     DEFAULT_COMPUTE_LIMIT,
     DEFAULT_DISCRETIZATION,
@@ -78,7 +79,7 @@ from ..trajectory import PoseTrajectory
 from .bound import min_peak_bound
 from .evaluate import toppra_entry
 from .result import CompareStatus, MethodResult, Profile, ToppraComparison
-from .solve import Deadline, Segment, Solution, build_segments, solve_segments, static_check
+from .solve import Segment, Solution, build_segments, solve_segments, static_check
 
 Array = NDArray[np.float64]
 
@@ -161,6 +162,7 @@ def compare_toppra(
     gain: float | None = None,
     max_jerk_ratio: float | None = None,
     max_iterations: int = DEFAULT_MAX_ITERATIONS,
+    started: float | None = None,
 ) -> ToppraComparison:
     """Re-time one path by C_t and by TOPP-RA and bound the peak torque (module docstring).
 
@@ -185,7 +187,10 @@ def compare_toppra(
         the segments in proportion to their motor-space path length.
     compute_limit : float
         Wall-clock budget (s); exceeding it raises :class:`ComputeLimitError`. It never
-        changes a number: every method stops on a count (module doc, *Determinism*).
+        changes a number: every method stops on a count (module doc, *Determinism*). It is
+        checked inside every TOPP-RA pass, every conic solve and the dense evaluations
+        (:func:`~pmc_core.deadline.current_deadline`), so the call stops within milliseconds
+        of it.
     discretization : {"collocation", "interpolation"}
         toppra's scheme: constraints at the start of each grid interval (collocation, the
         default: a relaxation, so the bound is a lower bound of the grid's) or at both ends
@@ -195,6 +200,9 @@ def compare_toppra(
     max_jerk_ratio, max_iterations : as :func:`pmc_core.scheduling.schedule`, for
         ``ct_optimal`` only (its jerk cap, and its iteration budget, default
         :data:`~pmc_core.defaults.DEFAULT_MAX_ITERATIONS`).
+    started : float, optional
+        When the budget began (:func:`time.perf_counter`), e.g. when a request arrived;
+        default: now.
 
     Returns
     -------
@@ -218,23 +226,45 @@ def compare_toppra(
     check_options(gridpoints, compute_limit, wrench, discretization)
     tau_lim = limit_vector(torque_limit, P.tau_max, "torque_limit")
     w_lim = limit_vector(velocity_limit, P.omega_max, "velocity_limit")
-    deadline = Deadline(float(compute_limit))
-
     if isinstance(critical_points, str) and critical_points not in ("auto", "optimal"):
         raise ParameterError(
             f"critical_points: expected 'auto' or a list of (t/T, A, B/T), got {critical_points!r}",
             field="critical_points",
         )
+    deadline = Deadline(float(compute_limit), started=started)
+    deadline.check("the start")
+    with deadline_scope(deadline):
+        return _compare(
+            trajectory, critical_points, P, T, tau_lim, w_lim, deadline, t_start,
+            {"basis": basis, "gain": gain, "wrench": wrench, "max_jerk_ratio": max_jerk_ratio,
+             "max_iterations": max_iterations},
+            gridpoints=gridpoints, discretization=discretization,
+        )  # fmt: skip
+
+
+def _compare(
+    trajectory: PoseTrajectory,
+    critical_points: str | Sequence[CriticalPoint],
+    P: PMCParameters,
+    T: float,
+    tau_lim: Array,
+    w_lim: Array,
+    deadline: Deadline,
+    t_start: float,
+    ct_kw: dict[str, Any],
+    *,
+    gridpoints: int,
+    discretization: str,
+) -> ToppraComparison:
+    """:func:`compare_toppra` once its arguments are checked, inside its deadline's scope."""
+    wrench = ct_kw["wrench"]
     methods: dict[str, MethodResult] = {}
     method_ms: dict[str, float] = {}
-    ct_kw = {
-        "basis": basis, "gain": gain, "wrench": wrench, "max_jerk_ratio": max_jerk_ratio,
-        "max_iterations": max_iterations,
-    }  # fmt: skip
     t0 = time.perf_counter()
     methods["ct_auto"] = _ct_entry(trajectory, "auto", P, T, tau_lim, w_lim, ct_kw)
     method_ms["ct_auto"] = 1e3 * (time.perf_counter() - t0)
     if not isinstance(critical_points, str) or critical_points == "optimal":
+        deadline.check("C_t schedules")
         name = "ct_optimal" if isinstance(critical_points, str) else "ct_given"
         t0 = time.perf_counter()
         methods[name] = _ct_entry(trajectory, critical_points, P, T, tau_lim, w_lim, ct_kw)

@@ -306,7 +306,11 @@ def solve_convex_bound(
                                             _settings())  # fmt: skip
         else:
             solver.update(b=b)
+        # each interior-point iteration asks the deadline (a solve at 4000 gridpoints takes
+        # ~0.3 s): a spent budget stops it there, then raises below
+        solver.set_termination_callback(lambda _info: deadline.remaining() < 0.0)
         sol = solver.solve()
+        deadline.check("min_peak_bound")
         if str(sol.status) not in ("Solved", "AlmostSolved"):
             return f"Clarabel: {sol.status} after {sol.iterations} iterations"
         z = np.asarray(sol.x)

@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..deadline import check_deadline
 from ..dynamics.inverse import inverse_dynamics
 from ..kinematics import joint_derivatives
 from ..params import PMCParameters, check_limits
@@ -15,11 +16,13 @@ from .solve import Segment, Solution
 
 Array = NDArray[np.float64]
 
-__all__ = ["DENSE_PER_INTERVAL", "evaluate_toppra", "toppra_entry"]
+__all__ = ["DENSE_CHUNK", "DENSE_PER_INTERVAL", "evaluate_toppra", "toppra_entry"]
 
 
 #: Dense evaluation instants per grid interval.
 DENSE_PER_INTERVAL = 8
+#: Instants evaluated at once between two checks of the deadline (~10 ms of work).
+DENSE_CHUNK = 2048
 
 
 def evaluate_toppra(
@@ -48,11 +51,8 @@ def evaluate_toppra(
         s_t = np.append(s_t, 1.0)
         sd_t = np.append(sd_t, sd[-1])
         u_t = np.append(u[i], u[-1])
-        X, X1, X2 = seg.path(s_t), seg.path(s_t, 1), seg.path(s_t, 2)
-        v = X1 * sd_t[:, None]
-        acc = X2 * (sd_t**2)[:, None] + X1 * u_t[:, None]
-        dense_tau.append(inverse_dynamics(X, v, acc, P, wrench, check=False))
-        _, pd, pdd, _ = joint_derivatives(X, v, acc, None, P, check=False)
+        tau, pd, pdd = _dense_motion(seg, s_t, sd_t, u_t, P, wrench)
+        dense_tau.append(tau)
         speeds.append(np.abs(pd).max(axis=0))
         t_abs = np.append(np.cumsum(np.concatenate(([0.0], dt)))[i] + tau_t, dt.sum())
         jerks.append(np.abs(np.diff(pdd, axis=0) / np.diff(t_abs)[:, None]).max(axis=0))
@@ -81,6 +81,28 @@ def evaluate_toppra(
         "within_limits": verdict.within,
         "profile": Profile(np.concatenate(times), np.concatenate(dense_tau)),
     }
+
+
+def _dense_motion(
+    seg: Segment, s_t: Array, sd_t: Array, u_t: Array, P: PMCParameters, wrench: Any
+) -> tuple[Array, Array, Array]:
+    """Motor torques, speeds and accelerations (M, 4) at path positions ``s_t`` with path
+    speed ``sd_t`` and acceleration ``u_t``, in chunks of :data:`DENSE_CHUNK` instants
+    between which the :func:`~pmc_core.deadline.current_deadline` is checked (every value
+    is per instant: the chunks change no number)."""
+    out: list[tuple[Array, Array, Array]] = []
+    for lo in range(0, len(s_t), DENSE_CHUNK):
+        check_deadline("the dense evaluation of a TOPP-RA profile")
+        sl = slice(lo, lo + DENSE_CHUNK)
+        s, sd, u = s_t[sl], sd_t[sl], u_t[sl]
+        X, X1, X2 = seg.path(s), seg.path(s, 1), seg.path(s, 2)
+        v = X1 * sd[:, None]
+        acc = X2 * (sd**2)[:, None] + X1 * u[:, None]
+        tau = inverse_dynamics(X, v, acc, P, wrench, check=False)
+        _, pd, pdd, _ = joint_derivatives(X, v, acc, None, P, check=False)
+        out.append((tau, pd, pdd))
+    tau, pd, pdd = (np.concatenate(parts) for parts in zip(*out, strict=True))
+    return tau, pd, pdd
 
 
 def toppra_entry(

@@ -4,19 +4,19 @@ budget.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import toppra.algorithm as talgo
+import toppra.algorithm.reachabilitybased.desired_duration_algorithm as _toppra_sd
 from numpy.typing import ArrayLike, NDArray
 from toppra.exceptions import ToppraError
 
+from ..deadline import ComputeLimitError, Deadline, check_deadline, current_deadline
 from ..defaults import MIN_SEGMENT_INTERVALS
 from ..dynamics.path import path_coefficients
-from ..errors import PmcError
 from ..kinematics import jacobian
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
@@ -29,11 +29,14 @@ __all__ = [
     "FRICTION_RTOL",
     "FRICTION_MAX_ITERATIONS",
     "FIXED_DURATION_RTOL",
+    "CHECK_EVERY_STAGES",
+    "CheckedSolver",
     "ComputeLimitError",
     "Deadline",
     "Segment",
     "Solution",
     "solve_segment",
+    "toppra_duration",
     "static_check",
     "solve_segments",
     "build_segments",
@@ -48,34 +51,20 @@ FRICTION_MAX_ITERATIONS = 12
 FIXED_DURATION_RTOL = 1e-8
 
 
-class ComputeLimitError(PmcError, TimeoutError):
-    """The comparison did not finish within its compute budget."""
-
-    code = "compute_limit_exceeded"
-
-    def __init__(self, limit: float, stage: str):
-        super().__init__(
-            f"compute_limit: the TOPP-RA comparison exceeded its budget of {limit:g} s "
-            f"(while computing {stage}); raise compute_limit or lower gridpoints",
-            field="compute_limit",
-        )
-        self.limit = limit
-        self.stage = stage
-
-    def to_detail(self) -> dict[str, object]:
-        d = super().to_detail()
-        d.update(limit_s=self.limit, stage=self.stage)
-        return d
+def toppra_duration(xs: Array, deltas: Array) -> float:
+    """toppra's ``_compute_duration`` (the duration of ``x = sd^2`` on intervals ``deltas``),
+    vectorised and bit for bit the same: its loop sums left to right from 0, as ``cumsum``
+    does, term by term the same operations. ``TOPPRAsd`` calls it ~30 times per solve in a
+    bisection with no stage solve between (a Python loop: 3 ms at 2000 gridpoints, 85 ms
+    that no deadline check could interrupt); now it is 30 us, and it checks the deadline.
+    """
+    check_deadline("a TOPP-RA duration search")
+    sds = np.sqrt(xs)
+    return float(np.cumsum(2 * deltas / (sds[1:] + sds[:-1] + 1e-9))[-1])
 
 
-class Deadline:
-    def __init__(self, limit: float):
-        self.limit = limit
-        self.end = time.perf_counter() + limit
-
-    def check(self, stage: str) -> None:
-        if time.perf_counter() > self.end:
-            raise ComputeLimitError(self.limit, stage)
+# toppra's own is a Python loop over the gridpoints (see toppra_duration)
+_toppra_sd._compute_duration = toppra_duration
 
 
 @dataclass
@@ -100,14 +89,46 @@ class Segment:
             self.torque.c_extra = b_motor * self.dpsi * sd[:, None]
 
     def instance(self, fixed: bool) -> Any:
+        """A toppra instance of the segment; with a :func:`current_deadline`, its stage
+        solves check it (:class:`CheckedSolver`)."""
         cls = talgo.TOPPRAsd if fixed else talgo.TOPPRA
-        return cls(
+        inst = cls(
             [self.torque, self.speed],
             self.path,
             gridpoints=self.grid,
             solver_wrapper="seidel",
             parametrizer="ParametrizeConstAccel",
         )
+        deadline = current_deadline()
+        if deadline is not None:
+            inst.solver_wrapper = CheckedSolver(inst.solver_wrapper, deadline)
+        return inst
+
+
+#: Stage solves of one TOPP-RA pass between two checks of the deadline (~0.1-1 ms of work:
+#: one pass over 2000 gridpoints is ~4000 stage solves and takes ~0.1 s).
+CHECK_EVERY_STAGES = 128
+
+
+class CheckedSolver:
+    """toppra's solver wrapper, checking a :class:`Deadline` every
+    :data:`CHECK_EVERY_STAGES` stage solves: a pass over thousands of gridpoints (a Python
+    loop inside toppra, each step a solve of its Cython solver) stops within a millisecond
+    of the budget instead of at the end of the pass. Everything else is delegated."""
+
+    def __init__(self, inner: Any, deadline: Deadline):
+        self._inner = inner
+        self._deadline = deadline
+        self._solves = 0
+
+    def solve_stagewise_optim(self, *args: Any) -> Any:
+        self._solves += 1
+        if self._solves % CHECK_EVERY_STAGES == 0:
+            self._deadline.check("a TOPP-RA pass")
+        return self._inner.solve_stagewise_optim(*args)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._inner, name)
 
 
 @dataclass

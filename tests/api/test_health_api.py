@@ -31,7 +31,7 @@ def test_readyz_after_warm_up_only():
         assert r.status_code == 200, r.text
         assert r.json() == {
             "status": "ready",
-            "checks": {"acceleration": "ok", "torque": "ok", "database": "ok"},
+            "checks": {"acceleration": "ok", "torque": "ok", "toppra": "ok", "database": "ok"},
         }
 
 

@@ -1,10 +1,13 @@
 """An idle worker stays light and a request takes no needless thread hop.
 
-- building the app (and its spec) and warming it up imports none of toppra, matplotlib,
-  casadi, scipy.signal, pmc_core.topp, pmc_core.control or pmc_core.scheduling.optimal
-  (~65 MB per worker otherwise); the first request that needs one imports it. The request
-  models read their defaults from :mod:`pmc_core.defaults` (``test_defaults_api.py`` checks
-  that they equal the functions' signatures);
+- building the app (and its spec) imports none of toppra, matplotlib, casadi, scipy.signal,
+  pmc_core.topp, pmc_core.control or pmc_core.scheduling.optimal; the warm-up then imports
+  what a ``compute_limit`` needs warm (toppra, Clarabel, pmc_core.topp: a first comparison
+  must stop at its budget, not after a cold import), and still none of matplotlib (toppra's
+  debugging plots: ``pmc_core.topp.toppra_import``, ~30 MB), casadi, scipy.signal,
+  pmc_core.control or pmc_core.scheduling.optimal; the first request that needs one imports
+  it. The request models read their defaults from :mod:`pmc_core.defaults`
+  (``test_defaults_api.py`` checks that they equal the functions' signatures);
 - every dependency of the routes is ``async`` (FastAPI runs a plain ``def`` dependency in
   the thread pool: one more hop per request), and a small schedule request carries no
   background task (the heap trim is only for large ones).
@@ -25,20 +28,39 @@ import json, sys
 from app.core.settings import Settings
 from app.main import create_app
 from app.services.health import warm_up
+heavy = ("toppra", "matplotlib", "casadi", "pmc_core.control", "pmc_core.topp", "clarabel",
+         "pmc_core.scheduling.optimal", "scipy.signal")
+def loaded():
+    return sorted({m.split(".")[0] if m.startswith(heavy[:3] + ("clarabel",)) else m
+                   for m in sys.modules if m.startswith(heavy)})
 app = create_app(Settings())
 app.openapi()
+built = loaded()
 warm_up()
-heavy = ("toppra", "matplotlib", "casadi", "pmc_core.control", "pmc_core.topp",
-         "pmc_core.topp.cycle_time", "pmc_core.scheduling.optimal", "scipy.signal")
-print(json.dumps(sorted(m for m in sys.modules if m.startswith(heavy))))
+print(json.dumps([built, loaded()]))
 """
 
 
-def test_building_and_warming_the_app_imports_no_heavy_module() -> None:
+def test_building_the_app_imports_no_heavy_module_and_warming_it_only_toppra() -> None:
     out = subprocess.run(
         [sys.executable, "-c", _PROBE], capture_output=True, text=True, check=True, timeout=120
     )
-    assert json.loads(out.stdout.strip().splitlines()[-1]) == []
+    built, warmed = json.loads(out.stdout.strip().splitlines()[-1])
+    assert built == []
+    assert {"toppra", "clarabel", "pmc_core.topp.compare"} <= set(warmed), warmed
+    assert not [
+        m
+        for m in warmed
+        if m.startswith(
+            (
+                "matplotlib",
+                "casadi",
+                "pmc_core.control",
+                "pmc_core.scheduling.optimal",
+                "scipy.signal",
+            )
+        )
+    ], warmed
 
 
 def test_every_dependency_is_async() -> None:
