@@ -25,6 +25,7 @@ from fastapi import Request, Response
 from fastapi.routing import APIRoute
 from pydantic import BaseModel
 from starlette.concurrency import run_in_threadpool
+from starlette.requests import ClientDisconnect
 
 from pmc_core.io.csv import (
     MOTOR_CSV_HEADER,
@@ -38,8 +39,10 @@ from pmc_core.units import ANGLE_TO_RAD, LENGTH_TO_M, pose_scale
 
 from .arrays import parse_arrays
 from .errors import ApiError
+from .names import REF_PATTERN
 
 __all__ = [
+    "CLIENT_CLOSED",
     "CSV_BODY_FIELD",
     "CSV_DEFAULTS",
     "CSV_OPENAPI",
@@ -88,22 +91,39 @@ def _parsed_arrays(annotation: Any) -> Mapping[str, int | None] | None:
     return arrays if isinstance(arrays, Mapping) else None
 
 
+#: The status logged for a request whose client left before it was computed (nginx's
+#: "client closed request"); nothing is sent, there is nobody to send it to.
+CLIENT_CLOSED = 499
+
+
 class FastJSONRoute(APIRoute):
+    """JSON bodies parsed by orjson (the module docstring); a request whose client has gone
+    by the time its body is read is not computed (:data:`CLIENT_CLOSED`)."""
+
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         handler = super().get_route_handler()
         annotation = self.body_field.field_info.annotation if self.body_field else None
         request_class = type(
             "_BodyRequest", (_FastJSONRequest,), {"arrays": _parsed_arrays(annotation)}
         )
+        has_body = self.body_field is not None
 
         async def fast_json_handler(request: Request) -> Response:
-            return await handler(request_class(request.scope, request.receive))
+            req = request_class(request.scope, request.receive)
+            if has_body:
+                try:
+                    await req.body()  # kept for the handler
+                except ClientDisconnect:
+                    return Response(status_code=CLIENT_CLOSED)
+                if await req.is_disconnected():  # gone after sending: compute for nobody?
+                    return Response(status_code=CLIENT_CLOSED)
+            return await handler(req)
 
         return fast_json_handler
 
 
 #: Query parameters of a ``text/csv`` body (a JSON body has these fields in itself).
-CSV_OPTIONS = ("basis", "cycle_time", "gain", "payload")
+CSV_OPTIONS = ("basis", "cycle_time", "gain", "payload", "robot")
 #: Query parameters of a ``text/csv`` body that are the JSON body's ``output.<name>``
 #: (``/v1/schedule``: the fixed-period setpoints; routes without ``output`` ignore them).
 CSV_OUTPUT = ("period", "samples", "fields", "decimals", "offset", "limit")
@@ -174,6 +194,19 @@ CSV_OPENAPI: dict[str, Any] = {
             "schema": {"type": "string" if name == "basis" else "number"},
         }
         for name in CSV_OPTIONS
+        if name != "robot"
+    ]
+    + [
+        {
+            "name": "robot",
+            "in": "query",
+            "required": False,
+            "description": "text/csv bodies: the stored robot profile to compute for, by name "
+            "('cell-7': its latest revision) or pinned ('cell-7@3'); default the built-in "
+            "robot. " + _CSV_NOTE.format(field="'robot'"),
+            # no example: Swagger UI's Try it out would send it beside every JSON body
+            "schema": {"type": "string", "pattern": REF_PATTERN, "maxLength": 74},
+        }
     ],
 }
 
@@ -244,6 +277,8 @@ def decode_csv(data: bytes) -> str:
 
 def _query_value(name: str, value: str) -> Any:
     """A query string as the JSON body would carry it (:func:`query_number`)."""
+    if name == "robot":  # a profile name: the body's own schema checks its pattern
+        return value
     if name in ("basis", "fields"):
         return [f.strip() for f in value.split(",")] if name == "fields" else value
     return query_number(value, float if name in ("period", *CSV_OPTIONS) else int)

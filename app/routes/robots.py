@@ -39,7 +39,7 @@ from ..services.robots import (
     profile_answer,
     put_robot,
 )
-from ..store import DEFAULT_ROBOT, NAME_PATTERN, ReadOnlyRobot, StoreDep
+from ..store import DEFAULT_ROBOT, NAME_PATTERN, StoreDep
 from ..store import RobotProfile as StoredProfile
 
 __all__ = ["router"]
@@ -56,6 +56,17 @@ NamePath = Annotated[
         max_length=64,
         pattern=NAME_PATTERN,
         openapi_examples={"default": {"summary": "the built-in profile", "value": "default"}},
+    ),
+]
+WritableNamePath = Annotated[
+    str,
+    Path(
+        description="profile name: 1-64 characters of A-Z a-z 0-9 . _ - , not only dots "
+        "('default' is the built-in profile: 409 read_only_robot)",
+        min_length=1,
+        max_length=64,
+        pattern=NAME_PATTERN,
+        openapi_examples={"cell": {"summary": "a cell's robot", "value": "cell-7"}},
     ),
 ]
 RevisionPath = Annotated[
@@ -122,51 +133,16 @@ async def list_robots_route(store: StoreDep) -> Response:
 
 
 @router.get(
-    "/default",
-    operation_id="get_default_robot",
-    summary="Default robot parameters with units",
-    response_model=RobotParameters,
-)
-async def get_default_robot() -> Response:
-    """The default parameter set of docs/model.md section 4 (SI units); any of them can be
-    overridden in a ``POST /v1/schedule`` body under ``robot``, or in a stored profile
-    (``PUT /v1/robots/{name}``)."""
-    return _json(default_answer(), default_robot())
-
-
-@router.put(
-    "/default",
-    operation_id="put_default_robot",
-    summary="The built-in profile is read-only: 409",
-    status_code=409,
-    response_model=ErrorBody,
-    responses={409: _E409, 422: _E422},
-)
-async def put_default_robot(body: ProfileBody) -> Response:
-    """``default`` is the library's parameter set; store a robot under another name."""
-    raise ReadOnlyRobot(DEFAULT_ROBOT)
-
-
-@router.delete(
-    "/default",
-    operation_id="delete_default_robot",
-    summary="The built-in profile is read-only: 409",
-    status_code=409,
-    response_model=ErrorBody,
-    responses={409: _E409},
-)
-async def delete_default_robot() -> Response:
-    """``default`` is the library's parameter set; it cannot be deleted."""
-    raise ReadOnlyRobot(DEFAULT_ROBOT)
-
-
-@router.get(
     "/{name}",
     operation_id="get_robot",
-    summary="The latest revision of a stored robot profile",
+    summary="A robot profile: the latest revision of a stored one, or the built-in default",
     response_model=RobotProfile | RobotParameters,
     responses={
-        200: {"headers": _ETAG, "description": "the latest revision"},
+        200: {
+            "headers": _ETAG,
+            "description": "the latest revision (RobotProfile); for 'default' the library's "
+            "parameters with units and descriptions (RobotParameters, no ETag)",
+        },
         404: _E404,
         422: _E422,
         503: _E503,
@@ -174,7 +150,11 @@ async def delete_default_robot() -> Response:
 )
 async def get_robot_route(name: NamePath, store: StoreDep) -> Response:
     """The full parameter set of the name's latest revision, its sha256 and ``ETag``.
-    ``default`` answers as ``GET /v1/robots/default`` (the parameters with units)."""
+    ``default`` is the built-in profile: the default parameter set of docs/model.md section
+    4 (SI units) with units and descriptions; any of them can be overridden in a body's
+    ``robot`` or stored under another name (``PUT /v1/robots/{name}``)."""
+    if name == DEFAULT_ROBOT:
+        return _json(default_answer(), default_robot())
     return _profile(await run_in_threadpool(get_robot, store, name))
 
 
@@ -199,13 +179,14 @@ async def get_robot_route(name: NamePath, store: StoreDep) -> Response:
     },
 )
 async def put_robot_route(
-    name: NamePath, body: ProfileBody, store: StoreDep, if_match: IfMatch = None
+    name: WritableNamePath, body: ProfileBody, store: StoreDep, if_match: IfMatch = None
 ) -> Response:
     """Store ``parameters`` (overrides of the defaults, validated as a body's ``robot``) as
     a new immutable revision (1, 2, ...) of ``name`` and answer it, with the full set, its
     sha256, ``ETag`` and ``Location``. With ``If-Match``, only while the latest revision has
     that ETag (optimistic concurrency: 412 and nothing stored otherwise). A deleted name
-    comes back with the next revision number."""
+    comes back with the next revision number. ``default`` is built in: 409
+    ``read_only_robot``."""
     p = await run_in_threadpool(put_robot, store, name, body, if_match=if_match)
     return _profile(p, 201, {"Location": f"/v1/robots/{p.name}/revisions/{p.revision}"})
 
@@ -218,10 +199,12 @@ async def put_robot_route(
     response_class=Response,
     responses={404: _E404, 409: _E409, 412: _E412, 422: _E422, 503: _E503},
 )
-async def delete_robot_route(name: NamePath, store: StoreDep, if_match: IfMatch = None) -> Response:
+async def delete_robot_route(
+    name: WritableNamePath, store: StoreDep, if_match: IfMatch = None
+) -> Response:
     """The name answers 404 ``unknown_robot`` from now on, and bodies can no longer name it;
     its revisions stay readable under ``/revisions/{n}`` (and as ``name@n``) for
-    traceability."""
+    traceability. ``default`` is built in: 409 ``read_only_robot``."""
     await run_in_threadpool(delete_robot, store, name, if_match=if_match)
     return Response(status_code=204)
 

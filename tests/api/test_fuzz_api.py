@@ -25,7 +25,7 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     from fastapi.testclient import TestClient
 
-OWN = ("schedule_trajectory", "get_adept_cycle", "get_default_robot", "get_health", "get_readiness")
+OWN = ("schedule_trajectory", "get_adept_cycle", "get_robot", "get_health", "get_readiness")
 
 _app = create_app(Settings(max_samples=2000))
 with TestClient(_app):  # run the warm-up once

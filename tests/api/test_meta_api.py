@@ -10,7 +10,8 @@ from pmc_core import __version__ as core_version
 
 from .helpers import UNSTABLE_META, stable
 
-#: The example of the robot routes' path is the read-only built-in robot ``default``.
+#: The example of the robot routes' read paths is the built-in robot ``default``, which has no
+#: revisions (404); PUT and DELETE show a cell's name (201, then 204).
 READ_ONLY_ANSWERS = {("PUT", 409), ("DELETE", 409), ("GET", 404)}
 META_KEYS = {"request_id", "service_version", "library_version", "robot", "options", "computed_ms"}
 
@@ -37,7 +38,7 @@ def test_every_json_answer_of_every_operation_carries_meta(client):
     for method, url, body, op in _calls(spec):
         r = client.request(method, url, json=body, headers={"X-Request-ID": f"meta-{seen}"})
         if not r.headers.get("content-type", "").startswith("application/json"):
-            assert "image/" in r.headers["content-type"] or r.status_code == 204, url
+            assert "image/" in r.headers.get("content-type", "") or r.status_code == 204, url
             continue
         data = r.json()
         if r.status_code >= 400:

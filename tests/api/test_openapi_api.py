@@ -11,9 +11,6 @@ OPERATIONS = {
     ("post", "/v1/schedule"): "schedule_trajectory",
     ("post", "/v1/compare/toppra"): "compare_toppra",
     ("get", "/v1/trajectories/adept"): "get_adept_cycle",
-    ("get", "/v1/robots/default"): "get_default_robot",
-    ("put", "/v1/robots/default"): "put_default_robot",
-    ("delete", "/v1/robots/default"): "delete_default_robot",
     ("get", "/v1/robots"): "list_robots",
     ("get", "/v1/robots/{name}"): "get_robot",
     ("put", "/v1/robots/{name}"): "put_robot",
@@ -45,6 +42,27 @@ def test_operation_ids_are_stable(client):
     assert not [
         i for i in ids if i.endswith(("_get", "_post", "_put", "_delete")) or "_v1_" in i
     ], ids
+
+
+def test_no_operation_of_its_own_for_the_built_in_robot(client):
+    """``default`` is a name like any other: ``get_robot`` answers it, ``put_robot`` and
+    ``delete_robot`` answer it 409 ``read_only_robot`` (documented there). The operations
+    that only ever answered 409 (``put_default_robot``, ``delete_default_robot``) and the
+    second GET (``get_default_robot``) were dropped: the spec states what exists."""
+    doc = client.get("/openapi.json").json()
+    assert "/v1/robots/default" not in doc["paths"]
+    ids = {op["operationId"] for ops in doc["paths"].values() for op in ops.values()}
+    assert not ids & {"get_default_robot", "put_default_robot", "delete_default_robot"}
+    named = doc["paths"]["/v1/robots/{name}"]
+    assert "409" in named["put"]["responses"] and "409" in named["delete"]["responses"]
+    for method in ("put", "delete"):
+        param = next(p for p in named[method]["parameters"] if p["name"] == "name")
+        assert "read_only_robot" in param["description"]
+    assert client.get("/v1/robots/default").json()["name"] == "default"
+    assert client.put("/v1/robots/default", json={"parameters": {}}).json()["code"] == (
+        "read_only_robot"
+    )
+    assert client.delete("/v1/robots/default").json()["code"] == "read_only_robot"
 
 
 def test_spec_does_not_depend_on_settings(make_client):

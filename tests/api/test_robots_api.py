@@ -276,9 +276,10 @@ def test_openapi_documents_the_robot_routes(client):
                 ref = resp["content"]["application/json"]["schema"]["$ref"]
                 assert ref.endswith("/ErrorBody"), (path, method, status)
         for param in op.get("parameters", []):
-            if param["in"] == "path":
+            if param["in"] == "path":  # reads show the built-in robot, writes a cell's name
                 values = [e["value"] for e in param["examples"].values()]
-                assert values == (["default"] if param["name"] == "name" else [1])
+                name = ["cell-7"] if method in ("put", "delete") else ["default"]
+                assert values == (name if param["name"] == "name" else [1])
     for path in ("/v1/schedule", "/v1/compare/toppra", "/v1/cycle-time/minimum", "/v1/simulate"):
         assert {"404", "503"} <= set(paths[path]["post"]["responses"]), path
     for name in ("ScheduleSummary", "ScheduleResponse", "CompareToppraResponse",
@@ -296,3 +297,53 @@ def test_405_allows_every_method_of_the_path(client):
         check_error(r, 405, "method_not_allowed")
         assert r.headers["allow"] == "GET, PUT, DELETE"
     assert client.get("/v1/schedule").headers["allow"] == "POST"
+
+
+def _csv(samples: int = 51) -> bytes:
+    body = adept_body(samples)["trajectory"]
+    rows = [
+        f"{t},{x},{y},{z},{p}" for t, (x, y, z, p) in zip(body["times"], body["poses"], strict=True)
+    ]
+    return ("t,x,y,z,phi\n" + "\n".join(rows) + "\n").encode()
+
+
+@pytest.mark.parametrize(
+    "url",
+    [
+        "/v1/schedule?include=summary",
+        "/v1/schedule/plot?format=svg",
+        "/v1/compare/toppra/plot?format=svg&gridpoints=40",
+    ],
+)
+def test_a_csv_body_names_its_robot_in_the_query(store_client, url):
+    """Every operation that takes a text/csv body takes ``robot`` (a name or name@revision)
+    in the query, as a JSON body takes it as a field; the answer says which was used."""
+    c = store_client
+    assert _put(c, "cell-7", {"tau_max": 5.0}).status_code == 201
+    assert _put(c, "cell-7", {"tau_max": 6.0}).status_code == 201
+    csv = {"content-type": "text/csv"}
+    for ref, revision in (("cell-7", 2), ("cell-7@1", 1)):
+        sep = "&" if "?" in url else "?"
+        r = c.post(f"{url}{sep}robot={ref}", content=_csv(), headers=csv)
+        assert r.status_code == 200, r.text
+        if "plot" in url:
+            assert r.headers["x-robot"].startswith(f"cell-7@{revision} "), r.headers
+        else:
+            assert r.json()["meta"]["robot"]["revision"] == revision
+            assert r.json()["limits"]["tau_max"] == 5.0 + revision - 1
+    check_error(c.post(f"{url}&robot=nobody", content=_csv(), headers=csv), 404, "unknown_robot")
+    bad = check_error(
+        c.post(f"{url}&robot=a b", content=_csv(), headers=csv), 422, "invalid_request"
+    )
+    assert bad["detail"]["field"] == "robot", bad
+
+
+def test_the_robot_query_beside_a_json_body_must_agree_with_it(store_client):
+    c = store_client
+    assert _put(c, "cell-7", {}).status_code == 201
+    body = adept_body(51, robot="cell-7")
+    ok = post_json(c, "/v1/schedule?include=summary&robot=cell-7", body)
+    assert ok.status_code == 200, ok.text
+    clash = post_json(c, "/v1/schedule?include=summary&robot=cell-7@1", body)
+    err = check_error(clash, 422, "invalid_request", field="robot", type="conflict")
+    assert err["detail"]["body_field"] == "robot"

@@ -75,7 +75,7 @@ def test_metrics_sum_over_two_workers(tmp_path):
                        env={"WORKERS": "2"})  # fmt: skip
     try:
         with httpx.Client(base_url=srv.url, timeout=30) as c:
-            base = _requests_total(c.get("/metrics").text, "/v1/robots/default")
+            base = _requests_total(c.get("/metrics").text, "/v1/robots/{name}")
             assert base == 0
             for _ in range(200):
                 r = c.get("/v1/robots/default", headers={"Connection": "close"})
@@ -83,7 +83,7 @@ def test_metrics_sum_over_two_workers(tmp_path):
             scrapes = []
             for _ in range(6):
                 r = c.get("/metrics", headers={"Connection": "close"})
-                scrapes.append(_requests_total(r.text, "/v1/robots/default"))
+                scrapes.append(_requests_total(r.text, "/v1/robots/{name}"))
                 for family in text_string_to_metric_families(r.text):
                     if family.name == "pmc_build_info":
                         assert family.samples and family.samples[0].value == 1
