@@ -7,9 +7,11 @@ ones). Loopback only; every server is started here and stopped at the end.
 1. ``kill``: ``uvicorn --workers 2`` under load; one worker gets SIGKILL. The supervisor
    must start a new one; the service must keep answering (errors only on the requests that
    were inside the killed worker), and the new worker must serve.
-2. ``compute``: ``POST /v1/compare/toppra`` over its ``compute_limit`` answers 504, soon; the
-   worker is idle afterwards (the solve stopped, it does not keep burning CPU), and
-   ``/healthz`` and ``/v1/schedule`` answer at once.
+2. ``compute``: ``POST /v1/compare/toppra`` over its ``compute_limit`` answers 504 at the
+   budget (the first request too, right after ``/readyz``: nothing is imported late), on an
+   idle machine and with both cores loaded; the worker is idle afterwards (the solve
+   stopped, it does not keep burning CPU), and ``/healthz`` and ``/v1/schedule`` answer at
+   once.
 3. ``disconnect``: clients that drop the connection mid-upload or mid-compute; the worker's
    RSS before and after (after a warm-up of the same traffic) and that it still answers.
 """
@@ -21,8 +23,11 @@ import asyncio
 import json
 import os
 import signal
+import subprocess
 import sys
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager, nullcontext
 from pathlib import Path
 from typing import Any
 from urllib.parse import urlsplit
@@ -63,11 +68,12 @@ async def _steady_load(
     async def one() -> None:
         async with httpx.AsyncClient(base_url=url, timeout=30, limits=limits) as c:
             while not stop.is_set():
+                sent = time.monotonic()  # logged with the send time: was it in flight?
                 try:
                     r = await c.post("/v1/schedule?include=summary", content=body, headers=JSON)
-                    log.append((time.monotonic(), str(r.status_code)))
+                    log.append((sent, str(r.status_code)))
                 except httpx.HTTPError as exc:
-                    log.append((time.monotonic(), type(exc).__name__))
+                    log.append((sent, type(exc).__name__))
 
     await asyncio.gather(*(one() for _ in range(concurrency)))
 
@@ -104,7 +110,7 @@ async def kill_worker_under_load(seconds: float = 20.0, workers: int = 2) -> dic
             for _ in range(40):
                 r = await c.post("/v1/schedule?include=summary", content=body, headers=JSON)
                 after_ok.append(r.status_code)
-        fails = [(t - t_kill, s) for t, s in log if s != "200"]
+        fails = [(t - t_kill, s) for t, s in log if s != "200"]  # t: sent, from the kill
         return {
             "workers_before": workers_before,
             "killed": victim,
@@ -113,9 +119,10 @@ async def kill_worker_under_load(seconds: float = 20.0, workers: int = 2) -> dic
             "requests": len(log),
             "failed": len(fails),
             "failures": sorted({s for _, s in fails}),
-            "failures_window_s": [
-                round(min(t for t, _ in fails), 2),
-                round(max(t for t, _ in fails), 2),
+            # when the failed requests were sent, relative to the kill (< 0: in flight then)
+            "failures_sent_s": [
+                round(min(t for t, _ in fails), 3),
+                round(max(t for t, _ in fails), 3),
             ]
             if fails
             else None,
@@ -131,6 +138,8 @@ async def kill_worker_under_load(seconds: float = 20.0, workers: int = 2) -> dic
 
 
 def over_compute_limit(url: str, limit: float = 0.2) -> dict[str, Any]:
+    """One comparison far over ``limit`` (N = 1001, 4000 gridpoints: ~3 s of work), timed
+    from before the request is sent to its answer; then /healthz and a schedule."""
     tr = adept_cycle(samples=1001)
     body = orjson.dumps(
         {
@@ -153,6 +162,7 @@ def over_compute_limit(url: str, limit: float = 0.2) -> dict[str, Any]:
     return {
         "status": r.status_code,
         "code": r.json().get("code"),
+        "stage": r.json().get("detail", {}).get("stage"),
         "answer_s": round(seconds, 3),
         "limit_s": limit,
         "healthz": health,
@@ -162,20 +172,44 @@ def over_compute_limit(url: str, limit: float = 0.2) -> dict[str, Any]:
     }
 
 
-def compute_limit_fault(repeat: int = 5) -> dict[str, Any]:
+@contextmanager
+def cpu_load(processes: int = 2) -> Iterator[None]:
+    """Both cores busy: ``processes`` Python processes spinning at the server's priority."""
+    burners = [
+        subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(processes)
+    ]
+    try:
+        time.sleep(0.5)  # they run before the first request
+        yield
+    finally:
+        for p in burners:
+            p.kill()
+            p.wait(5)
+
+
+def compute_limit_fault(repeat: int = 5, load: bool = False, limit: float = 0.2) -> dict[str, Any]:
+    """``repeat`` requests over the compute limit on a fresh server, the first one right after
+    ``/readyz`` answers 200 (nothing may be left cold for it), with both cores loaded by
+    :func:`cpu_load` when ``load``; then whether the worker idles (the solve stopped)."""
     svc = start_service(1)
     try:
         pid = svc.process.pid  # type: ignore[union-attr]
-        runs = [over_compute_limit(svc.url) for _ in range(repeat)]
+        with cpu_load() if load else nullcontext():
+            runs = [over_compute_limit(svc.url, limit) for _ in range(repeat)]
         c0 = cpu_seconds(pid)
         time.sleep(2.0)
         idle_cpu = cpu_seconds(pid) - c0
+        later = [r["answer_s"] for r in runs[1:]]
         return {
+            "loaded": load,
+            "limit_s": limit,
+            "first_answer_s": runs[0]["answer_s"],
+            "later_answer_s": [min(later), max(later)] if later else None,
             "runs": runs,
             "idle_cpu_s_in_2s_after": round(idle_cpu, 3),
             "rss_mb": round(rss_mb(pid), 1),
-            "alive": svc.process.poll() is None,
-        }  # type: ignore[union-attr]
+            "alive": svc.process.poll() is None,  # type: ignore[union-attr]
+        }
     finally:
         svc.stop()
 
@@ -216,9 +250,24 @@ async def disconnect_clients(url: str, n: int, concurrency: int = 25) -> None:
     await asyncio.gather(*(one(i) for i in range(n)))
 
 
+def _statuses(url: str) -> dict[str, int]:
+    """Finished /v1/schedule requests by status, from /metrics (499: the client had gone
+    before the computation, which was skipped)."""
+    out: dict[str, int] = {}
+    for line in httpx.get(f"{url}/metrics", timeout=30).text.splitlines():
+        if line.startswith("pmc_http_requests_total") and '"/v1/schedule"' in line:
+            status = line.split('status="', 1)[1].split('"', 1)[0]
+            out[status] = out.get(status, 0) + int(float(line.rsplit(" ", 1)[1]))
+    return out
+
+
 def _finished(url: str) -> int:
-    """Requests to /v1/schedule the worker has finished (any status), from /metrics."""
-    text = httpx.get(f"{url}/metrics", timeout=10).text
+    """Requests to /v1/schedule the worker has finished (any status), from /metrics; -1 while
+    the worker is too busy with the burst to answer the scrape."""
+    try:
+        text = httpx.get(f"{url}/metrics", timeout=10).text
+    except httpx.HTTPError:
+        return -1
     return sum(
         int(float(line.rsplit(" ", 1)[1]))  # prometheus_client writes counts as 50.0
         for line in text.splitlines()
@@ -231,7 +280,7 @@ def _burst(url: str, n: int) -> float:
     done0 = _finished(url)
     t0 = time.perf_counter()
     asyncio.run(disconnect_clients(url, n))
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 120
     while _finished(url) < done0 + n and time.monotonic() < deadline:
         time.sleep(0.2)
     seconds = time.perf_counter() - t0
@@ -266,6 +315,7 @@ def disconnect_fault(n: int = 1000, bursts: int = 2) -> dict[str, Any]:
             ok = c.post("/v1/schedule", content=body, headers=JSON).status_code
             health = c.get("/healthz").status_code
         return {
+            "statuses": _statuses(svc.url),
             "clients_per_burst": n,
             "bursts_measured": bursts,
             "burst_seconds": seconds,
@@ -273,6 +323,7 @@ def disconnect_fault(n: int = 1000, bursts: int = 2) -> dict[str, Any]:
             "rss_after_warmup_mb": round(rss0, 1),
             "rss_after_bursts_mb": after,
             "rss_drift_mb": round(after[-1] - rss0, 1),
+            "rss_growth_over_idle_mb": round(after[-1] - rss_idle, 1),
             "schedule_after": ok,
             "healthz_after": health,
             "alive": svc.process.poll() is None,
@@ -293,8 +344,10 @@ def main(argv: list[str] | None = None) -> int:
         out["kill"] = asyncio.run(kill_worker_under_load(args.load_seconds))
         print("kill:", json.dumps(out["kill"]), flush=True)
     if args.only in (None, "compute"):
-        out["compute"] = compute_limit_fault()
-        print("compute:", json.dumps(out["compute"]), flush=True)
+        for load in (False, True):
+            key = "compute_loaded" if load else "compute"
+            out[key] = compute_limit_fault(load=load)
+            print(f"{key}:", json.dumps(out[key]), flush=True)
     if args.only in (None, "disconnect"):
         out["disconnect"] = disconnect_fault(args.clients)
         print("disconnect:", json.dumps(out["disconnect"]), flush=True)

@@ -11,12 +11,12 @@ parameters given inline.
 from __future__ import annotations
 
 import json
-import time
 
 import numpy as np
 import pytest
 from _identification import log_of, random_robot
 
+from app.services import identify as identify_service
 from pmc_core import PMCParameters, base_parameters, excitation_trajectory
 from pmc_core.io.csv import LOG_CSV_HEADER
 
@@ -329,12 +329,13 @@ def test_excitation_bad_query(client):
     check_error(r, 422, "invalid_parameter", field="period")
 
 
-def test_excitation_sample_limit_before_computing(make_client):
+def test_excitation_sample_limit_before_computing(make_client, monkeypatch):
     c = make_client(max_samples=1000)
-    start = time.perf_counter()
+    calls: list[object] = []
+    monkeypatch.setattr(identify_service, "excitation_trajectory", lambda *a, **k: calls.append(a))
     r = c.get("/v1/trajectories/excitation?duration=10&period=0.001")
     check_error(r, 413, "too_many_samples", samples=10001, max_samples=1000)
-    assert time.perf_counter() - start < 0.5
+    assert calls == []  # refused before the motion was computed
     r = c.get("/v1/trajectories/excitation?duration=1e300&period=1e-300")
     check_error(r, 413, "too_many_samples")
 

@@ -37,9 +37,21 @@ MAX_EXAMPLES = {"all": 50, "valid": 10, "identify": 5}
 #: The identification takes a log of at least 100 samples (three arrays, minItems 100):
 #: generating valid ones is slow, so it gets a run of its own with fewer cases.
 IDENTIFY = "identify_robot"
-CHECKS = "all"
+#: Every check schemathesis 4 has, by name: ``all`` would also switch on max_response_time
+#: (below), which no --exclude-checks can switch off again.
+CHECKS = (
+    "not_a_server_error,status_code_conformance,content_type_conformance,"
+    "response_headers_conformance,response_schema_conformance,negative_data_rejection,"
+    "positive_data_acceptance,missing_required_header,unsupported_method,"
+    "allow_header_conformance,use_after_free,ensure_resource_availability,ignored_auth,"
+    "object_level_authorization,no_internal_leak,no_server_error"
+)
 #: use_after_free: a deleted robot's revisions stay readable on purpose (issue 15: an answer
 #: stays traceable to the robot revision it was computed for), which that check calls a bug.
+#: Not run: max_response_time (ST112, a 10 s limit under ``--checks all``), a wall-clock
+#: limit, which a correct server misses on a loaded machine (a 12.3 s full simulation while
+#: the other xdist worker ran beside it); response times are the benchmarks' business
+#: (bench/), and the slowest case is printed in the summary below.
 EXCLUDE = "positive_data_acceptance,not_a_server_error,use_after_free"
 VALID_CHECKS = (
     "status_code_conformance,content_type_conformance,"
@@ -113,16 +125,18 @@ def test_fuzz_every_v1_operation(served, tmp_path):
     wall = time.monotonic() - t0
     statuses: collections.Counter[str] = collections.Counter()
     ops: set[str] = set()
+    slowest = (0.0, "")
     for _proc, lines in results.values():
         for line in lines:
-            method, path, status, _ = line.split()
+            method, path, status, elapsed = line.split()
             statuses[status] += 1
             ops.add(f"{method} {path}")
+            slowest = max(slowest, (float(elapsed), f"{method} {path} {status}"))
     total = sum(statuses.values())
     five = {s: n for s, n in statuses.items() if s.startswith("5")}
     summary = (
         f"fuzz: {total} cases in {wall:.0f} s, statuses {dict(sorted(statuses.items()))}, "
-        f"5xx {five}"
+        f"5xx {five}, slowest {slowest[0]:.1f} s ({slowest[1]})"
     )
     print(summary)
     (tmp_path / "summary.txt").write_text(summary + "\n")
@@ -141,7 +155,7 @@ def test_fuzz_every_v1_operation(served, tmp_path):
     assert {
         "POST /v1/schedule",
         "GET /v1/trajectories/adept",
-        "GET /v1/robots/default",
+        "GET /v1/robots/{name}",
         "POST /v1/simulate",
         "POST /v1/compare/toppra",
     } <= spec_ops, sorted(ops)
