@@ -34,3 +34,18 @@ def test_the_layers_contract_names_every_subpackage():
         if (p.suffix == ".py" or (p / "__init__.py").is_file()) and not p.name.startswith("__")
     }
     assert present == named
+
+
+#: The layout's bar: no module of the library or the service over this many lines.
+MODULE_LINES_MAX = 500
+
+
+def test_every_module_of_the_library_and_the_service_is_at_most_500_lines():
+    sizes = {
+        str(p.relative_to(ROOT)): len(p.read_text(encoding="utf-8").splitlines())
+        for pkg in ("pmc_core", "app")
+        for p in (ROOT / pkg).rglob("*.py")
+    }
+    assert sizes, "no modules found"
+    over = {name: n for name, n in sizes.items() if n > MODULE_LINES_MAX}
+    assert not over, over
