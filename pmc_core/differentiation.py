@@ -4,6 +4,10 @@ Each derivative at ``t_k`` is that of the degree-4 polynomial interpolating the 
 ``k-2 .. k+2`` (shifted inward at both ends), i.e. Lagrange weights evaluated vectorised over
 samples: the first derivative is 4th-order accurate, the second 3rd-order and the third
 2nd-order, on any strictly increasing grid (no smoothness of the grid is assumed).
+
+A motion known in closed form carries its exact derivatives instead (:func:`check_derivatives`);
+they stay exact through a uniform re-timing, a grid that is an affine map of theirs
+(:func:`affine_factor`, :func:`scale_derivatives`).
 """
 
 from __future__ import annotations
@@ -11,12 +15,20 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["STENCIL", "GridDerivative", "derivatives"]
+from .errors import DimensionError, TrajectoryError
+
+__all__ = ["AFFINE_RTOL", "STENCIL", "Derivatives", "GridDerivative", "affine_factor"]
+__all__ += ["check_derivatives", "derivatives", "scale_derivatives"]
 
 #: Number of samples of the stencil (polynomial degree + 1).
 STENCIL = 5
+#: Relative tolerance (of the duration) within which a grid is an affine map of another
+#: (:func:`affine_factor`): a grid rebuilt by a cumulative sum of N steps carries ~N eps.
+AFFINE_RTOL = 1e-12
 
 Array = NDArray[np.float64]
+#: Exact pose derivatives ``(velocities, accelerations, jerks)``, each (N, 4).
+Derivatives = tuple[Array, Array, Array]
 
 
 def _lagrange_weights(T: list[Array], te: Array) -> Array:
@@ -106,3 +118,67 @@ class GridDerivative:
 def derivatives(t: Array, f: Array, orders: tuple[int, ...] = (1, 2, 3)) -> list[Array]:
     """Derivatives of samples ``f`` on grid ``t``; see :class:`GridDerivative`."""
     return GridDerivative(t)(f, orders)
+
+
+def affine_factor(reference: Array, t: Array, rtol: float = AFFINE_RTOL) -> float | None:
+    """The factor ``k`` when ``t = t[0] + k (reference - reference[0])``, else ``None``.
+
+    Parameters
+    ----------
+    reference, t : ndarray, shape (N,)
+        Strictly increasing grids (s); of different lengths they are not affine maps.
+    rtol : float
+        Largest deviation of ``t`` from the affine map, relative to its duration.
+
+    Returns
+    -------
+    float or None
+        ``k > 0`` (exactly 1.0 when both grids are the same array or equal); a signal ``x``
+        sampled on ``reference`` has on ``t`` the derivatives ``x^(n) / k^n``.
+    """
+    if t is reference:
+        return 1.0
+    if t.shape != reference.shape:
+        return None
+    span = float(t[-1] - t[0])
+    k = span / float(reference[-1] - reference[0])
+    if not (np.isfinite(k) and k > 0.0):
+        return None
+    if np.array_equal(t, reference):
+        return 1.0
+    deviation = np.abs((t - t[0]) - k * (reference - reference[0])).max()
+    return k if deviation <= rtol * span else None
+
+
+def check_derivatives(derivatives: object, n: int) -> Derivatives:
+    """``derivatives=(v, a, j)`` of the constructor: three finite (N, 4) arrays, read-only."""
+    names = ("velocities", "accelerations", "jerks")
+    if not isinstance(derivatives, tuple | list) or len(derivatives) != 3:
+        raise TrajectoryError(
+            "derivatives: expected (velocities, accelerations, jerks), each (N, 4)",
+            field="derivatives",
+        )
+    out = []
+    for name, value in zip(names, derivatives, strict=True):
+        d = np.array(value, dtype=float)
+        if d.shape != (n, 4):
+            raise DimensionError(f"derivatives.{name}", f"({n}, 4)", d.shape)
+        finite = np.isfinite(d).all(axis=1)
+        if not finite.all():
+            i = int(np.argmin(finite))
+            raise TrajectoryError(
+                f"derivatives.{name}[{i}]: NaN or inf", field=f"derivatives.{name}", index=i
+            )
+        d.setflags(write=False)
+        out.append(d)
+    return out[0], out[1], out[2]
+
+
+def scale_derivatives(exact: Derivatives, k: float) -> Derivatives:
+    """The derivatives of a motion re-timed by ``t' = t0' + k (t - t0)``: ``x^(n) / k^n``."""
+    if k == 1.0:
+        return exact
+    out = tuple(d / k**n for n, d in enumerate(exact, start=1))
+    for d in out:
+        d.setflags(write=False)
+    return out[0], out[1], out[2]

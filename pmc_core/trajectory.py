@@ -11,7 +11,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .defaults import MIN_SAMPLES
-from .differentiation import GridDerivative
+from .differentiation import (
+    Derivatives,
+    GridDerivative,
+    affine_factor,
+    check_derivatives,
+    scale_derivatives,
+)
 from .errors import DimensionError, TrajectoryError
 from .kinematics import (
     COS_BETA_MAX,
@@ -88,6 +94,10 @@ class PoseTrajectory:
     cos_beta_max, forearm_sin_min : float
         Serial and parallel singularity margins of that check
         (:func:`pmc_core.kinematics.validate_poses`).
+    derivatives : (array_like, array_like, array_like), optional
+        The exact pose velocities, accelerations and jerks, each (N, 4) (m/s, m/s², m/s³ and
+        rad/s, ...), of a motion known in closed form (:mod:`pmc_core.motions`); checked for
+        shape and finiteness, not against the poses.
 
     Raises
     ------
@@ -96,8 +106,13 @@ class PoseTrajectory:
 
     Notes
     -----
-    Pose derivatives (:attr:`velocities`, :attr:`accelerations`, :attr:`jerks`) are those of
-    the local degree-4 interpolant (:mod:`pmc_core.differentiation`). Joint profiles
+    Pose derivatives (:attr:`velocities`, :attr:`accelerations`, :attr:`jerks`) are the exact
+    ones when given (:attr:`analytic`), else those of the local degree-4 interpolant
+    (:mod:`pmc_core.differentiation`). :meth:`with_times` keeps exact ones on a grid that is
+    an affine map of theirs, ``t0' + k (t - t0)`` (divided by ``k, k², k³``), and falls back
+    to the interpolant on any other grid; mapped back onto an affine grid of theirs (as a
+    schedule's :attr:`~pmc_core.scheduling.ScheduleResult.original_times`), a trajectory has
+    them again. Joint profiles
     (:attr:`joints`) are computed by the **chain rule** through the exact closure geometry of
     each limb (:func:`pmc_core.kinematics.joint_derivatives`) from those pose derivatives, not
     by differentiating ``psi`` numerically; the tests check one against the other.
@@ -112,6 +127,7 @@ class PoseTrajectory:
         check_workspace: bool = True,
         cos_beta_max: float = COS_BETA_MAX,
         forearm_sin_min: float = FOREARM_SIN_MIN,
+        derivatives: tuple[ArrayLike, ArrayLike, ArrayLike] | None = None,
     ):
         t = _check_times(times)
         x = np.asarray(poses, dtype=float)
@@ -125,10 +141,14 @@ class PoseTrajectory:
         elif not np.isfinite(x).all():
             i = int(np.argmin(np.isfinite(x).all(axis=1)))
             raise TrajectoryError(f"poses[{i}]: NaN or inf", field="poses", index=i)
+        exact = None if derivatives is None else check_derivatives(derivatives, t.shape[0])
         self.times = t
         self.poses = x
         self.times.setflags(write=False)
         self.poses.setflags(write=False)
+        self._exact: Derivatives | None = exact
+        # the grid the exact derivatives belong to, kept through any re-timing
+        self._source: tuple[Array, Derivatives] | None = None if exact is None else (t, exact)
 
     @classmethod
     def from_motors(
@@ -186,7 +206,14 @@ class PoseTrajectory:
         return int(self.times.shape[0])
 
     def __repr__(self) -> str:
-        return f"PoseTrajectory(N={len(self)}, duration={self.duration:.6g} s)"
+        kind = ", analytic" if self.analytic else ""
+        return f"PoseTrajectory(N={len(self)}, duration={self.duration:.6g} s{kind})"
+
+    @property
+    def analytic(self) -> bool:
+        """Whether the pose derivatives are exact (given in closed form) on this grid, rather
+        than the grid interpolant's."""
+        return self._exact is not None
 
     @property
     def duration(self) -> float:
@@ -200,6 +227,8 @@ class PoseTrajectory:
 
     @cached_property
     def _pose_derivatives(self) -> tuple[Array, Array, Array]:
+        if self._exact is not None:
+            return self._exact
         v, a, j = self.derivative(self.poses)
         return v, a, j
 
@@ -239,7 +268,10 @@ class PoseTrajectory:
         """The same poses on another time grid (poses are not re-validated).
 
         ``check=False`` skips the grid's checks, for a grid its maker has already checked
-        strictly increasing (the scheduler's); ``params`` changes the robot.
+        strictly increasing (the scheduler's); ``params`` changes the robot. Exact pose
+        derivatives are kept, scaled, on an affine map of their grid (to
+        :data:`~pmc_core.differentiation.AFFINE_RTOL` of the duration) and dropped on any
+        other (class docstring).
         """
         if check:
             t = _check_times(times)
@@ -252,6 +284,12 @@ class PoseTrajectory:
         out.times = t
         out.times.setflags(write=False)
         out.poses = self.poses
+        out._source = self._source
+        out._exact = None
+        if self._source is not None:
+            reference, exact = self._source
+            k = affine_factor(reference, t)
+            out._exact = None if k is None else scale_derivatives(exact, k)
         return out
 
 

@@ -196,3 +196,80 @@ def test_adept_cycle_rejects_bad_generator_values_by_name(kwargs, match):
     with pytest.raises(TrajectoryError, match=match):
         adept_cycle(**kwargs)
     assert len(adept_cycle(samples=np.int64(11))) == 11  # integer-valued numbers are fine
+
+
+# --------------------------------------------------------------------------- exact derivatives
+
+
+def test_exact_derivatives_are_used_for_the_rates_and_the_joints():
+    t = np.linspace(0, 2.0, 201)
+    x, v, a, j = analytic(t)
+    exact = PoseTrajectory(t, x, derivatives=(v, a, j))
+    grid = PoseTrajectory(t, x)
+    assert exact.analytic and not grid.analytic
+    assert "analytic" in repr(exact) and "analytic" not in repr(grid)
+    np.testing.assert_array_equal(exact.velocities, v)
+    np.testing.assert_array_equal(exact.accelerations, a)
+    np.testing.assert_array_equal(exact.jerks, j)
+    # the joints are the chain rule of the exact rates: joint_derivatives on them, not on
+    # the grid's (which differ by the stencil's error, ~1e-4 of the jerk at 201 samples)
+    from pmc_core import joint_derivatives
+
+    psi, pd, pdd, pddd = joint_derivatives(x, v, a, j)
+    np.testing.assert_array_equal(exact.joints.psi_ddot, pdd)
+    np.testing.assert_array_equal(exact.joints.psi_dddot, pddd)
+    assert np.abs(grid.joints.psi_dddot - pddd).max() > 1e-6 * np.abs(pddd).max()
+    with pytest.raises(ValueError):
+        exact.velocities[0, 0] = 1.0  # read-only, like the poses
+
+
+@pytest.mark.parametrize(
+    "derivatives,field",
+    [
+        ((np.zeros((5, 4)), np.zeros((5, 4))), "derivatives"),
+        ((np.zeros((5, 4)), np.zeros((5, 3)), np.zeros((5, 4))), "derivatives.accelerations"),
+        ((np.zeros((5, 4)), np.zeros((5, 4)), np.full((5, 4), np.inf)), "derivatives.jerks"),
+    ],
+)
+def test_exact_derivatives_are_checked_by_name(derivatives, field):
+    with pytest.raises((TrajectoryError, DimensionError)) as info:
+        PoseTrajectory(np.linspace(0, 1, 5), np.tile([0.2, 0.3, -0.45, 0], (5, 1)),
+                       derivatives=derivatives)  # fmt: skip
+    assert info.value.field == field
+    assert str(info.value).startswith(field)
+
+
+def test_with_times_scales_exact_derivatives_on_an_affine_grid_only():
+    t = np.linspace(0, 2.0, 201)
+    x, v, a, j = analytic(t)
+    tr = PoseTrajectory(t, x, derivatives=(v, a, j))
+    k = 0.37  # t' = 5 + k t: x'(t') = x(t), so its n-th rate is x^(n) / k^n
+    fast = tr.with_times(5.0 + k * t)
+    assert fast.analytic
+    np.testing.assert_allclose(fast.velocities, v / k, rtol=1e-14)
+    np.testing.assert_allclose(fast.accelerations, a / k**2, rtol=1e-14)
+    np.testing.assert_allclose(fast.jerks, j / k**3, rtol=1e-14)
+    # against the grid's own differentiation of the re-timed samples (its error order)
+    gv, ga, _ = GridDerivative(fast.times)(x)
+    assert np.abs(gv - fast.velocities).max() < 1e-6 * np.abs(fast.velocities).max()
+    assert np.abs(ga - fast.accelerations).max() < 1e-3 * np.abs(fast.accelerations).max()
+    # on another grid: the grid stencil, as a sampled trajectory has it, to the last bit
+    warped = t + 0.05 * np.sin(np.pi * t)
+    moved = tr.with_times(warped)
+    assert not moved.analytic
+    np.testing.assert_array_equal(moved.velocities, PoseTrajectory(warped, x).velocities)
+    # and back onto an affine map of the exact grid (to round-off): exact again
+    back = moved.with_times(2.0 + (t - t[0]) * (1.0 + 1e-15), check=False)
+    assert back.analytic
+    np.testing.assert_allclose(back.velocities, v, rtol=1e-14)
+    assert not moved.with_times(t * (1 + 1e-9 * t)).analytic  # 1e-9 off affine: the stencil
+
+
+def test_a_sampled_trajectory_is_unchanged_by_with_times():
+    tr = adept_cycle(samples=101)
+    assert not tr.analytic
+    other = tr.with_times(tr.times * 2.0)
+    assert not other.analytic
+    np.testing.assert_array_equal(
+        other.velocities, PoseTrajectory(tr.times * 2.0, tr.poses).velocities
+    )
