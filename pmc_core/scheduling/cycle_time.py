@@ -184,6 +184,12 @@ def _optimal(
     y = motor_torque_expr(abcf, s1, s2, lim)
     # |psi_dot / s1| <= omega_max is linear: s1 >= max_m |psi_dot_m| / omega_max_m
     smin = (np.abs(J.psi_dot) / w_lim).max(axis=1)
+    u0 = _unscheduled(base, abcf, tau_lim, w_lim)[0]
+    # At an exact rest (psi_dot = 0: a motion in closed form, pmc_core.motions) no torque or
+    # speed row involves s1, and the solve could take it through 0 (the grid then no longer
+    # resolves the time map): bound it there as lbx bounds C_t. Sampled motions have no exact
+    # zero (the grid derivative at a rest is ~1e-6 rad/s), so their problem is unchanged.
+    smin = np.where(smin > 0.0, smin, 1e-3 / u0)
     g = [ca.vec(y**2), ca.DM(smin) / s1]
     ubg = [np.ones(4 * n), np.ones(n)]
     jerk0 = float(np.abs(J.psi_dddot).max())
@@ -197,7 +203,6 @@ def _optimal(
         ubg.append(np.full(4 * n, max_jerk_ratio**2))
         g.append(tv - Tn)
         lbg_extra = 1
-    u0 = _unscheduled(base, abcf, tau_lim, w_lim)[0]
     x0 = np.full(knots, 1.0 / u0)
     lbx, ubx = np.full(knots, 1e-3 / u0), np.full(knots, np.inf)
     lbg = np.full(sum(len(u) for u in ubg), -np.inf)
