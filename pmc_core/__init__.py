@@ -5,8 +5,8 @@ The model is described in ``docs/model.md``; equation numbers in docstrings are 
 
 Layers, each importing only those before it (an import-linter contract holds the line):
 ``errors, params, defaults, units, differentiation`` -> ``kinematics`` -> ``trajectory`` ->
-``dynamics`` -> ``scheduling`` -> ``topp`` -> ``control`` -> ``identification`` -> ``io`` ->
-``plots`` -> ``cli``.
+``motions`` -> ``dynamics`` -> ``scheduling`` -> ``topp`` -> ``control`` -> ``identification``
+-> ``io`` -> ``plots`` -> ``cli``.
 """
 
 import warnings
@@ -33,6 +33,7 @@ from .errors import (
     PmcError,
     SchedulingError,
     TrajectoryError,
+    UnreachablePathError,
     UnreachablePoseError,
 )
 from .kinematics import (
@@ -61,7 +62,7 @@ __version__ = "0.1.0"
 
 
 # Heavy optional parts (casadi/IPOPT, toppra with its matplotlib, scipy.signal,
-# scipy.interpolate for the setpoints) load on first
+# scipy.interpolate for the setpoints, scipy.special for the motions' clothoids) load on first
 # use, so that importing the library for kinematics or scheduling stays light.
 _LAZY: dict[str, str] = {
     "compare_toppra": "topp.compare",
@@ -77,6 +78,11 @@ _LAZY: dict[str, str] = {
     "AxisLimits": "scheduling.axis_limits",
     "MOTOR_NAMES": "scheduling.axis_limits",
     "check_axis_limits": "scheduling.axis_limits",
+    "BlendedPath": "motions",
+    "MotionPath": "motions",
+    "adept_gate": "motions",
+    "pick_place": "motions",
+    "waypoints": "motions",
     "control_sweep": "control",
     "design_lqr": "control",
     "simulate_closed_loop": "control",
@@ -111,6 +117,7 @@ __all__ = [
     "AxisCheck",
     "AxisExceedance",
     "AxisLimits",
+    "BlendedPath",
     "COS_BETA_MAX",
     "DEFAULT_PARAMETERS",
     "FOREARM_SIN_MIN",
@@ -122,6 +129,7 @@ __all__ = [
     "Identification",
     "JointProfiles",
     "MinimumCycleTime",
+    "MotionPath",
     "OpenLoopResult",
     "PMCParameters",
     "ParameterError",
@@ -132,8 +140,10 @@ __all__ = [
     "Setpoints",
     "ToppraComparison",
     "TrajectoryError",
+    "UnreachablePathError",
     "UnreachablePoseError",
     "adept_cycle",
+    "adept_gate",
     "auto_critical_points",
     "base_parameters",
     "bias_forces",
@@ -159,6 +169,7 @@ __all__ = [
     "motor_torques",
     "optimal_schedule",
     "path_coefficients",
+    "pick_place",
     "pose_accelerations",
     "resample",
     "rk4_step",
@@ -168,4 +179,5 @@ __all__ = [
     "twist_shaping",
     "twist_shaping_rate",
     "validate_poses",
+    "waypoints",
 ]

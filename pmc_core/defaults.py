@@ -12,6 +12,9 @@ __all__ = [
     "COS_BETA_MAX",
     "FOREARM_SIN_MIN",
     "MIN_SAMPLES",
+    "MOTION_LAWS",
+    "DEFAULT_LAW",
+    "MAX_WAYPOINTS",
     "AUTO_GAIN",
     "AUTO_GAIN_TORQUE",
     "DEFAULT_MAX_ITERATIONS",
@@ -45,6 +48,15 @@ FOREARM_SIN_MIN = 0.1
 
 #: Fewest samples a trajectory may have (the derivative stencil has 5).
 MIN_SAMPLES = 5
+
+# --- motions from points (pmc_core.motions)
+
+#: The timing laws along a path (:data:`pmc_core.motions.laws.LAWS`, docs/model.md 8.4).
+MOTION_LAWS: Final = ("quintic", "septic")
+#: The law of :func:`pmc_core.motions.pick_place` and :func:`~pmc_core.motions.waypoints`.
+DEFAULT_LAW: Final = "quintic"
+#: Most points :func:`pmc_core.motions.waypoints` takes.
+MAX_WAYPOINTS = 64
 
 # --- automatic critical points (pmc_core.scheduling.critical)
 

@@ -13,6 +13,7 @@ __all__ = [
     "DimensionError",
     "TrajectoryError",
     "UnreachablePoseError",
+    "UnreachablePathError",
     "SchedulingError",
 ]
 
@@ -71,8 +72,9 @@ class UnreachablePoseError(PmcError, ValueError):
 
     Attributes
     ----------
-    index : int
-        First offending sample.
+    index : int or None
+        First offending sample; ``None`` for an argument that is one pose (its message then
+        names ``field`` alone).
     limb : int or None
         1 or 2 (the C-drive / limb concerned), ``None`` when it is not limb specific.
     reason : str
@@ -82,18 +84,52 @@ class UnreachablePoseError(PmcError, ValueError):
     code = "unreachable_pose"
 
     def __init__(
-        self, index: int, limb: int | None, reason: str, message: str, field: str = "poses"
+        self, index: int | None, limb: int | None, reason: str, message: str, field: str = "poses"
     ):
         limb_txt = f", limb {limb}" if limb is not None else ""
-        super().__init__(
-            f"{field}[{index}]{limb_txt}: {reason}: {message}", field=field, index=index
-        )
+        where = field if index is None else f"{field}[{index}]"
+        super().__init__(f"{where}{limb_txt}: {reason}: {message}", field=field, index=index)
         self.limb = limb
         self.reason = reason
 
     def to_detail(self) -> dict[str, object]:
         d = super().to_detail()
         d.update(limb=self.limb, reason=self.reason)
+        return d
+
+
+class UnreachablePathError(UnreachablePoseError):
+    """A motion built from points (:mod:`pmc_core.motions`) leaves the workspace between them.
+
+    Attributes
+    ----------
+    s : float
+        Where along the path, as the fraction of its length in [0, 1], the first offending
+        sample lies.
+    pose : list of float
+        That sample's pose ``[xc, yc, zc, phi]`` (m, rad).
+
+    ``index`` (the sample), ``limb`` and ``reason`` are those of :class:`UnreachablePoseError`.
+    """
+
+    def __init__(
+        self,
+        index: int,
+        limb: int | None,
+        reason: str,
+        message: str,
+        *,
+        s: float,
+        pose: list[float],
+        field: str = "path",
+    ):
+        super().__init__(index, limb, reason, message, field)
+        self.s = s
+        self.pose = pose
+
+    def to_detail(self) -> dict[str, object]:
+        d = super().to_detail()
+        d.update(s=self.s, pose=self.pose)
         return d
 
 
