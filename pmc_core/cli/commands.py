@@ -31,7 +31,7 @@ from .common import (
     units_of,
     write_json,
 )
-from .inputs import load_trajectory, parse_points
+from .inputs import load_trajectory, motion_from_args, parse_points
 
 __all__ = [
     "schedule_json",
@@ -87,13 +87,16 @@ def cmd_adept(args: argparse.Namespace) -> int:
 
 def _schedule_from_args(args: argparse.Namespace) -> tuple[ScheduleResult, PoseTrajectory]:
     params = robot_of(args)
-    if getattr(args, "motors", False):
+    motion = args.pick_place is not None or args.waypoints is not None
+    body: dict[str, Any] = {}
+    if motion:
+        tr = motion_from_args(args, params)
+    elif _no_motion_flags(args) or getattr(args, "motors", False):
         if args.input == "-" or args.input.lower().endswith(".json"):
             raise CliError("--motors reads a CSV file (header t,psi1,psi2,psi3,psi4)")
         if not Path(args.input).is_file():
             raise CliError(f"{args.input}: no such file")
         tr = read_motor_csv(args.input, angle_unit=units_of(args)["angle"], params=params)
-        body: dict[str, Any] = {}
     else:
         tr, body = load_trajectory(args.input, units_of(args), params)
     points: Any = parse_points(args.points) if args.points else body.get("critical_points", "auto")
@@ -101,11 +104,29 @@ def _schedule_from_args(args: argparse.Namespace) -> tuple[ScheduleResult, PoseT
         points = [(p["t"], p["A"], p["B"]) for p in points]
     basis = args.basis or body.get("basis", "torque")
     cycle_time = args.cycle_time if args.cycle_time is not None else body.get("cycle_time")
+    if motion:
+        cycle_time = None  # the motion is built at --cycle-time
     kw: dict[str, Any] = {} if args.gain is None else {"gain": args.gain}
     res = schedule(
         tr, critical_points=points, basis=basis, params=params, cycle_time=cycle_time, **kw
     )
     return res, tr
+
+
+def _no_motion_flags(args: argparse.Namespace) -> bool:
+    """Without --pick-place/--waypoints: an input, and none of their options (raises; False)."""
+    if args.input is None:
+        raise CliError(
+            "schedule: give a trajectory file (or - for stdin), --pick-place START END or "
+            "--waypoints FILE"
+        )
+    for name in ("lift", "end_lift", "blend", "law", "motion_samples"):
+        if getattr(args, name) is not None:
+            flag = "--" + name.replace("_", "-")
+            raise CliError(f"{flag}: applies to --pick-place or --waypoints")
+    if args.round_trip:
+        raise CliError("--round-trip: applies to --pick-place")
+    return False
 
 
 def _write_cam_table(args: argparse.Namespace, res: ScheduleResult) -> None:

@@ -6,7 +6,7 @@ import argparse
 from collections.abc import Callable
 from typing import Any
 
-from ..defaults import DEFAULT_GRIDPOINTS
+from ..defaults import DEFAULT_GRIDPOINTS, DEFAULT_LAW, MOTION_LAWS
 from .commands import (
     CONTROLLERS,
     cmd_adept,
@@ -18,7 +18,7 @@ from .commands import (
     cmd_sweep,
 )
 
-__all__ = ["COMMANDS", "add_figure", "add_robot", "add_units", "build_parser"]
+__all__ = ["COMMANDS", "add_figure", "add_motion", "add_robot", "add_units", "build_parser"]
 
 
 def add_units(p: argparse.ArgumentParser) -> None:
@@ -53,6 +53,44 @@ def add_robot(p: argparse.ArgumentParser) -> None:
     p.add_argument("--payload", type=float, help="payload at C (kg)")
 
 
+def add_motion(p: argparse.ArgumentParser) -> None:
+    """A motion from points instead of a trajectory file (docs/model.md section 8)."""
+    g = p.add_argument_group(
+        "a motion from points, instead of a trajectory file (lengths in --length-unit, "
+        "angles in --angle-unit; T is --cycle-time)"
+    )
+    src = g.add_mutually_exclusive_group()
+    src.add_argument(
+        "--pick-place",
+        nargs=2,
+        metavar=("START", "END"),
+        help="poses x,y,z,phi: straight up --lift from START, across, straight down to END",
+    )
+    src.add_argument(
+        "--waypoints", metavar="FILE", help="CSV of points, header x,y,z,phi ('#' comments)"
+    )
+    g.add_argument("--lift", type=float, help="--pick-place: height of the straight lift")
+    g.add_argument(
+        "--end-lift", type=float, help="--pick-place: height of the descent (default: level)"
+    )
+    g.add_argument(
+        "--blend",
+        help="corner rounding, from the corner along each leg: one number, or for --waypoints "
+        "one per interior point (a,b,...); default the largest that fits",
+    )
+    g.add_argument(
+        "--round-trip", action="store_true", help="--pick-place: out to END and back (T/2 each)"
+    )
+    g.add_argument(
+        "--law", choices=MOTION_LAWS, help=f"timing law along the path (default {DEFAULT_LAW})"
+    )
+    g.add_argument(
+        "--motion-samples",
+        type=int,
+        help="samples of the motion, uniform in time (default 1001; --samples is the cam table's)",
+    )
+
+
 Adder = Callable[..., argparse.ArgumentParser]
 
 
@@ -67,7 +105,12 @@ def _adept(command: Adder) -> None:
 
 def _schedule(command: Adder) -> None:
     p = command("schedule", help="velocity scheduling with C_t (eq. 1-2)")
-    p.add_argument("input", help="trajectory: .csv (t,x,y,z,phi), .json, or - (CSV on stdin)")
+    p.add_argument(
+        "input",
+        nargs="?",
+        help="trajectory: .csv (t,x,y,z,phi), .json, or - (CSV on stdin); or a motion from "
+        "points (--pick-place, --waypoints)",
+    )
     p.add_argument(
         "--points", help="'auto' (default), 'optimal', 'table1', 't,A,B;t,A,B' or a .json file"
     )
@@ -98,6 +141,7 @@ def _schedule(command: Adder) -> None:
     add_units(p)
     add_robot(p)
     add_figure(p, "the torques (or --plot-kind) before and after")
+    add_motion(p)
     p.set_defaults(func=cmd_schedule)
 
 

@@ -470,3 +470,130 @@ def test_identify_bad_log_names_the_line(tmp_path, capsys):
     assert "log.csv line 102: times[100]" in capsys.readouterr().err
     assert main(["identify", str(log), "--robot", "a", "--robot", "b"]) == 2
     assert main(["identify", str(log), "--name", "bad name"]) == 2
+
+
+# --------------------------------------------------------------------------- motions from points
+
+
+GATE_MM = ["150,362.13203435596427,-450,0", "362.13203435596427,150,-450,-180"]
+GATE_FLAGS = ["--length-unit", "mm", "--angle-unit", "deg"]
+
+
+def test_pick_place_cam_table_is_the_library_motion(tmp_path):
+    from pmc_core import pick_place, resample
+
+    out = tmp_path / "cam.csv"
+    args = ["-q", "schedule", "--pick-place", *GATE_MM, "--lift", "25", "--cycle-time", "0.5"]
+    assert main([*args, *GATE_FLAGS, "--period", "0.004", "--csv", str(out)]) == 0
+    lines = _lines(out)
+    header = next(i for i, line in enumerate(lines) if not line.startswith("#"))
+    table = np.loadtxt(out, delimiter=",", comments="#", skiprows=header + 1)
+    A = [0.150, 0.150 + 0.300 / np.sqrt(2), -0.450, 0.0]
+    B = [0.150 + 0.300 / np.sqrt(2), 0.150, -0.450, -np.pi]
+    ref = resample(schedule(pick_place(A, B, lift=0.025, cycle_time=0.5)), period=0.004)
+    assert table.shape == (126, 13)  # 0.5 s at 4 ms, both ends
+    np.testing.assert_allclose(table[:, 0], ref.times, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(table[:, 1:5], np.degrees(ref.psi), rtol=1e-12)
+    np.testing.assert_allclose(
+        table[:, 9:13], ref.torque, rtol=0, atol=1e-9 * np.abs(ref.torque).max()
+    )
+    # the other options reach the library: septic, round trip, blend, end lift, samples
+    res = tmp_path / "r.json"
+    more = ["--law", "septic", "--round-trip", "--blend", "10", "--end-lift", "30"]
+    assert main([*args, *GATE_FLAGS, *more, "--motion-samples", "401", "-o", str(res)]) == 0
+    got = json.loads(res.read_text())
+    motion = pick_place(A, B, lift=0.025, end_lift=0.030, blend=0.010, law="septic",
+                        round_trip=True, cycle_time=0.5, samples=401)  # fmt: skip
+    ref = schedule(motion)
+    assert len(got["times"]) == 401
+    np.testing.assert_allclose(got["times"], ref.times, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(motion.poses[200], B, atol=1e-15)  # at END at T/2
+    # the 30 mm descent from a 25 mm lift: the traverse rises 5 mm towards END
+    assert -0.425 < motion.poses[:, 2].max() < -0.420
+
+
+def test_waypoints_file_with_comments_and_per_corner_blends(tmp_path):
+    from pmc_core import waypoints
+
+    pts = np.array([[150.0, 362.0, -450.0, 0.0], [150.0, 362.0, -420.0, 0.0],
+                    [360.0, 150.0, -420.0, -90.0], [360.0, 150.0, -450.0, -180.0]])  # fmt: skip
+    f = tmp_path / "wp.csv"
+    body = "\n".join(",".join(map(repr, p)) for p in pts.tolist())
+    f.write_text("\ufeff# a gate (mm, degrees)\nx,y,z,phi\n\n" + body + "\n")
+    res = tmp_path / "r.json"
+    args = ["-q", "schedule", "--waypoints", str(f), "--blend", "10,12", "--cycle-time", "0.6"]
+    assert main([*args, *GATE_FLAGS, "-o", str(res)]) == 0
+    si = pts * [1e-3, 1e-3, 1e-3, np.pi / 180]
+    ref = schedule(waypoints(si, blend=[0.010, 0.012], cycle_time=0.6))
+    got = json.loads(res.read_text())
+    np.testing.assert_allclose(got["times"], ref.times, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(got["joints"]["psi_ddot"], ref.scheduled.psi_ddot, rtol=1e-10)
+
+
+@pytest.mark.parametrize(
+    "extra,expect",
+    [
+        (["--lift", "-1"], "--lift: lift: must be a finite length >= 0"),
+        (["--lift", "25", "--blend", "20"], "--blend: blend: 0.02 m does not fit at the top of"),
+        (["--lift", "25", "--blend", "5,5"], "--blend '5,5': expected a number"),
+        (["--lift", "25", "--motion-samples", "3"], "--motion-samples: samples: must be an"),
+        (["--lift", "600"], "--pick-place: path["),
+        ([], "--lift: required with --pick-place"),
+    ],
+)
+def test_pick_place_errors_name_the_option(capsys, extra, expect):
+    argv = ["schedule", "--pick-place", *GATE_MM, *GATE_FLAGS, "--cycle-time", "1", *extra]
+    assert main(argv) == 2
+    assert expect in _error(capsys)
+    # both sources at once: argparse's own usage error, exit 2 too
+    with pytest.raises(SystemExit) as info:
+        main([*argv, "--waypoints", "x.csv"])
+    assert info.value.code == 2
+    assert "not allowed with argument --pick-place" in capsys.readouterr().err
+
+
+def test_motion_options_are_checked(tmp_path, capsys, cycle_csv):
+    f = tmp_path / "wp.csv"
+    f.write_text("x,y,z,phi\n150,362,-450,0\n\n150,362,-450,90\n")
+    args = ["schedule", "--waypoints", str(f), *GATE_FLAGS, "--cycle-time", "1"]
+    assert main(args) == 2
+    assert f"{f} line 4: points[1]: at the position of points[0]" in _error(capsys)
+    f.write_text("x,y,phi\n")
+    assert main(args) == 2
+    assert "line 1: expected the header 'x,y,z,phi'" in _error(capsys)
+    assert main([*args[:-2]]) == 2
+    assert "--cycle-time: required with --waypoints" in _error(capsys)
+    assert main([*args, "--round-trip"]) == 2
+    assert "--round-trip: applies to --pick-place" in _error(capsys)
+    assert main(["schedule", str(cycle_csv), "--lift", "25"]) == 2
+    assert "--lift: applies to --pick-place or --waypoints" in _error(capsys)
+    assert main(["schedule", str(cycle_csv), "--pick-place", *GATE_MM, "--lift", "1"]) == 2
+    assert "not both" in _error(capsys)
+    assert main(["schedule"]) == 2
+    assert "give a trajectory file" in _error(capsys)
+    assert (
+        main(["schedule", "--pick-place", "1,2", GATE_MM[1], "--lift", "1", "--cycle-time", "1"])
+        == 2
+    )
+    assert "--pick-place START '1,2': expected x,y,z,phi" in _error(capsys)
+
+
+@pytest.mark.parametrize(
+    "text,expect",
+    [
+        ("x,y,z\n1,2,3\n", "line 1: expected the header 'x,y,z,phi'"),
+        ("x,y,z,phi\n1,2,3\n", "line 2: expected 4 values (x,y,z,phi), found 3"),
+        ("# c\nx,y,z,phi\n1,2,abc,0\n", "line 3: column z: 'abc' is not a number"),
+        ("x,y,z,phi\n1,2,3,inf\n", "line 2: column phi: 'inf' is not finite"),
+        ("# nothing\n", "line 1: empty file"),
+    ],
+)
+def test_points_csv_errors_name_the_line(text, expect):
+    from pmc_core.io.points import parse_points_csv
+
+    with pytest.raises(CsvError, match=expect.replace("(", r"\(").replace(")", r"\)")):
+        parse_points_csv(text, source="wp.csv")
+    pts, lines = parse_points_csv("\ufeffX,Y,Z,PHI\n# c\n\n150,300,-450,90\n", length_unit="mm",
+                                  angle_unit="deg")  # fmt: skip
+    np.testing.assert_allclose(pts, [[0.15, 0.3, -0.45, np.pi / 2]], rtol=1e-15)
+    assert lines.tolist() == [4]
