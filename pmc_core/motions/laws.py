@@ -27,6 +27,8 @@ LAWS: dict[str, Polynomial] = {
     "quintic": Polynomial([0.0, 0.0, 0.0, 10.0, -15.0, 6.0]),
     "septic": Polynomial([0.0, 0.0, 0.0, 0.0, 35.0, -84.0, 70.0, -20.0]),
 }
+#: Each law with its first three derivatives, built once.
+_DERIVATIVES = {name: [p.deriv(k) if k else p for k in range(4)] for name, p in LAWS.items()}
 
 
 def smoothstep(law: str, u: Array) -> tuple[Array, Array, Array, Array]:
@@ -43,8 +45,8 @@ def smoothstep(law: str, u: Array) -> tuple[Array, Array, Array, Array]:
     -------
     sigma, sigma', sigma'', sigma''' : ndarray, shape of ``u``
     """
-    p = LAWS[law]
-    return p(u), p.deriv(1)(u), p.deriv(2)(u), p.deriv(3)(u)
+    p, p1, p2, p3 = _DERIVATIVES[law]
+    return p(u), p1(u), p2(u), p3(u)
 
 
 def path_timing(
