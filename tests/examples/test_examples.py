@@ -166,6 +166,27 @@ def check_figures(out: str, workdir: Path) -> None:
     assert sorted(p.name for p in workdir.glob("*.png")) == sorted(Path(n).name for n, _ in wrote)
 
 
+def check_pick_place(out: str, workdir: Path) -> None:
+    n = int(re.search(r"gate cycle: (\d+) samples, T = 1 s, analytic True", out).group(1))
+    assert n == 1001
+    assert "at B at T/2: True; traverse 25.000 mm above A" in out
+    before, after, red = (float(v) for v in re.search(
+        rf"peak torque: ({NUM}) -> ({NUM}) N\*m, reduction ({NUM}) %", out).groups())  # fmt: skip
+    assert after < before and red == pytest.approx(100.0 * (1.0 - after / before), abs=0.01)
+    assert float(re.search(rf"cycle time kept: ({NUM}) s", out).group(1)) == pytest.approx(1.0)
+    assert "within the motor limits: True" in out
+    ticks, size = (int(v) for v in re.search(r"cam table at 4 ms: (\d+) ticks, (\d+) bytes",
+                                             out).groups())  # fmt: skip
+    assert ticks == 251  # 1 s at 4 ms, both ends
+    cam = workdir / "cam.csv"
+    assert cam.stat().st_size == size
+    table = np.loadtxt(cam, delimiter=",", comments="#", skiprows=5)
+    assert table.shape == (ticks, 13)
+    np.testing.assert_allclose(np.diff(table[:, 0]), 0.004, atol=1e-6)
+    assert np.abs(table[[0, -1], 5:9]).max() == 0.0  # at rest at both ends
+    assert np.abs(table[125, 5:9]).max() < 1e-4 * np.abs(table[:, 5:9]).max()  # and at B
+
+
 CHECKS: dict[str, Callable[[str, Path], None]] = {
     "01_schedule_adept": check_schedule_adept,
     "02_csv_log": check_csv_log,
@@ -173,6 +194,7 @@ CHECKS: dict[str, Callable[[str, Path], None]] = {
     "04_optimal_ct": check_optimal_ct,
     "05_closed_loop": check_closed_loop,
     "06_figures": check_figures,
+    "07_pick_place": check_pick_place,
 }
 
 
