@@ -6,7 +6,7 @@
     pmc schedule cycle.csv --points auto -o result.json --plot fig.png
     pmc schedule --pick-place 150,362,-450,0 362,150,-450,-180 --lift 25 --length-unit mm
         --angle-unit deg --cycle-time 0.5 --period 0.004 --csv cam.csv   a gate from its points
-    pmc schedule --waypoints points.csv --blend 10 --cycle-time 0.8   a polyline (x,y,z,phi)
+    pmc schedule --waypoints points.csv --blend 0.01 --cycle-time 0.8   a polyline (x,y,z,phi)
     pmc compare cycle.csv                             C_t vs TOPP-RA vs the peak-torque bound
     pmc simulate --controller lqr --frequency 4       closed loop on the 11-body plant
     pmc sweep                                         PID / LQR / LQR+VS at 1-4 Hz (Fig. 8)

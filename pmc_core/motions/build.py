@@ -293,7 +293,8 @@ def waypoints(
     cos_beta_max: float = COS_BETA_MAX,
     forearm_sin_min: float = FOREARM_SIN_MIN,
 ) -> PoseTrajectory:
-    """A motion through waypoints: straight segments, each corner rounded G2 (section 8.6).
+    """A motion through waypoints: straight segments, each corner rounded G2 (docs/model.md
+    section 8).
 
     Parameters
     ----------
@@ -342,7 +343,7 @@ def adept_gate(
     blend: float | None = None,
     params: PMCParameters | None = None,
 ) -> PoseTrajectory:
-    """The paper's Adept cycle read literally (docs/model.md section 5): 25 mm straight up,
+    """The paper's Adept cycle read literally (docs/model.md sections 5, 8.7): 25 mm straight up,
     300 mm straight across with the 180° turn, 25 mm straight down, and back.
 
     ``pick_place(GATE_START, GATE_END, lift=0.025, round_trip=True, cycle_time=1/frequency)``

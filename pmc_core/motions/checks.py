@@ -1,5 +1,5 @@
 """The checks of a motion's arguments, at the edge: each error names its argument (and the
-point), with the value it got (docs/model.md section 8.7)."""
+point), with the value it got (docs/model.md section 8.6)."""
 
 from __future__ import annotations
 
