@@ -4,7 +4,9 @@
 - ``schedule`` keeps the cycle time and every pose for any valid critical points;
 - no NaN or inf anywhere in a schedule of any reachable trajectory (Adept-like cycles of any
   frequency, size, lift, turn and sample count);
-- a body in mm/deg gets the same answer as the same body in m/rad (angles converted back).
+- a body in mm/deg gets the same answer as the same body in m/rad (angles converted back);
+- waypoints through any points are an analytic motion through their ends and their ``phi``,
+  or an error that names the points or the path.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ from pmc_core import (
     inverse_kinematics,
     schedule,
     validate_poses,
+    waypoints,
 )
 
 with warnings.catch_warnings():
@@ -132,6 +135,41 @@ def test_no_nan_in_any_output_for_a_reachable_trajectory(c, basis, payload, gain
         assert np.isfinite(np.asarray(a, dtype=float)).all()
     assert all(math.isfinite(x) for p in r.critical_points for x in p)
     assert all(math.isfinite(p.reduction) for p in r.peaks.values())
+
+
+#: Poses around the Adept cycle, mostly reachable (duplicates and reversals come too).
+near = st.tuples(
+    st.floats(0.1, 0.4), st.floats(0.1, 0.4), st.floats(-0.55, -0.35), st.floats(-math.pi, math.pi)
+)
+
+
+@SETTINGS
+@given(
+    st.lists(near, min_size=2, max_size=6),
+    st.floats(0.05, 1.0),
+    st.sampled_from(["quintic", "septic"]),
+)
+def test_waypoints_are_a_motion_through_their_points_or_a_named_error(points, fraction, law):
+    from pmc_core.motions import waypoints_path
+
+    x = np.array(points)
+    seg = np.linalg.norm(np.diff(x[:, :3], axis=0), axis=1)
+    blend = fraction * 0.5 * np.minimum(seg[:-1], seg[1:])
+    try:
+        tr = waypoints(x, blend=blend if len(blend) else None, law=law, cycle_time=1.0,
+                       samples=201)  # fmt: skip
+    except PmcError as exc:
+        assert exc.field in ("points", "path"), exc
+        return
+    assert tr.analytic and all(np.isfinite(d).all() for d in (tr.velocities, tr.jerks))
+    np.testing.assert_allclose(tr.poses[[0, -1]], x[[0, -1]], atol=1e-12)
+    assert np.abs(tr.velocities[[0, -1]]).max() == 0.0
+    path = waypoints_path(x, blend=blend if len(blend) else None, law=law)
+    at = path.evaluate(path.geometry.stations)[0]
+    np.testing.assert_allclose(at[:, 3], x[:, 3], atol=1e-12)  # each phi at its station
+    # a rounded corner stays within its blend of the vertex
+    dist = np.linalg.norm(at[1:-1, :3] - x[1:-1, :3], axis=1)
+    assert (dist <= blend * (1 + 1e-9)).all()
 
 
 @pytest.fixture(scope="module")
