@@ -1,7 +1,8 @@
 """Reading and writing: CSV trajectories (:mod:`.csv`, poses or motor axes), the one JSON
 encoding of every result (:mod:`.json`), which the service and the CLI both answer with, and
 the encodings of fixed-period setpoints (:mod:`.setpoints`: a JSON page, the cam-table CSV,
-the per-axis limits)."""
+the per-axis limits). Waypoints as CSV (:mod:`.points`, ``x,y,z,phi``) are imported from their
+module on use: they load the motions (scipy.special)."""
 
 from .csv import (
     CSV_HEADER,
