@@ -27,7 +27,7 @@ from .checks import (
     is_real,
 )
 from .laws import path_timing
-from .path import COLLINEAR_RAD, MotionPath, PhiProfile, blended_path
+from .path import COLLINEAR_RAD, MotionPath, PhiProfile, blended_path, deflection
 
 __all__ = ["GATE_START", "GATE_END", "GATE_LIFT", "pick_place_path", "waypoints_path"]
 __all__ += ["pick_place", "waypoints", "adept_gate"]
@@ -60,8 +60,7 @@ def _corner_plan(
     u = seg / lengths[:, None]
     out = np.zeros(len(pts) - 2)
     for i in range(1, len(pts) - 1):
-        cos_d = float(u[i - 1] @ u[i])
-        delta = float(np.arctan2(np.linalg.norm(np.cross(u[i - 1], u[i])), cos_d))
+        delta, _, _ = deflection(u[i - 1], u[i])
         if np.pi - delta < _REVERSAL_RAD:
             raise reversal(i)
         limit = 0.5 * min(lengths[i - 1], lengths[i])
@@ -166,12 +165,16 @@ def waypoints_path(
     return MotionPath(geometry, PhiProfile(geometry.stations, x[:, 3].copy(), law))
 
 
-def _reachable(pose: Array, field: str, P: PMCParameters, margins: dict[str, float]) -> None:
-    """The workspace check of one pose argument, its error naming ``field`` alone."""
+def _reachable(
+    poses: Array, fields: tuple[str, ...], P: PMCParameters, margins: dict[str, float]
+) -> None:
+    """The workspace check of pose arguments (one check of all: a call costs ~0.2 ms), the
+    error of the first offending one naming its ``fields[i]`` alone."""
     try:
-        validate_poses(pose, P, field=field, **margins)
+        validate_poses(poses, P, **margins)
     except UnreachablePoseError as exc:
         detail = exc.message.split(": ", 2)[-1]
+        field = fields[int(exc.index or 0)]
         raise UnreachablePoseError(None, exc.limb, exc.reason, detail, field) from None
 
 
@@ -276,8 +279,7 @@ def pick_place(
     margins = {"cos_beta_max": cos_beta_max, "forearm_sin_min": forearm_sin_min}
     P = or_default(params)
     a, b = check_pose(start, "start"), check_pose(end, "end")
-    _reachable(a, "start", P, margins)
-    _reachable(b, "end", P, margins)
+    _reachable(np.stack((a, b)), ("start", "end"), P, margins)
     path = pick_place_path(a, b, lift=lift, end_lift=end_lift, blend=blend, law=law)
     return _sample(path, timing, bool(round_trip), P, margins)
 

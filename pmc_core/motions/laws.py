@@ -27,8 +27,27 @@ LAWS: dict[str, Polynomial] = {
     "quintic": Polynomial([0.0, 0.0, 0.0, 10.0, -15.0, 6.0]),
     "septic": Polynomial([0.0, 0.0, 0.0, 0.0, 35.0, -84.0, 70.0, -20.0]),
 }
-#: Each law with its first three derivatives, built once.
-_DERIVATIVES = {name: [p.deriv(k) if k else p for k in range(4)] for name, p in LAWS.items()}
+#: Each law and its first three derivatives as ``(z, c)``: ``u^z (c_0 + c_1 u + ...)`` with
+#: the powers of ``u`` the polynomial starts with taken out, built once.
+_FACTORED = {
+    name: [
+        (int(np.flatnonzero(q.coef)[0]), tuple(float(c) for c in np.trim_zeros(q.coef, "f")))
+        for q in (p.deriv(k) if k else p for k in range(4))
+    ]
+    for name, p in LAWS.items()
+}
+
+
+def _evaluate(z: int, c: tuple[float, ...], u: Array, powers: list[Array]) -> Array:
+    """``u^z`` (from ``powers``) times the Horner sum of ``c`` at ``u``: a dozen in-place
+    array operations (``Polynomial.__call__`` costs ~45 us a call at 1001 samples)."""
+    out = np.full_like(u, c[-1])
+    for a in c[-2::-1]:
+        out *= u
+        out += a
+    if z:
+        out *= powers[z]
+    return out
 
 
 def smoothstep(law: str, u: Array) -> tuple[Array, Array, Array, Array]:
@@ -45,8 +64,13 @@ def smoothstep(law: str, u: Array) -> tuple[Array, Array, Array, Array]:
     -------
     sigma, sigma', sigma'', sigma''' : ndarray, shape of ``u``
     """
-    p, p1, p2, p3 = _DERIVATIVES[law]
-    return p(u), p1(u), p2(u), p3(u)
+    u = np.asarray(u, dtype=float)
+    terms = _FACTORED[law]
+    powers = [np.ones_like(u), u]
+    for _ in range(2, max(z for z, _ in terms) + 1):
+        powers.append(powers[-1] * u)
+    f, f1, f2, f3 = (_evaluate(z, c, u, powers) for z, c in terms)
+    return f, f1, f2, f3
 
 
 def path_timing(

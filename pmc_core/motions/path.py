@@ -4,6 +4,7 @@ they make (docs/model.md section 8).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -12,12 +13,29 @@ from numpy.typing import NDArray
 from .corners import corner_states, spiral_length
 from .laws import smoothstep
 
-__all__ = ["COLLINEAR_RAD", "BlendedPath", "PhiProfile", "MotionPath", "blended_path"]
+__all__ = [
+    "COLLINEAR_RAD",
+    "BlendedPath",
+    "PhiProfile",
+    "MotionPath",
+    "blended_path",
+    "deflection",
+]
 
 Array = NDArray[np.float64]
 
 #: A deflection below this (rad) is no corner: the point is on the line through its neighbours.
 COLLINEAR_RAD = 1e-12
+
+
+def deflection(u1: Array, u2: Array) -> tuple[float, float, float]:
+    """The angle (rad, in [0, pi]) between unit 3-vectors ``u1`` and ``u2``, its sine and its
+    cosine, in plain floats (numpy's cross and norm cost ~30 us on two 3-vectors)."""
+    (a1, a2, a3), (b1, b2, b3) = u1.tolist(), u2.tolist()
+    cx, cy, cz = a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1
+    sin_d = math.sqrt(cx * cx + cy * cy + cz * cz)
+    cos_d = a1 * b1 + a2 * b2 + a3 * b3
+    return math.atan2(sin_d, cos_d), sin_d, cos_d
 
 
 @dataclass(frozen=True)
@@ -67,13 +85,17 @@ class BlendedPath:
         """Arc length of the whole path (m)."""
         return float(self.breaks[-1])
 
-    def evaluate(self, s: Array) -> tuple[Array, Array, Array, Array]:
+    def evaluate(
+        self, s: Array, out: tuple[Array, Array, Array, Array] | None = None
+    ) -> tuple[Array, Array, Array, Array]:
         """Position and its first three derivatives in arc length at ``s``.
 
         Parameters
         ----------
         s : ndarray, shape (N,)
             Arc length (m), clipped to ``[0, length]``; at a junction, the later piece's.
+        out : 4 ndarrays, shape (N, 3), optional
+            Where to write them (e.g. views of the pose path's (N, 4) arrays).
 
         Returns
         -------
@@ -81,21 +103,28 @@ class BlendedPath:
             m, 1 (the unit tangent), 1/m (curvature times normal), 1/m².
         """
         s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
-        k = np.clip(np.searchsorted(self.breaks, s, side="right") - 1, 0, len(self.corner) - 1)
+        k = np.searchsorted(self.breaks, s, side="right") - 1
+        np.clip(k, 0, len(self.corner) - 1, out=k)
+        if out is None:
+            out = tuple(np.empty((len(s), 3)) for _ in range(4))  # type: ignore[assignment]
+        assert out is not None
+        P, P1, P2, P3 = out
         sigma = s - self.breaks[k]
-        P = self.start[k] + sigma[:, None] * self.u1[k]
-        P1 = self.u1[k].copy()
-        P2 = np.zeros_like(P)
-        P3 = np.zeros_like(P)
+        u1 = self.u1[k]
+        np.multiply(sigma[:, None], u1, out=P)
+        P += self.start[k]
+        P1[...] = u1
+        P2[...] = 0.0
+        P3[...] = 0.0
         on = self.corner[k]
         if on.any():
             kc = k[on]
-            frame = (self.u1[kc], self.n[kc], self.u2[kc], self.m[kc])
+            frame = (u1[on], self.n[kc], self.u2[kc], self.m[kc])
             states = corner_states(
                 sigma[on], self.half[kc], self.delta[kc], self.start[kc], self.end[kc], frame
             )
-            for out, value in zip((P, P1, P2, P3), states, strict=True):
-                out[on] = value
+            for target, value in zip(out, states, strict=True):
+                target[on] = value
         return P, P1, P2, P3
 
 
@@ -123,14 +152,12 @@ def blended_path(points: Array, blends: Array) -> BlendedPath:
     frames: dict[int, tuple[Array, Array, Array, float, float]] = {}
     for i in range(1, len(points) - 1):
         u1, u2 = u[i - 1], u[i]
-        cross = np.cross(u1, u2)
-        sin_d = float(np.linalg.norm(cross))
-        delta = float(np.arctan2(sin_d, float(u1 @ u2)))
+        delta, sin_d, cos_d = deflection(u1, u2)
         if delta < COLLINEAR_RAD:
             continue
         b[i] = blends[i - 1]
-        n = (u2 - (u1 @ u2) * u1) / sin_d
-        m = np.sin(delta) * u1 - np.cos(delta) * n
+        n = (u2 - cos_d * u1) / sin_d
+        m = math.sin(delta) * u1 - math.cos(delta) * n
         frames[i] = (n, u2, m, delta, float(spiral_length(b[i], delta)))
     pieces: list[tuple[bool, float, Array, Array, Array, Array, Array, Array, float, float]] = []
     zero = np.zeros(3)
@@ -190,15 +217,27 @@ class PhiProfile:
     values: Array
     law: str
 
-    def evaluate(self, s: Array) -> tuple[Array, Array, Array, Array]:
+    def evaluate(
+        self, s: Array, out: tuple[Array, Array, Array, Array] | None = None
+    ) -> tuple[Array, Array, Array, Array]:
         """``phi`` and its first three derivatives in arc length at ``s`` (N,): rad, rad/m,
-        rad/m², rad/m³, each (N,)."""
-        k = np.clip(np.searchsorted(self.knots, s, side="right") - 1, 0, len(self.knots) - 2)
-        h = self.knots[k + 1] - self.knots[k]
-        u = np.clip((s - self.knots[k]) / h, 0.0, 1.0)
-        d = self.values[k + 1] - self.values[k]
+        rad/m², rad/m³, each (N,) (written into ``out`` when given, e.g. column views)."""
+        k = np.searchsorted(self.knots, s, side="right") - 1
+        np.clip(k, 0, len(self.knots) - 2, out=k)
+        lo = self.knots[k]
+        inv_h = 1.0 / (self.knots[k + 1] - lo)
+        u = (s - lo) * inv_h
+        np.clip(u, 0.0, 1.0, out=u)
+        base = self.values[k]
+        d = self.values[k + 1] - base
         f, f1, f2, f3 = smoothstep(self.law, u)
-        return self.values[k] + d * f, d * f1 / h, d * f2 / h**2, d * f3 / h**3
+        d1 = d * inv_h
+        res = (base + d * f, d1 * f1, d1 * inv_h * f2, d1 * inv_h * inv_h * f3)
+        if out is None:
+            return res
+        for target, value in zip(out, res, strict=True):
+            target[...] = value
+        return out
 
 
 @dataclass(frozen=True)
@@ -225,6 +264,7 @@ class MotionPath:
         """The pose and its first three derivatives in arc length at ``s`` (N,), each (N, 4)
         (position columns m, 1, 1/m, 1/m²; ``phi`` rad, rad/m, rad/m², rad/m³)."""
         s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
-        pos = self.geometry.evaluate(s)
-        ang = self.phi.evaluate(s)
-        return tuple(np.column_stack((p, a)) for p, a in zip(pos, ang, strict=True))  # type: ignore[return-value]
+        x = np.empty((4, len(s), 4))  # the pose and its three derivatives, filled in place
+        self.geometry.evaluate(s, out=(x[0, :, :3], x[1, :, :3], x[2, :, :3], x[3, :, :3]))
+        self.phi.evaluate(s, out=(x[0, :, 3], x[1, :, 3], x[2, :, 3], x[3, :, 3]))
+        return x[0], x[1], x[2], x[3]
