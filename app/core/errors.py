@@ -61,7 +61,7 @@ LOG_FIELD_PATHS = {
     "torque": "log.torques",
     "cutoff_hz": "cutoff_hz",
 }
-_SHAPE_FIELDS = frozenset({"trajectory.poses", "log.motors", "log.torques"})
+_SHAPE_FIELDS = frozenset({"trajectory.poses", "log.motors", "log.torques", "motion.points"})
 _HTTP_CODES = {
     400: "bad_request",
     401: "unauthorized",
@@ -116,7 +116,7 @@ def relocate(exc: PmcError, paths: Mapping[str, str]) -> PmcError:
         return exc
     where = paths[name]
     exc.field = where
-    if exc.message.startswith(name) and exc.message[len(name) : len(name) + 1] in (":", "["):
+    if exc.message.startswith(name) and exc.message[len(name) : len(name) + 1] in (":", "[", ","):
         exc.message = where + exc.message[len(name) :]
         exc.args = (exc.message,)
     return exc

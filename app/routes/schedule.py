@@ -19,7 +19,7 @@ from ..schemas.schedule import (
     ScheduleSetpoints,
     ScheduleSummary,
 )
-from ..services.common import release_task
+from ..services.common import input_samples, release_task
 from ..services.schedule import run_schedule, runs_inline
 from ..services.setpoints import CSV_MEDIA, choose_media
 from ..store import StoreDep
@@ -111,5 +111,5 @@ async def schedule_trajectory(
         content,
         media_type=CSV_MEDIA if media == "csv" else "application/json",
         headers={"Vary": "Accept"},
-        background=release_task(len(body.trajectory.times)),
+        background=release_task(input_samples(body)),
     )

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, Field, ValidationInfo, field_validator
 
 from pmc_core.defaults import (
     COS_BETA_MAX,
@@ -30,6 +30,7 @@ from .common import (
     Units,
     Vec6,
 )
+from .motion import Motion, exactly_one_input
 
 __all__ = [
     "CYCLE_TIME_EXAMPLES",
@@ -60,8 +61,17 @@ CYCLE_TIME_EXAMPLES: dict[str, dict[str, Any]] = {
 class MinimumCycleTimeRequest(RequestModel):
     """Body of ``POST /v1/cycle-time/minimum``: a path, the robot and the motor limits."""
 
-    trajectory: TrajectoryInput = Field(
-        ..., description="the pose path; its timing is the shape the unscheduled method scales"
+    motion: Motion | None = Field(
+        None,
+        description="a motion described by its points (no cycle_time: the answer is the "
+        "shortest cycle time of that path and law under the motor limits). Exactly one of "
+        "motion and trajectory",
+    )
+    trajectory: TrajectoryInput | None = Field(
+        None,
+        validate_default=True,
+        description="instead of motion: the sampled pose path; its timing is the shape the "
+        "unscheduled method scales",
     )
     robot: RobotSpec = Field(default_factory=dict, description=ROBOT_DESCRIPTION)
     payload: float | None = Field(None, ge=0.0, description="payload at C (kg)")
@@ -102,6 +112,12 @@ class MinimumCycleTimeRequest(RequestModel):
         "request gives the same numbers on an idle and on a loaded server",
     )  # fmt: skip
     toppra: bool = Field(True, description="include TOPP-RA's time-optimal duration")
+
+    @field_validator("trajectory")
+    @classmethod
+    def _one_input(cls, value: Any, info: ValidationInfo) -> Any:
+        exactly_one_input(info, value, ("motion",))
+        return value
 
 
 class CycleTimeMethod(BaseModel):

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, Field, ValidationInfo, field_validator
 
 from pmc_core import PoseTrajectory, schedule
 from pmc_core.defaults import MAX_ITERATIONS_LIMIT
@@ -29,6 +29,7 @@ from .common import (
     Vec6,
     signature_defaults,
 )
+from .motion import EXAMPLE_PICK_PLACE, Motion, cycle_time_of_motion, exactly_one_input
 from .setpoints import AxisLimits, AxisLimitsCheck, Output, SetpointsPage
 
 __all__ = [
@@ -58,12 +59,24 @@ SCHEDULE_DEFAULTS: dict[str, Any] = {
 class ScheduleOptions(RequestModel):
     """A trajectory and the scheduling options (``POST /v1/compare/toppra`` adds its own)."""
 
-    trajectory: TrajectoryInput
+    motion: Motion | None = Field(
+        None,
+        description="a motion described by its points (a pick-and-place gate or waypoints) in "
+        "the request's units, built by the service over cycle_time (pmc_core.motions); its "
+        "fields are the library's arguments, with its defaults. Exactly one of motion and "
+        "trajectory",
+    )
+    trajectory: TrajectoryInput | None = Field(
+        None,
+        validate_default=True,
+        description="instead of motion: a sampled trajectory (times and poses, or motor angles)",
+    )
     cycle_time: float | None = Field(
         SCHEDULE_DEFAULTS["cycle_time"],
         gt=0.0,
+        validate_default=True,
         description="cycle time T (s); default: last minus first time. A different T first "
-        "re-times the trajectory uniformly",
+        "re-times the trajectory uniformly. Required with a motion",
         examples=[1.0],
     )
     critical_points: Literal["auto", "optimal"] | list[CriticalPoint] = Field(
@@ -122,6 +135,17 @@ class ScheduleOptions(RequestModel):
         "horizontal (-D_h,i / l below it) are rejected (reason 'forearm_horizontal')",
     )
 
+    @field_validator("trajectory")
+    @classmethod
+    def _one_input(cls, value: Any, info: ValidationInfo) -> Any:
+        exactly_one_input(info, value, ("motion",))
+        return value
+
+    @field_validator("cycle_time")
+    @classmethod
+    def _cycle_time(cls, value: float | None, info: ValidationInfo) -> float | None:
+        return cycle_time_of_motion(info, value)
+
 
 class ScheduleRequest(ScheduleOptions):
     """Body of ``POST /v1/schedule``: a trajectory, the scheduling options and, for a PLC,
@@ -160,6 +184,12 @@ EXAMPLE_MOTORS: dict[str, Any] = {
 
 #: Bodies of ``POST /v1/schedule`` for the docs' "Try it out" (each one a 200; a test posts them).
 SCHEDULE_EXAMPLES: dict[str, dict[str, Any]] = {
+    "pick_place": {
+        "summary": "A pick-and-place by its points: the paper's Adept cycle",
+        "description": "25 mm up, 300 mm across with a 180 degree turn, 25 mm down and back, "
+        "built by the service (a motion, not samples: a few hundred bytes), mm and degrees",
+        "value": EXAMPLE_PICK_PLACE,
+    },
     "adept": {
         "summary": "Adept cycle, library defaults",
         "description": "N = 11 samples of the reference cycle; automatic critical points on "

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, Field, model_validator
+from pydantic import AfterValidator, BaseModel, Field, ValidationInfo, field_validator
+from pydantic_core import PydanticCustomError
 
 from pmc_core.defaults import (
     DEFAULT_CONTROL_RATE,
@@ -31,6 +32,7 @@ from .common import (
     Units,
     Vec4,
 )
+from .motion import Motion, cycle_time_of_motion, exactly_one_input
 from .trajectories import ADEPT_DEFAULTS
 
 __all__ = [
@@ -126,11 +128,24 @@ class SimulateRequest(RequestModel):
     the controller. LQR defaults: Q = diag(1e6 x4, 1e2 x4) on [sigma_p; sigma_v] ((m/s)^-2),
     R = 1 x4 ((N m)^-2), N = 0; observer poles 3x the dominant closed-loop pole magnitudes."""
 
-    trajectory: TrajectoryInput | None = Field(
-        None, description="desired pose trajectory; exactly one of trajectory and adept"
+    motion: Motion | None = Field(
+        None,
+        description="the desired motion described by its points (pick_place or waypoints), "
+        "built by the service over cycle_time; exactly one of motion, adept and trajectory",
     )
     adept: AdeptSpec | None = Field(None, description="the Adept cycle at a frequency")
-    units: Units = Field(default_factory=Units, description="units of trajectory.poses")
+    trajectory: TrajectoryInput | None = Field(
+        None, validate_default=True, description="the desired pose trajectory, sampled"
+    )
+    cycle_time: float | None = Field(
+        None,
+        gt=0.0,
+        validate_default=True,
+        description="cycle time T (s) of a motion, required with it (and only with it)",
+    )
+    units: Units = Field(
+        default_factory=Units, description="units of trajectory.poses and of a motion's points"
+    )
     meta: BodyMeta = None
     controller: Literal["pid", "lqr"] = Field(
         DEFAULT_CONTROLLER,
@@ -203,11 +218,21 @@ class SimulateRequest(RequestModel):
         description="most samples of each decimated time series in the answer",
     )
 
-    @model_validator(mode="after")
-    def _one_motion(self) -> SimulateRequest:
-        if (self.trajectory is None) == (self.adept is None):
-            raise ValueError("give exactly one of 'trajectory' and 'adept'")
-        return self
+    @field_validator("trajectory")
+    @classmethod
+    def _one_input(cls, value: Any, info: ValidationInfo) -> Any:
+        exactly_one_input(info, value, ("motion", "adept"))
+        return value
+
+    @field_validator("cycle_time")
+    @classmethod
+    def _cycle_time(cls, value: float | None, info: ValidationInfo) -> float | None:
+        if value is not None and "motion" in info.data and info.data["motion"] is None:
+            raise PydanticCustomError(
+                "cycle_time_without_motion",
+                "only with a motion (a trajectory has its own times, adept its frequency)",
+            )
+        return cycle_time_of_motion(info, value)
 
 
 class SimulateSummary(BaseModel):

@@ -36,6 +36,7 @@ from ..store import (
     default_sha256,
     parameters_sha256,
 )
+from .motion import build_motion, motion_samples
 
 __all__ = [
     "TRIM_SAMPLES",
@@ -48,6 +49,7 @@ __all__ = [
     "build_trajectory",
     "check_samples",
     "encode",
+    "input_samples",
     "library_points",
     "meta_comment_lines",
     "optional_array",
@@ -169,6 +171,7 @@ def resolve_robot(
 
 #: Body fields that are data, not options: ``meta.options`` leaves them out.
 _DATA_FIELDS = frozenset({"trajectory", "robot", "meta", "log", "payload"})
+# (a ``motion`` is an option: its few fields are echoed in ``meta.options.motion``)
 
 
 def request_options(req: BaseModel | None, **resolved: Any) -> dict[str, Any]:
@@ -291,17 +294,36 @@ def build_trajectory(
 
 
 def request_trajectory(
-    req: Any, *, max_samples: int, store: RobotStore
+    req: Any, *, max_samples: int, store: RobotStore, cycle_time: bool = True
 ) -> tuple[PoseTrajectory, RequestRobot]:
-    """The prologue of every operation that takes ``trajectory``, ``units``, ``robot``,
-    ``payload``, ``cos_beta_max`` and ``forearm_sin_min``: the sample limit, the robot (a
-    stored profile when it is a name) and the validated trajectory in SI units."""
-    check_samples(trajectory_samples(req.trajectory), max_samples)
+    """The prologue of every operation that takes ``trajectory`` or ``motion``, ``units``,
+    ``robot``, ``payload``, ``cos_beta_max`` and ``forearm_sin_min``: the sample limit, the
+    robot (a stored profile when it is a name) and the validated trajectory in SI units, a
+    built motion over the body's ``cycle_time`` (``cycle_time=False``: the operation has
+    none, the motion is built at a nominal one)."""
+    motion = getattr(req, "motion", None)
+    counts = motion_samples(motion) if motion is not None else trajectory_samples(req.trajectory)
+    check_samples(counts, max_samples)
     robot = resolve_robot(req.robot, req.payload, store)
-    trajectory = build_trajectory(
-        req.trajectory, req.units, robot.params, req.cos_beta_max, req.forearm_sin_min
-    )
+    if motion is not None:
+        trajectory = build_motion(
+            motion, req.units, robot.params, req.cycle_time if cycle_time else None,
+            cos_beta_max=req.cos_beta_max, forearm_sin_min=req.forearm_sin_min,
+        )  # fmt: skip
+    else:
+        trajectory = build_trajectory(
+            req.trajectory, req.units, robot.params, req.cos_beta_max, req.forearm_sin_min
+        )
     return trajectory, robot
+
+
+def input_samples(req: Any) -> int:
+    """How many samples a request's trajectory or motion has (before it is built)."""
+    motion = getattr(req, "motion", None)
+    if motion is not None:
+        return int(motion.samples)
+    trajectory = getattr(req, "trajectory", None)
+    return 0 if trajectory is None else len(trajectory.times)
 
 
 def point_method(points: str | Sequence[CriticalPoint]) -> str:

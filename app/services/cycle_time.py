@@ -32,7 +32,9 @@ def run_minimum_cycle_time(
     from pmc_core.topp.cycle_time import minimum_cycle_time
 
     started = time.perf_counter()
-    trajectory, robot = request_trajectory(req, max_samples=max_samples, store=store)
+    trajectory, robot = request_trajectory(
+        req, max_samples=max_samples, store=store, cycle_time=False
+    )
     params = robot.params
     r = minimum_cycle_time(
         trajectory, params=params, wrench=optional_array(req.wrench),

@@ -16,6 +16,7 @@ from .common import (
     RequestRobot,
     build_meta,
     encode,
+    input_samples,
     library_points,
     meta_comment_lines,
     optional_array,
@@ -54,7 +55,7 @@ def runs_inline(req: ScheduleRequest) -> bool:
     the optimiser, up to seconds), no stored profile (a database query, which may wait),
     no setpoints (their tick count is the body's choice)."""
     return (
-        len(req.trajectory.times) <= INLINE_SAMPLES
+        input_samples(req) <= INLINE_SAMPLES
         and req.critical_points != "optimal"
         and not isinstance(req.robot, str)
         and req.output is None
@@ -154,5 +155,5 @@ def encode_schedule(
         summary=summary,
         length_unit=req.units.length,
         angle_unit=req.units.angle,
-        poses=req.trajectory.poses,
+        poses=None if req.trajectory is None else req.trajectory.poses,
     )

@@ -7,6 +7,7 @@ import time
 from typing import TYPE_CHECKING, Any
 
 from pmc_core import PMCParameters, PoseTrajectory, adept_cycle
+from pmc_core.defaults import COS_BETA_MAX, FOREARM_SIN_MIN
 from pmc_core.io.json import simulation_json
 
 from ..core.errors import ApiError
@@ -22,6 +23,7 @@ from .common import (
     resolve_robot,
     trajectory_samples,
 )
+from .motion import build_motion, motion_samples
 
 if TYPE_CHECKING:
     from pmc_core.control import SimulationResult
@@ -41,6 +43,13 @@ def _motion(
 
         tr = adept_cycle(req.adept.frequency, req.adept.samples, params=plant)
         return tr, req.adept.frequency, adept_design_pose()
+    if req.motion is not None:
+        check_samples(motion_samples(req.motion), max_samples)
+        motion = build_motion(
+            req.motion, req.units, plant, req.cycle_time,
+            cos_beta_max=COS_BETA_MAX, forearm_sin_min=FOREARM_SIN_MIN,
+        )  # fmt: skip
+        return motion, None, None
     assert req.trajectory is not None
     check_samples(trajectory_samples(req.trajectory), max_samples)
     return build_trajectory(req.trajectory, req.units, plant), None, None

@@ -71,7 +71,7 @@ def test_every_schedule_body_example_of_the_docs_schedules(client):
     spec = client.get("/openapi.json").json()
     media = spec["paths"]["/v1/schedule"]["post"]["requestBody"]["content"]["application/json"]
     examples = media["examples"]
-    assert list(examples)[0] == "adept" and len(examples) >= 2
+    assert list(examples)[:2] == ["pick_place", "adept"]  # a motion by its points first
     for name, ex in examples.items():
         r = client.post("/v1/schedule", json=ex["value"])
         assert r.status_code == 200, (name, r.text)

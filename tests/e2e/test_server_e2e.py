@@ -8,6 +8,7 @@ import time
 import httpx
 import numpy as np
 import orjson
+import pytest
 
 from pmc_core import PoseTrajectory, adept_cycle, schedule
 
@@ -87,3 +88,31 @@ def test_make_run_prints_the_docs_url(server):
     port = server.url.rsplit(":", 1)[1]
     assert f"docs at http://127.0.0.1:{port}/docs" in server.log.read_text()
     assert httpx.get(f"{server.url}/docs", timeout=10).status_code == 200
+
+
+def test_a_motion_by_its_points_through_the_real_server(server):
+    """The literal gate Adept cycle as a ~200-byte motion: schedule, TOPP-RA comparison and
+    minimum cycle time through uvicorn, the schedule equal to the library's own."""
+    from app.schemas.motion import EXAMPLE_PICK_PLACE
+    from pmc_core.motions import adept_gate
+
+    body = orjson.dumps(EXAMPLE_PICK_PLACE)
+    assert len(body) < 1024
+    json_type = {"content-type": "application/json"}
+    with httpx.Client(base_url=server.url, timeout=120) as c:
+        r = c.post("/v1/schedule?include=summary", content=body, headers=json_type)
+        assert r.status_code == 200, r.text
+        lib = schedule(adept_gate(1.0, law="septic"))
+        assert r.json()["peaks"]["torque"]["reduction"] == pytest.approx(
+            lib.peaks["torque"].reduction, rel=1e-6
+        )  # the example's poses are the gate's rounded to 6 decimals in mm
+        compare = {**EXAMPLE_PICK_PLACE, "gridpoints": 200}
+        r = c.post("/v1/compare/toppra", content=orjson.dumps(compare), headers=json_type)
+        assert r.status_code == 200, r.text
+        assert r.json()["ct_auto_over_bound"] > 1.0  # nothing beats the bound
+        minimum = {k: v for k, v in EXAMPLE_PICK_PLACE.items() if k != "cycle_time"}
+        r = c.post("/v1/cycle-time/minimum", content=orjson.dumps(minimum), headers=json_type)
+        assert r.status_code == 200, r.text
+        methods = r.json()["methods"]
+        assert methods["toppra_time_optimal"]["cycle_time"] <= methods["ct_optimal"]["cycle_time"]
+        assert methods["ct_optimal"]["cycle_time"] < methods["unscheduled"]["cycle_time"]

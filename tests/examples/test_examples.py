@@ -187,6 +187,24 @@ def check_pick_place(out: str, workdir: Path) -> None:
     assert np.abs(table[125, 5:9]).max() < 1e-4 * np.abs(table[:, 5:9]).max()  # and at B
 
 
+def check_pick_place_http(out: str, workdir: Path) -> None:
+    size = int(re.search(r"request: (\d+) bytes", out).group(1))
+    assert size == (workdir / "pick_place.json").stat().st_size and size < 1024
+    before, after, red = (float(v) for v in re.search(
+        rf"peak torque: ({NUM}) -> ({NUM}) N\*m, reduction ({NUM}) %", out).groups())  # fmt: skip
+    assert after < before and red == pytest.approx(100.0 * (1.0 - after / before), abs=0.01)
+    assert "motion echoed in meta: pick_place" in out
+    ticks, nbytes = (int(v) for v in re.search(r"cam table: (\d+) ticks, (\d+) bytes",
+                                               out).groups())  # fmt: skip
+    assert ticks == 251 and (workdir / "cam.csv").stat().st_size == nbytes
+    lines = [x for x in (workdir / "cam.csv").read_text().splitlines() if not x.startswith("#")]
+    assert lines[0] == "t,psi1,psi2,psi3,psi4,psi_dot1,psi_dot2,psi_dot3,psi_dot4"
+    table = np.loadtxt(lines[1:], delimiter=",")
+    assert table.shape == (ticks, 9)
+    np.testing.assert_allclose(np.diff(table[:, 0]), 0.004, atol=1e-6)
+    assert np.abs(table[[0, -1], 5:9]).max() == 0.0  # at rest at both ends (deg/s)
+
+
 CHECKS: dict[str, Callable[[str, Path], None]] = {
     "01_schedule_adept": check_schedule_adept,
     "02_csv_log": check_csv_log,
@@ -195,6 +213,7 @@ CHECKS: dict[str, Callable[[str, Path], None]] = {
     "05_closed_loop": check_closed_loop,
     "06_figures": check_figures,
     "07_pick_place": check_pick_place,
+    "08_pick_place_http": check_pick_place_http,
 }
 
 
