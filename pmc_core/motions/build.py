@@ -171,7 +171,12 @@ def _reachable(
     """The workspace check of pose arguments (one check of all: a call costs ~0.2 ms), the
     error of the first offending one naming its ``fields[i]`` alone."""
     try:
-        validate_poses(poses, P, **margins)
+        validate_poses(
+            poses,
+            P,
+            cos_beta_max=margins["cos_beta_max"],
+            forearm_sin_min=margins["forearm_sin_min"],
+        )
     except UnreachablePoseError as exc:
         detail = exc.message.split(": ", 2)[-1]
         field = fields[int(exc.index or 0)]
