@@ -320,7 +320,13 @@ class ScheduleResponse(ScheduleSummary):
     trajectory: Trajectory = Field(
         ..., description="the scheduled trajectory: the same poses (request units) on `times`"
     )
-    joints: Joints = Field(..., description="scheduled motor profiles")
+    joints: Joints = Field(..., description="scheduled motor profiles, on times")
+    times_original: list[float] = Field(
+        ..., description="the unscheduled grid (s): the same poses before scheduling, N samples"
+    )
+    joints_original: Joints = Field(
+        ..., description="motor profiles before scheduling, on times_original"
+    )
     torque: list[Vec4] | None = Field(
         None, description="scheduled motor torques (N*m); only with basis 'torque'"
     )

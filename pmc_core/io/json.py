@@ -132,8 +132,9 @@ def schedule_json(
 
     ``summary``: only cycle time, critical points, peaks, limits, status (and the optimiser's
     report); else also the grid, ``C_t``, the scheduled poses (``poses`` as given, e.g. the
-    request's own, else the result's in ``length_unit`` and ``angle_unit``), motor profiles,
-    torques and RMS.
+    request's own, else the result's in ``length_unit`` and ``angle_unit``), the motor
+    profiles after and before scheduling (``joints`` on ``times``, ``joints_original`` on
+    ``times_original``: the same poses, each on its own grid), torques and RMS.
     """
     a = _per_angle(angle_unit)
     body: dict[str, Any] = {
@@ -153,7 +154,7 @@ def schedule_json(
         body["optimizer"] = optimizer_json(result.optimizer)
     if summary:
         return body
-    J = result.scheduled
+    J, O = result.scheduled, result.original
     if poses is None:
         poses = result.trajectory.poses
         if (length_unit, angle_unit) != ("m", "rad"):
@@ -163,6 +164,8 @@ def schedule_json(
         ct=result.ct,
         trajectory={"times": result.times, "poses": poses},
         joints={"psi": J.psi * a, "psi_dot": J.psi_dot * a, "psi_ddot": J.psi_ddot * a},
+        times_original=result.original_times,
+        joints_original={"psi": O.psi * a, "psi_dot": O.psi_dot * a, "psi_ddot": O.psi_ddot * a},
         torque=result.torque_scheduled,
         torque_original=result.torque_original,
         rms={
