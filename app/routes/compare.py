@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import functools
-from typing import Annotated
+from typing import Annotated, Literal
 
-from fastapi import APIRouter, Body
+from fastapi import APIRouter, Body, Query
 from fastapi.responses import Response
 
 from ..core.budget import request_started, run_within_budget
@@ -38,6 +38,15 @@ async def compare_toppra_route(
     body: Annotated[CompareToppraRequest, Body(openapi_examples=COMPARE_EXAMPLES)],
     settings: SettingsDep,
     store: StoreDep,
+    include: Annotated[
+        Literal["summary", "profiles"],
+        Query(
+            description="'summary' (default): per method its status, duration and peaks; "
+            "'profiles': each method also carries 'profile' {times (s, from the start of the "
+            "motion), torque [K][4] (N*m)}, the motor torques its peaks were measured on "
+            "(null where it has none), e.g. to draw them"
+        ),
+    ] = "summary",
 ) -> Response:
     """Re-time the trajectory's pose path by C_t (auto and given points) and by TOPP-RA
     (time-optimal, and at the cycle time with TOPPRAsd) under the same 11-body dynamics and
@@ -51,7 +60,12 @@ async def compare_toppra_route(
         body.compute_limit,
         started,
         functools.partial(
-            run_compare, body, max_samples=settings.max_samples, store=store, started=started
+            run_compare,
+            body,
+            max_samples=settings.max_samples,
+            store=store,
+            started=started,
+            profiles=include == "profiles",
         ),
     )
     return Response(content, media_type="application/json")

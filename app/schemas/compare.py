@@ -14,7 +14,7 @@ from pmc_core.defaults import (
     MIN_SEGMENT_INTERVALS,
 )
 
-from .common import EXAMPLE_TRAJECTORY, Meta, MotorLimits, Units
+from .common import EXAMPLE_TRAJECTORY, Meta, MotorLimits, Units, Vec4
 from .schedule import ScheduleOptions
 
 __all__ = [
@@ -23,6 +23,7 @@ __all__ = [
     "CompareMethod",
     "CompareToppraRequest",
     "CompareToppraResponse",
+    "MethodProfile",
 ]
 
 #: Largest compute budget a request may ask for (s).
@@ -83,6 +84,17 @@ class CompareToppraRequest(ScheduleOptions):
     )
 
 
+class MethodProfile(BaseModel):
+    """The motor torques against time a method's peaks were measured on (``include=profiles``)."""
+
+    times: list[float] = Field(
+        ..., description="K instants (s) from the start of the re-timed motion"
+    )
+    torque: list[Vec4] = Field(
+        ..., description="motor torques [1L, 1R, 2L, 2R] at each instant (N*m), K rows"
+    )
+
+
 class CompareMethod(BaseModel):
     """One re-timing of the path, measured with the full dynamics (friction included)."""
 
@@ -121,6 +133,11 @@ class CompareMethod(BaseModel):
     )
     segment_durations: list[float] | None = Field(
         None, description="TOPP-RA entries: duration of each rest-to-rest segment (s)"
+    )
+    profile: MethodProfile | None = Field(
+        None,
+        description="only with include=profiles: the motor torques against time the peaks "
+        "were measured on (C_t: every sample; TOPP-RA: the dense instants); null where none",
     )
 
 

@@ -73,12 +73,14 @@ def run_compare(
     max_samples: int,
     store: RobotStore,
     started: float | None = None,
+    profiles: bool = False,
 ) -> bytes:
     """The comparison of :func:`compare_request`, encoded as the JSON answer with ``meta``;
-    the budget counts from ``started`` (when the request arrived; default: now)."""
+    the budget counts from ``started`` (when the request arrived; default: now);
+    ``profiles``: each method with the torque profile it was measured on."""
     started = time.perf_counter() if started is None else started
     r, robot = compare_request(req, max_samples=max_samples, store=store, started=started)
-    answer = encode_comparison(r, req)
+    answer = encode_comparison(r, req, profiles=profiles)
     points = req.critical_points
     options = request_options(
         req,
@@ -90,6 +92,10 @@ def run_compare(
     return encode(answer)
 
 
-def encode_comparison(r: ToppraComparison, req: CompareToppraRequest) -> dict[str, Any]:
+def encode_comparison(
+    r: ToppraComparison, req: CompareToppraRequest, *, profiles: bool = False
+) -> dict[str, Any]:
     """The response of ``POST /v1/compare/toppra`` from the library's comparison."""
-    return comparison_json(r, length_unit=req.units.length, angle_unit=req.units.angle)
+    return comparison_json(
+        r, length_unit=req.units.length, angle_unit=req.units.angle, profiles=profiles
+    )

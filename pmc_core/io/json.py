@@ -176,8 +176,8 @@ def schedule_json(
     return body
 
 
-def _method(m: MethodResult, a: float) -> dict[str, Any]:
-    return {
+def _method(m: MethodResult, a: float, profiles: bool) -> dict[str, Any]:
+    body: dict[str, Any] = {
         "status": str(m.status),
         "message": m.message,
         "duration": m.duration,
@@ -193,14 +193,25 @@ def _method(m: MethodResult, a: float) -> dict[str, Any]:
         "critical_points": m.critical_points,
         "segment_durations": m.segment_durations,
     }
+    if profiles:
+        p = m.profile
+        body["profile"] = None if p is None else {"times": p.times, "torque": p.torque}
+    return body
 
 
 def comparison_json(
-    cmp: ToppraComparison, *, length_unit: str = "m", angle_unit: str = "rad"
+    cmp: ToppraComparison,
+    *,
+    length_unit: str = "m",
+    angle_unit: str = "rad",
+    profiles: bool = False,
 ) -> dict[str, Any]:
     """The answer of ``POST /v1/compare/toppra`` for ``cmp`` (speeds and jerks per
     ``angle_unit``; limits as given, in SI); without timings (``cmp.method_ms`` and
-    ``cmp.compute_ms`` are the caller's to report, e.g. in the service's ``meta``)."""
+    ``cmp.compute_ms`` are the caller's to report, e.g. in the service's ``meta``).
+    ``profiles``: each method also carries ``profile``, ``{"times" (K,) s from the start of
+    the motion, "torque" (K, 4) N*m}``, the torques its peaks were measured on (``None``
+    where it has none: a failed or infeasible entry, the bound without a profile)."""
     a = _per_angle(angle_unit)
     return {
         "cycle_time": cmp.cycle_time,
@@ -211,7 +222,7 @@ def comparison_json(
         "ct_auto_over_bound": cmp.ct_auto_over_bound,
         "friction": cmp.friction,
         "discretization": cmp.discretization,
-        "methods": {k: _method(m, a) for k, m in cmp.methods.items()},
+        "methods": {k: _method(m, a, profiles) for k, m in cmp.methods.items()},
         "units": _units(length_unit, angle_unit),
     }
 

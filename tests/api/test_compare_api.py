@@ -114,3 +114,22 @@ def test_compare_has_ct_optimal_at_or_above_the_bound(client):
     m = r.json()["methods"]
     opt = max(m["ct_optimal"]["peak_torque_dense"])
     assert m["min_peak_bound"]["value"] * 0.98 <= opt < max(m["ct_auto"]["peak_torque_dense"])
+
+
+def test_profiles_are_the_torques_the_peaks_were_measured_on(client):
+    """``include=profiles``: each method's torque profile, whose peaks are its
+    peak_torque_dense; the default answer is unchanged (no profile key)."""
+    body = adept_body(gridpoints=100)
+    plain = post_json(client, URL, body).json()
+    assert all("profile" not in m for m in plain["methods"].values())
+    r = post_json(client, URL + "?include=profiles", body)
+    assert r.status_code == 200, r.text
+    methods = r.json()["methods"]
+    for name, m in methods.items():
+        assert {k: v for k, v in m.items() if k != "profile"} == plain["methods"][name], name
+        p = m["profile"]
+        assert len(p["times"]) == len(p["torque"]) > 10 and p["times"][0] == 0.0
+        peaks = [max(abs(row[j]) for row in p["torque"]) for j in range(4)]
+        assert peaks == pytest.approx(m["peak_torque_dense"], rel=1e-12), name
+        assert p["times"][-1] == pytest.approx(m["duration"], rel=1e-6), name
+    assert post_json(client, URL + "?include=everything", body).status_code == 422
