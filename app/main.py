@@ -1,4 +1,5 @@
-"""``create_app()``: routers, middleware, error handlers, offline docs, stable operationIds.
+"""``create_app()``: routers, middleware, error handlers, offline docs and console, stable
+operationIds.
 
 Run it with ``python -m app`` (see :mod:`app.server`) or
 ``uvicorn --factory app.main:create_app``.
@@ -26,6 +27,7 @@ from .core.settings import Settings, get_settings
 from .core.telemetry import TelemetryMiddleware
 from .routes import (
     compare,
+    console,
     cycle_time,
     docs,
     health,
@@ -120,6 +122,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(health.router)
     app.include_router(docs.router)
     app.mount(docs.ASSETS_PREFIX, docs.docs_assets(), name="docs-assets")
+    app.include_router(console.router)
+    app.mount(console.ASSETS_PREFIX, console.console_assets(), name="console-assets")
 
     install_error_handlers(app)
     app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes)
