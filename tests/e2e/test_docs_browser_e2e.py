@@ -11,31 +11,18 @@ the schema's placeholders.
 
 from __future__ import annotations
 
-import io
 import sys
 from collections.abc import Iterator
-from pathlib import Path
 from typing import Any
 
 import httpx
 import pytest
+from _browser import CHROMIUM, CHROMIUM_ARGS, assert_not_blank, require_browser
 from _server import Server, start_server
 
 pytestmark = pytest.mark.slow
 
-CHROMIUM = "/usr/bin/chromium"
-#: As the machine's own probe starts it: headless, and no connections to the closed network.
-CHROMIUM_ARGS = [
-    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-]  # fmt: skip
 API_KEY = "docs-browser-key"
-
-
-def _require_browser() -> None:
-    if not Path(CHROMIUM).exists():
-        pytest.fail(f"{CHROMIUM} is missing: `make test` installs it (scripts/system-packages.sh)")
-    pytest.importorskip("playwright.sync_api", reason="the dev extra installs playwright")
 
 
 @pytest.fixture(scope="module", params=[None, API_KEY], ids=["open", "api-key"])
@@ -81,7 +68,7 @@ def _authorize(page: Any, key: str) -> None:
 
 
 def test_every_operation_answers_from_try_it_out(docs_server, tmp_path) -> None:
-    _require_browser()
+    require_browser()
     from playwright.sync_api import sync_playwright
 
     srv, key = docs_server
@@ -132,16 +119,4 @@ def test_every_operation_answers_from_try_it_out(docs_server, tmp_path) -> None:
         finally:
             browser.close()
     assert set(answered) == set(ops)
-    _assert_not_blank(shot)
-
-
-def _assert_not_blank(png: bytes) -> None:
-    """The screenshot has content: many distinct grey levels, not one flat colour."""
-    import numpy as np
-    from matplotlib.image import imread
-
-    image = imread(io.BytesIO(png), format="png")
-    grey = image[..., :3].mean(axis=2)
-    assert image.shape[0] > 200 and image.shape[1] > 400
-    assert grey.std() > 0.05, grey.std()
-    assert len(np.unique(np.round(grey * 255))) > 20
+    assert_not_blank(shot)

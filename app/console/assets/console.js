@@ -174,8 +174,8 @@ async function schedule() {
     if (!(error instanceof ApiError)) throw error;
     $("result-body").hidden = true; // an old result is not shown as if it were this one's
     shown = null;
-    form.showError(error, state.motion);
     if (error.status === 401) showKeyField();
+    form.showError(error, state.motion);
     $("status").textContent = `No result: ${error.describe()}`;
     setState(main, "error");
   }

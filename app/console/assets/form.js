@@ -335,7 +335,8 @@ export function showError(error, motion, fallback = "form-error") {
     return true;
   };
   const main = error.describe();
-  if (!place(error.field, error.index, main)) {
+  const field = error.field ?? (error.status === 401 ? "X-API-Key" : null);
+  if (!place(field, error.index, main)) {
     const box = $(fallback);
     box.textContent = main;
     box.hidden = false;
