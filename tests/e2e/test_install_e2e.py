@@ -67,6 +67,8 @@ def test_script_installs_and_starts_in_a_fresh_venv(tmp_path):
         text=True,
     )
     assert all(line.startswith(str(site)) for line in where.split()), where
+    installed = site / "app" / "console"
+    assert (installed / "index.html").is_file() and (installed / "assets" / "console.js").is_file()
 
     port = free_port()
     env.update(PMC_PORT=str(port), WORKERS="2")
@@ -78,6 +80,13 @@ def test_script_installs_and_starts_in_a_fresh_venv(tmp_path):
         assert check.returncode == 0
         r = httpx.get(f"{server.url}/v1/trajectories/adept?samples=11", timeout=10)
         assert r.status_code == 200
+        # the console is package data: the page and its assets come from the install
+        page = httpx.get(f"{server.url}/console", timeout=10)
+        assert page.status_code == 200 and "/console/assets/console.js" in page.text
+        for asset in ("console.js", "form.js", "console.css", "vendor/uplot/uPlot.esm.js"):
+            got = httpx.get(f"{server.url}/console/assets/{asset}", timeout=10)
+            assert got.status_code == 200, asset
+            assert got.content == (project / "app" / "console" / "assets" / asset).read_bytes()
         assert "2 worker(s)" in server.log.read_text()
     finally:
         assert server.stop() == 0, server.log.read_text()
