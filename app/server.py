@@ -42,8 +42,9 @@ def serve() -> int:
     options = uvicorn_options(settings)
     logging.config.dictConfig(options["log_config"])  # type: ignore[arg-type]
     logging.getLogger("app").info(
-        "PMC trajectory service: docs at %s (%d worker(s); Ctrl-C stops)",
+        "PMC trajectory service: docs at %s, console at %s (%d worker(s); Ctrl-C stops)",
         settings.docs_url,
+        settings.docs_url.removesuffix("/docs") + "/console",
         settings.workers,
     )
     uvicorn.run("app.main:create_app", **options)  # type: ignore[arg-type]

@@ -214,9 +214,12 @@ def test_pick_and_place_schedules_and_the_peak_tables_are_the_apis(watched, serv
     mark = page.locator("#top-view circle.cursor.scheduled")
     assert mark.get_attribute("visibility") == "visible"
     _shot(page, tmp_path / "pick_place.png")
-    if os.environ.get("PMC_CONSOLE_SCREENSHOT"):
-        page.mouse.move(0, 0)
-        page.screenshot(path=os.environ["PMC_CONSOLE_SCREENSHOT"], full_page=False)
+    if os.environ.get("PMC_CONSOLE_SCREENSHOT"):  # README's: the top, a readout on the speeds
+        page.evaluate("window.scrollTo(0, 0)")
+        box = page.locator("#fig-psi_dot .u-over").bounding_box()
+        page.mouse.move(box["x"] + box["width"] * 0.26, box["y"] + box["height"] * 0.4)
+        clip = {"x": 0, "y": 0, "width": 1400, "height": 1180}
+        page.screenshot(path=os.environ["PMC_CONSOLE_SCREENSHOT"], clip=clip, full_page=True)
     watched.check()
 
 

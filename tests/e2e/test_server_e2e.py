@@ -87,6 +87,7 @@ def test_errors_and_404_from_the_real_server(server):
 def test_make_run_prints_the_docs_url(server):
     port = server.url.rsplit(":", 1)[1]
     assert f"docs at http://127.0.0.1:{port}/docs" in server.log.read_text()
+    assert f"console at http://127.0.0.1:{port}/console" in server.log.read_text()
     assert httpx.get(f"{server.url}/docs", timeout=10).status_code == 200
 
 
