@@ -213,6 +213,19 @@ def test_pick_and_place_schedules_and_the_peak_tables_are_the_apis(watched, serv
     assert re.search(r"1L scheduled\s*:?\s*-?[\d.]+", legend), legend
     mark = page.locator("#top-view circle.cursor.scheduled")
     assert mark.get_attribute("visibility") == "visible"
+    # zoom from the keyboard: every linked time plot shows the same range
+    page.get_by_label("From", exact=True).fill("0.2")
+    page.get_by_label("to", exact=True).fill("0.4")
+    page.get_by_role("button", name="Zoom", exact=True).press("Enter")
+    ranges = page.locator("#time-plots .uplot").evaluate_all(
+        "els => els.map(e => e.dataset.xRange)"
+    )
+    assert ranges == ["0.2 0.4"] * 5, ranges
+    page.get_by_role("button", name="Whole cycle").click()
+    ranges = page.locator("#time-plots .uplot").evaluate_all(
+        "els => els.map(e => e.dataset.xRange.split(' ').map(Number))"
+    )
+    assert all(r == pytest.approx([0.0, 1.0], abs=1e-9) for r in ranges), ranges
     _shot(page, tmp_path / "pick_place.png")
     if os.environ.get("PMC_CONSOLE_SCREENSHOT"):  # README's: the top, a readout on the speeds
         page.evaluate("window.scrollTo(0, 0)")
@@ -459,6 +472,37 @@ def test_waypoints_adept_and_csv_motions_schedule(watched, server, tmp_path):
     _schedule(page)
     assert label("Velocity limit", exact=True).is_disabled()
     _shot(page, tmp_path / "csv.png")
+    watched.check(allowed_status=(422,))
+
+
+def test_stored_robot_profiles_follow_default_and_schedule_by_name(watched, server):
+    put = httpx.put(
+        f"{server.url}/v1/robots/cell-7",
+        json={"parameters": {"payload": 0.35, "tau_max": 8.0}, "description": "gripper G2"},
+    )
+    assert put.status_code in (200, 201), put.text
+    page = _open(watched)
+    robot = page.get_by_label("Robot", exact=True)
+    page.wait_for_function("document.querySelector('#robot').options.length >= 2")
+    options = robot.locator("option").all_inner_texts()
+    assert options[0] == "default" and options[1].startswith("cell-7")
+    _fill_pick_place(page, Payload="")
+    robot.select_option("cell-7")
+    _schedule(page)
+    body = PICK_PLACE | {"robot": "cell-7"}
+    del body["payload"]
+    truth = _api(server, body).json()
+    assert truth["meta"]["robot"]["name"] == "cell-7"
+    _assert_peaks_table(_table(page, "Torque peaks"), truth["peaks"]["torque"])
+    # a bad critical point is marked in its cell
+    page.get_by_label("Critical points", exact=True).select_option("table")
+    page.get_by_role("button", name="Add critical point").click()
+    for name, value in (("t/T", "0.5"), ("A", "-3"), ("B/T", "0.1")):
+        page.get_by_label(f"Critical point 1 {name}", exact=True).fill(value)
+    _schedule(page, expect="error")
+    cell = page.get_by_label("Critical point 1 A", exact=True)
+    assert cell.get_attribute("aria-invalid") == "true"
+    assert "critical_points[0].A" in page.locator("#status").inner_text()
     watched.check(allowed_status=(422,))
 
 

@@ -170,8 +170,10 @@ async function schedule() {
     for (const id of ["download-out", "store-out"]) { $(id).textContent = ""; setState($(id), "idle"); }
     $("copy-out").hidden = true;
     if ($("tab-toppra").getAttribute("aria-selected") === "true") compare();
-  } catch (error) {
-    if (!(error instanceof ApiError)) throw error;
+  } catch (caught) {
+    // a failure of the page itself is shown too (and still thrown, for the console)
+    const error = caught instanceof ApiError ? caught : new ApiError(0, { code: "page_error", message: String(caught) });
+    if (!(caught instanceof ApiError)) setTimeout(() => { throw caught; });
     $("result-body").hidden = true; // an old result is not shown as if it were this one's
     shown = null;
     if (error.status === 401) showKeyField();
@@ -416,7 +418,10 @@ function wire() {
   });
   $("zoom-apply").addEventListener("click", () => plots.zoom(Number($("zoom-from").value), Number($("zoom-to").value)));
   $("zoom-reset").addEventListener("click", () => plots.zoom(null));
-  plots.on("zoom", (min, max) => { $("zoom-from").value = plots.fmt(min); $("zoom-to").value = plots.fmt(max); });
+  plots.on("zoom", (min, max) => {
+    $("zoom-from").value = plots.fmt(min);
+    $("zoom-to").value = plots.fmt(max);
+  });
   plots.on("cursor", (t) => markPose(t));
 }
 

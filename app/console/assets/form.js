@@ -325,7 +325,9 @@ export function showError(error, motion, fallback = "form-error") {
     if (id === "points" || id === "critical") {
       const table = $(id === "points" ? "points" : "cp");
       const row = index !== null && index !== undefined ? table.tBodies[0].rows[index] : null;
-      if (row && !table.closest("[hidden]")) control = row.querySelector("input");
+      // the cell itself when the path names it: critical_points[0].A
+      const column = ["t", "A", "B"].indexOf((/\]\.(\w+)$/.exec(error.detail.path || "") || [])[1]);
+      if (row && !table.closest("[hidden]")) control = row.querySelectorAll("input")[Math.max(column, 0)];
       else if (id === "points") control = table;
     }
     if (id === "fields") control = document.querySelector('input[name="fields"]');

@@ -81,7 +81,9 @@ function drawOverlay(u) {
 }
 
 function propagateZoom(u, key) {
-  if (key !== "x" || zooming) return;
+  if (key !== "x") return;
+  u.root.dataset.xRange = `${u.scales.x.min} ${u.scales.x.max}`; // what it shows (for tests)
+  if (zooming) return;
   zooming = true;
   const { min, max } = u.scales.x;
   for (const other of charts.values()) if (other !== u) other.setScale("x", { min, max });
