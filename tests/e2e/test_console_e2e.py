@@ -266,7 +266,7 @@ def test_limits_are_marked_at_the_instants_the_api_names(watched, server, tmp_pa
         assert {"quantity": q, "which": which, "time": first["time"], "motor": first["motor"]} in (
             marks
         )
-    assert page.locator("#exceedances li.ok").count() == 8 - len(over) - 2  # jerk unchecked
+    assert page.locator("#exceedances li.ok").count() == 3 * 2 - len(over)  # jerk: no limit
     _shot(page, tmp_path / "limits.png")
     watched.check()
 
@@ -423,6 +423,12 @@ def test_the_toppra_tab_draws_the_comparison(watched, server, tmp_path):
         assert page.locator(f"#fig-toppra-{motor} canvas").count() >= 1
     assert "view=toppra" in page.url
     _shot(page, tmp_path / "toppra.png")
+    # given points: a new schedule on this tab compares again, C_t with them drawn too
+    page.get_by_label("Critical points", exact=True).select_option("table")
+    page.get_by_role("button", name="Take the answer's points").click()
+    _schedule(page)
+    page.wait_for_selector("#toppra-comparison tr[data-method=ct_given]", timeout=120_000)
+    assert page.locator("#fig-toppra-1L .u-legend").inner_text().count("C_t") == 2
     watched.check()
 
 

@@ -211,7 +211,7 @@ async function compare() {
       const fig = figure($("toppra-plots"), `toppra-${motor}`, `Motor ${motor} torque, each re-timing`);
       const id = `toppra-${motor}-${names.join("-")}`; // a chart per set of methods
       const old = fig.dataset.chart;
-      if (old && old !== id) { plots.chart(old)?.destroy(); fig.querySelector(".chart").replaceChildren(); }
+      if (old && old !== id) plots.destroy(old);
       fig.dataset.chart = id;
       const u = plots.timeChart(id, fig, {
         unit: "τ (N·m)",

@@ -132,8 +132,18 @@ export function timeChart(id, figure, { unit, series }) {
   u = new uPlot(opts, [[], ...series.map(() => [])], box);
   u.pmc = { hlines: [], vlines: [] };
   charts.set(id, u);
-  new ResizeObserver(() => u.setSize(size(box))).observe(box);
+  u.pmcResize = new ResizeObserver(() => u.setSize(size(box)));
+  u.pmcResize.observe(box);
   return u;
+}
+
+/** Remove a chart (its set of series changed): no longer linked, resized or drawn. */
+export function destroy(id) {
+  const u = charts.get(id);
+  if (!u) return;
+  u.pmcResize.disconnect();
+  u.destroy();
+  charts.delete(id);
 }
 
 /** New data (and overlay) for a chart: redrawn in place, the whole x range shown. */
@@ -179,9 +189,4 @@ export function zoom(min, max) {
     [min, max] = [xs[0], xs[xs.length - 1]];
   }
   first.setScale("x", { min, max });
-}
-
-/** The chart ids drawn now (tests read their overlays through the DOM, see console.js). */
-export function chart(id) {
-  return charts.get(id);
 }
