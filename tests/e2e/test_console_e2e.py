@@ -478,6 +478,10 @@ def test_waypoints_adept_and_csv_motions_schedule(watched, server, tmp_path):
     _schedule(page)
     assert label("Velocity limit", exact=True).is_disabled()
     _shot(page, tmp_path / "csv.png")
+    # TOPP-RA takes no CSV body: the page compares the answer's unscheduled trajectory
+    page.get_by_role("tab", name="TOPP-RA").click()
+    page.wait_for_selector("#panel-toppra[data-state=done]", state="attached", timeout=120_000)
+    assert page.locator("#toppra-comparison tr[data-method=ct_auto] td").first.inner_text() == "ok"
     watched.check(allowed_status=(422,))
 
 

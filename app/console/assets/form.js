@@ -239,14 +239,15 @@ export function compareBody(s, adept, schedule) {
     ? { trajectory: { times: schedule.times_original, poses: schedule.trajectory.poses },
         ...options(s), units: schedule.units }
     : { ...input(s, adept), ...options(s) };
-  if (s.motion === "csv") delete b.cycle_time;
+  if (s.motion === "csv") delete b.cycle_time; // the answer's grid is already at T
+  if (s.gridpoints !== "") b.gridpoints = number(s.gridpoints);
   const deg = Math.PI / 180;
+  if (s.motion === "csv") return b; // the limits are not options of a CSV body: not used
   if (s.v_limit !== "") {
     const v = limit(s.v_limit);
     b.velocity_limit = typeof v === "number" ? v * deg : Array.isArray(v) ? v.map((x) => x * deg) : v;
   }
   if (s.t_limit !== "") b.torque_limit = limit(s.t_limit);
-  if (s.gridpoints !== "") b.gridpoints = number(s.gridpoints);
   return b;
 }
 
