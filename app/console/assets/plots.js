@@ -43,9 +43,37 @@ function legendValue(u, v, si, i) {
   return i === null || i === undefined ? "--" : fmt(valueAt(u, si, i));
 }
 
+/** Each motor's name at its scheduled series' largest |value| in view: a label on the
+ * line itself, so that no motor is told by its colour alone. */
+function drawPeakLabels(u, px) {
+  const { ctx } = u;
+  const [lo, hi] = [u.scales.x.min, u.scales.x.max];
+  const xs = u.data[0];
+  u.series.forEach((s, si) => {
+    if (si === 0 || !s.show || !/^\S+ scheduled$/.test(s.label)) return;
+    const ys = u.data[si];
+    let best = -1;
+    for (let i = 0; i < xs.length; i++) {
+      if (xs[i] < lo || xs[i] > hi || ys[i] === undefined || ys[i] === null) continue;
+      if (best < 0 || Math.abs(ys[i]) > Math.abs(ys[best])) best = i;
+    }
+    if (best < 0) return;
+    const text = s.label.split(" ")[0];
+    const w = ctx.measureText(text).width;
+    const { left, top, width, height } = u.bbox; // kept inside the plot area
+    const y0 = u.valToPos(ys[best], "y", true) + (ys[best] >= 0 ? -6 * px : 14 * px);
+    const y = Math.min(Math.max(y0, top + 12 * px), top + height - 3 * px);
+    const x = Math.min(Math.max(u.valToPos(xs[best], "x", true), left + 2 * px), left + width - w - 3 * px);
+    ctx.fillStyle = "rgba(255,255,255,0.85)";
+    ctx.fillRect(x - 2 * px, y - 10 * px, w + 4 * px, 12 * px);
+    ctx.fillStyle = s._stroke || s.stroke(u, si);
+    ctx.fillText(text, x, y);
+  });
+}
+
 function drawOverlay(u) {
   const o = u.pmc;
-  if (!o || (!o.hlines.length && !o.vlines.length)) return;
+  if (!o) return;
   const { ctx, bbox } = u;
   const px = uPlot.pxRatio;
   ctx.save();
@@ -53,6 +81,8 @@ function drawOverlay(u) {
   ctx.rect(bbox.left, bbox.top, bbox.width, bbox.height);
   ctx.clip();
   ctx.lineWidth = px;
+  ctx.font = `bold ${11 * px}px system-ui, sans-serif`;
+  drawPeakLabels(u, px);
   ctx.font = `${11 * px}px system-ui, sans-serif`;
   for (const h of o.hlines) {
     const y = u.valToPos(h.y, "y", true);
