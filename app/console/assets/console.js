@@ -164,7 +164,11 @@ async function schedule() {
     }
     request.answer = answer;
     shown = request;
-    compared = null;
+    compared = null; // the comparison on screen is an older result's: gone until redone
+    $("toppra-table-box").replaceChildren();
+    $("toppra-plots").hidden = true;
+    $("toppra-status").textContent = "";
+    setState($("panel-toppra"), "idle");
     draw(answer);
     setState(main, "done");
     for (const id of ["download-out", "store-out"]) { $(id).textContent = ""; setState($(id), "idle"); }
@@ -203,8 +207,9 @@ async function compare() {
   try {
     const body = form.compareBody({ ...current.state, gridpoints: $("gridpoints").value.trim() }, current.adept, current.answer);
     const { answer } = await call("POST", "v1/compare/toppra", { json: body, query: { include: "profiles" } });
-    if (current !== shown) return;
+    if (current !== shown) return; // a newer result cleared the panel
     compared = answer;
+    $("toppra-plots").hidden = false;
     views.toppraTable($("toppra-table-box"), answer);
     const names = Object.keys(METHOD_STYLES).filter((n) => answer.methods[n]?.profile);
     plots.MOTORS.forEach((motor, m) => {
