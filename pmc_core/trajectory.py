@@ -216,6 +216,14 @@ class PoseTrajectory:
         return self._exact is not None
 
     @property
+    def exact_source(self) -> tuple[Array, tuple[Array, Array, Array]] | None:
+        """The grid the exact pose derivatives were given on and those derivatives, kept
+        through every re-timing (:meth:`with_times`), or ``None`` for a sampled trajectory:
+        ``PoseTrajectory(grid, poses, params, derivatives=...).with_times(self.times)`` is
+        this trajectory again (how a stored schedule is restored)."""
+        return self._source
+
+    @property
     def duration(self) -> float:
         """Last minus first time (s)."""
         return float(self.times[-1] - self.times[0])

@@ -4,20 +4,23 @@ limit checks), built the same way by every scheduler (:func:`assemble_result`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from functools import cached_property
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..dynamics import inverse_dynamics
-from ..errors import SchedulingError
+from ..errors import ParameterError
 from ..kinematics import LimbMotion
 from ..params import PMCParameters
 from ..trajectory import JointProfiles, PoseTrajectory
+from .archive import pack_arrays, unpack_arrays
+from .chainrule import RetimedMotion, retime_motion, retime_poses, retime_profiles
 from .ct import CriticalPoint
 from .measures import (
+    LimitCheck,
     Limits,
     OptimizerInfo,
     PeakStats,
@@ -32,104 +35,12 @@ from .measures import (
 Array = NDArray[np.float64]
 
 __all__ = ["Basis", "BASES", "retime_poses", "retime_profiles", "retime_motion", "RetimedMotion"]
-__all__ += ["ScheduleResult", "assemble_result"]
+__all__ += ["ScheduleResult", "assemble_result"]  # the re-timing lives in .chainrule
 
 
 Basis = Literal["torque", "acceleration"]
 #: The signals a schedule can lower.
 BASES: tuple[str, ...] = ("torque", "acceleration")
-
-
-def _time_map(base: PoseTrajectory, new_times: Array) -> tuple[Array, Array, Array]:
-    """``1/s1``, ``s2/s1``, ``s3/s1`` as columns (N, 1) of the map ``t -> t'`` (checked)."""
-    s1, s2, s3 = base.derivative(new_times)
-    if not (s1 > 0.0).all():
-        k = int(np.argmin(s1 > 0.0))
-        raise SchedulingError(
-            f"critical_points: the time map is not resolved by the grid at sample {k} "
-            "(dt'/dt <= 0 there: C_t changes faster than the sample spacing); widen B_i or "
-            "use more samples",
-            field="critical_points",
-            index=k,
-        )
-    return (1.0 / s1)[:, None], (s2 / s1)[:, None], (s3 / s1)[:, None]
-
-
-def retime_poses(base: PoseTrajectory, new_times: Array) -> tuple[Array, Array]:
-    """Pose velocities and accelerations (N, 4) of the re-timed motion ``x(t(t'))``.
-
-    ``v' = v/s1``, ``a' = a/s1^2 - v s2/s1^3`` (see :func:`retime_profiles`).
-    """
-    i1, q2, _ = _time_map(base, new_times)
-    return _retimed_poses(base, i1, q2)
-
-
-def _retimed_poses(base: PoseTrajectory, i1: Array, q2: Array) -> tuple[Array, Array]:
-    return base.velocities * i1, (base.accelerations - base.velocities * q2) * (i1 * i1)
-
-
-def _retimed_limbs(L: LimbMotion, i1: Array, q2: Array) -> LimbMotion:
-    """The limb motion of ``x(t(t'))`` from that of ``x(t)``, by the chain rule in time.
-
-    The geometry is the same (same poses); every first rate is divided by ``s1``, every second
-    one becomes ``(r'' - r' s2/s1) / s1^2``, as the pose rates do (:func:`retime_profiles`),
-    since ``g_dd`` is linear in ``x_ddot`` and quadratic in ``x_dot``. The jerk is not needed
-    by the dynamics and is left out. ``i1, q2`` are rows (N,).
-    """
-    i2 = i1 * i1
-    rate = np.stack((L.g_d, L.Dw_d, L.Dh_d))  # (3, 2, N): one pass for all first rates
-    acc = np.stack((L.g_dd, L.Dw_dd, L.Dh_dd))
-    acc -= rate * q2
-    acc *= i2
-    rate *= i1
-    return LimbMotion(
-        L.g, L.c, L.s, rate[0], acc[0], None, L.Dw, L.Dh, rate[1], rate[2], acc[1], acc[2]
-    )
-
-
-@dataclass(frozen=True)
-class RetimedMotion:
-    """A motion re-timed by the chain rule (:func:`retime_motion`): its motor profiles, and
-    for the dynamics its pose rates and limb motion (``None`` unless asked for)."""
-
-    joints: JointProfiles
-    velocities: Array | None
-    accelerations: Array | None
-    limbs: LimbMotion | None
-
-
-def retime_motion(base: PoseTrajectory, new_times: Array, *, poses: bool = True) -> RetimedMotion:
-    """Joint profiles, pose rates and limb motion on a re-timed grid, by the chain rule in time.
-
-    The scheduled motion is ``x(t(t'))`` with the same samples; with ``s_n = d^n t'/dt^n``
-    (differentiated on the original grid) ``d/dt' = (1/s_1) d/dt``, so
-    ``v' = v/s1``, ``a' = a/s1^2 - v s2/s1^3``,
-    ``j' = j/s1^3 - 3 a s2/s1^4 - v s3/s1^4 + 3 v s2^2/s1^5``.
-    The pose rates and the limb motion (for the torques) only when ``poses``.
-    """
-    i1, q2, q3 = _time_map(base, new_times)
-    i2 = i1 * i1
-    J = base.joints
-    v, a, j = J.psi_dot, J.psi_ddot, J.psi_dddot
-    pd = v * i1
-    pdd = (a - v * q2) * i2
-    pddd = (j - 3.0 * a * q2 - v * (q3 - 3.0 * q2 * q2)) * (i2 * i1)
-    xv = xa = limbs = None
-    if poses:
-        xv, xa = _retimed_poses(base, i1, q2)
-        limbs = _retimed_limbs(base.limbs, i1[:, 0], q2[:, 0])
-    return RetimedMotion(JointProfiles(J.psi, pd, pdd, pddd), xv, xa, limbs)
-
-
-def retime_profiles(
-    base: PoseTrajectory, new_times: Array, *, poses: bool = True
-) -> tuple[JointProfiles, Array | None, Array | None]:
-    """Joint profiles and pose derivatives on a re-timed grid, by the chain rule in time
-    (:func:`retime_motion`). Returns ``(joints, pose velocities, pose accelerations)``; the
-    pose terms are ``None`` unless ``poses``.
-    """
-    m = retime_motion(base, new_times, poses=poses)
-    return m.joints, m.velocities, m.accelerations
 
 
 @dataclass(frozen=True)
@@ -204,6 +115,144 @@ class ScheduleResult:
     def cycle_time_error(self) -> float:
         """Relative error of the scheduled cycle time."""
         return abs(float(self.times[-1] - self.times[0]) - self.cycle_time) / self.cycle_time
+
+    def to_bytes(self) -> bytes:
+        """The whole result as bytes (:mod:`pmc_core.scheduling.archive`): every array as its
+        float64 bytes, every scalar in the JSON header, so that :meth:`from_bytes` restores
+        it exactly, equal in every array bit for bit (its trajectory with the robot and, for
+        a closed-form motion, its exact derivatives; its cached pose rates). An array two
+        fields share is stored once. About ``430 N`` bytes (N samples)."""
+        xv, xa = self.pose_rates
+        arrays: dict[str, Array] = {}
+        names: dict[int, str] = {}
+
+        def put(name: str, value: Array | None) -> str | None:
+            if value is None:
+                return None
+            if id(value) not in names:  # the scheduled psi is the original's, ...
+                names[id(value)] = name
+                arrays[name] = value
+            return names[id(value)]
+
+        refs = {"times": put("times", self.times), "ct": put("ct", self.ct)}
+        for which in ("original", "scheduled"):
+            for k, v in getattr(self, which).as_dict().items():
+                refs[f"{which}.{k}"] = put(f"{which}.{k}", v)
+        traj = self.trajectory
+        refs["trajectory.times"] = put("trajectory.times", traj.times)
+        refs["trajectory.poses"] = put("trajectory.poses", traj.poses)
+        refs["torque_original"] = put("torque_original", self.torque_original)
+        refs["torque_scheduled"] = put("torque_scheduled", self.torque_scheduled)
+        refs["pose_rates.velocities"] = put("pose_rates.velocities", xv)
+        refs["pose_rates.accelerations"] = put("pose_rates.accelerations", xa)
+        source = traj.exact_source
+        if source is not None:
+            refs["exact.times"] = put("exact.times", source[0])
+            for k, v in zip(("velocities", "accelerations", "jerks"), source[1], strict=True):
+                refs[f"exact.{k}"] = put(f"exact.{k}", v)
+        for kind, stats in (("peaks", self.peaks), ("rms", self.rms)):
+            for basis, st in stats.items():
+                refs[f"{kind}.{basis}.original"] = put(f"{kind}.{basis}.original", st.original)
+                refs[f"{kind}.{basis}.scheduled"] = put(f"{kind}.{basis}.scheduled", st.scheduled)
+        meta = {
+            "format": "ScheduleResult",
+            "refs": refs,
+            "critical_points": [list(p) for p in self.critical_points],
+            "cycle_time": self.cycle_time,
+            "basis": self.basis,
+            "reductions": {b: st.reduction for b, st in self.peaks.items()},
+            "limits": asdict(self.limits),
+            "params": traj.params.to_dict(),
+            "status": str(self.status),
+            "message": self.message,
+            "optimizer": None if self.optimizer is None else asdict(self.optimizer),
+        }
+        return pack_arrays(meta, arrays)
+
+    @classmethod
+    def from_bytes(cls, data: bytes) -> ScheduleResult:
+        """The result :meth:`to_bytes` wrote, restored exactly; its arrays are read-only.
+
+        Raises
+        ------
+        ParameterError
+            ``data`` is no archive of a :class:`ScheduleResult` (field ``data``).
+        """
+        meta, arrays = unpack_arrays(data)
+        if meta.get("format") != "ScheduleResult":
+            raise ParameterError("data: not the archive of a ScheduleResult", field="data")
+        refs = meta["refs"]
+
+        def get(name: str) -> Array | None:
+            ref = refs.get(name)
+            return None if ref is None else arrays[ref]
+
+        def need(name: str) -> Array:
+            ref = refs.get(name)
+            if ref is None:
+                raise ParameterError(f"data: no {name} in the archive", field="data")
+            return arrays[ref]
+
+        def profiles(which: str) -> JointProfiles:
+            fields = ("psi", "psi_dot", "psi_ddot", "psi_dddot")
+            return JointProfiles(*(need(f"{which}.{k}") for k in fields))
+
+        params = PMCParameters.from_dict(meta["params"])
+        times = need("trajectory.times")
+        exact = get("exact.times")
+        derivs = None
+        if exact is not None:
+            v, a, j = (need(f"exact.{k}") for k in ("velocities", "accelerations", "jerks"))
+            derivs = (v, a, j)
+        base = PoseTrajectory(
+            times if exact is None else exact, need("trajectory.poses"), params,
+            check_workspace=False, derivatives=derivs,
+        )  # fmt: skip
+        trajectory = base.with_times(times, check=False)  # as the scheduler made it
+        limits = meta["limits"]
+        result = cls(
+            times=need("times"),
+            ct=need("ct"),
+            critical_points=[tuple(p) for p in meta["critical_points"]],
+            cycle_time=float(meta["cycle_time"]),
+            basis=meta["basis"],
+            original=profiles("original"),
+            scheduled=profiles("scheduled"),
+            peaks={
+                b: PeakStats(need(f"peaks.{b}.original"), need(f"peaks.{b}.scheduled"), r)
+                for b, r in meta["reductions"].items()
+            },
+            rms={
+                b: RmsStats(need(f"rms.{b}.original"), need(f"rms.{b}.scheduled"))
+                for b in meta["reductions"]
+            },
+            trajectory=trajectory,
+            limits=Limits(
+                limits["tau_max"],
+                limits["omega_max"],
+                LimitCheck(**limits["original"]),
+                LimitCheck(**limits["scheduled"]),
+            ),  # fmt: skip
+            torque_original=get("torque_original"),
+            torque_scheduled=get("torque_scheduled"),
+            status=ScheduleStatus(meta["status"]),
+            message=meta["message"],
+            optimizer=_optimizer(meta["optimizer"]),
+        )
+        result.__dict__["pose_rates"] = (
+            need("pose_rates.velocities"),
+            need("pose_rates.accelerations"),
+        )
+        return result
+
+
+def _optimizer(info: dict[str, Any] | None) -> OptimizerInfo | None:
+    if info is None:
+        return None
+    info = dict(info)
+    lo, hi = info["ct_bounds"]
+    info["ct_bounds"] = (lo, hi)
+    return OptimizerInfo(**info)
 
 
 def assemble_result(
