@@ -32,12 +32,13 @@ from .routes import (
     plots,
     robots,
     schedule,
+    schedules,
     simulate,
     trajectories,
 )
 from .schemas.common import ErrorBody
 from .services.health import warm_up
-from .store import RobotStore
+from .store import Database, RobotStore, ScheduleStore
 
 __all__ = ["GC_YOUNG", "create_app"]
 
@@ -59,11 +60,11 @@ When the service runs with `PMC_API_KEY`, every `/v1` route needs header `X-API-
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
     log = logging.getLogger("app")
-    store: RobotStore = app.state.store
+    db: Database = app.state.db
     try:  # the schema; a database down now is retried by /readyz (503 until it answers)
-        await run_in_threadpool(store.open)
+        await run_in_threadpool(db.open)
     except Exception as exc:
-        log.error("robot profile database %s unreachable: %s", store.url.render_as_string(), exc)
+        log.error("database %s unreachable: %s", db.url.render_as_string(), exc)
     app.state.checks = await run_in_threadpool(warm_up)
     # Everything alive now (modules, numpy/scipy/casadi state) lives as long as the process:
     # move it out of the collector's generations, so that a full collection, which the
@@ -83,7 +84,7 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
         if state != "ok":
             log.error("warm-up check %s %s", check, state)
     yield
-    store.dispose()
+    db.dispose()
     Metrics.worker_exit()
 
 
@@ -102,7 +103,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.metrics = Metrics(__version__, core_version) if settings.telemetry else None
     app.state.checks = {}
     app.state.core_version = core_version
-    app.state.store = RobotStore(settings.database)  # connects at startup (lifespan)
+    app.state.db = db = Database(settings.database)  # connects at startup (lifespan)
+    app.state.store = RobotStore(db)
+    app.state.schedules = ScheduleStore(
+        db, max_count=settings.schedule_max, ttl_s=settings.schedule_ttl
+    )
 
     v1 = APIRouter(
         prefix="/v1",
@@ -110,6 +115,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         responses={401: {"model": ErrorBody, "description": "missing or invalid X-API-Key"}},
     )
     v1.include_router(schedule.router)
+    v1.include_router(schedules.router)
     v1.include_router(trajectories.router)
     v1.include_router(robots.router)
     v1.include_router(simulate.router)

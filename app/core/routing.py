@@ -50,6 +50,7 @@ __all__ = [
     "CSV_OUTPUT",
     "CSV_OUTPUT_OPENAPI",
     "CSV_QUERY",
+    "CSV_STORE_OPENAPI",
     "CsvOrJSONRoute",
     "FastJSONRoute",
     "csv_body",
@@ -137,6 +138,7 @@ CSV_BODY_FIELD: dict[str, tuple[str, ...]] = {
     "angle_unit": ("units", "angle"),
     **{name: (name,) for name in CSV_OPTIONS},
     **{name: ("output", name) for name in CSV_OUTPUT},
+    "label": ("label",),  # POST /v1/schedules only (the routes without one skip it)
 }
 #: Every query parameter of a ``text/csv`` body.
 CSV_QUERY = frozenset(CSV_BODY_FIELD)
@@ -237,6 +239,23 @@ CSV_OUTPUT_OPENAPI: dict[str, Any] = {
 }
 
 
+#: OpenAPI of ``POST /v1/schedules``' CSV body: that of ``/v1/schedule`` and the ``label``.
+CSV_STORE_OPENAPI: dict[str, Any] = {
+    **CSV_OUTPUT_OPENAPI,
+    "parameters": CSV_OUTPUT_OPENAPI["parameters"]
+    + [
+        {
+            "name": "label",
+            "in": "query",
+            "required": False,
+            "description": "text/csv bodies: as the JSON body's 'label' (1-64 characters). "
+            + _CSV_NOTE.format(field="'label'"),
+            "schema": {"type": "string", "minLength": 1, "maxLength": 64},
+        }
+    ],
+}
+
+
 def _csv_header(text: str) -> tuple[str, ...]:
     """The lower-cased cells of the first line that is neither blank nor a comment."""
     for raw in text.splitlines():
@@ -288,10 +307,12 @@ def _query_value(name: str, value: str) -> Any:
     return query_number(value, float if name in ("period", *CSV_OPTIONS) else int)
 
 
-def csv_body(data: bytes, query: Mapping[str, str], *, output: bool = False) -> dict[str, Any]:
+def csv_body(
+    data: bytes, query: Mapping[str, str], *, output: bool = False, label: bool = False
+) -> dict[str, Any]:
     """The JSON body of a ``text/csv`` request: trajectory from the CSV (checked, errors with
     the line), units and options from the query (``output``: also ``output.<name>`` from
-    :data:`CSV_OUTPUT`); critical points 'auto'."""
+    :data:`CSV_OUTPUT`; ``label``: the stored schedule's ``label``); critical points 'auto'."""
     text = decode_csv(data)
     units = {
         "length": query.get("length_unit", CSV_DEFAULTS["length_unit"]),
@@ -310,6 +331,8 @@ def csv_body(data: bytes, query: Mapping[str, str], *, output: bool = False) -> 
             body[name] = _query_value(name, query[name])
     if output and any(name in query for name in CSV_OUTPUT):
         body["output"] = {n: _query_value(n, query[n]) for n in CSV_OUTPUT if n in query}
+    if label and "label" in query:
+        body["label"] = query["label"]
     return body
 
 
@@ -421,10 +444,12 @@ class CsvOrJSONRoute(FastJSONRoute):
 
     #: the body has ``output`` (``/v1/schedule``): the query may carry its fields too
     csv_output: bool = False
+    #: the body has ``label`` (``/v1/schedules``): so may the query
+    csv_label: bool = False
 
     def csv_document(self, data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
         """The JSON body of a ``text/csv`` request (blocking: run in the thread pool)."""
-        return csv_body(data, query, output=self.csv_output)
+        return csv_body(data, query, output=self.csv_output, label=self.csv_label)
 
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         handler = super().get_route_handler()
@@ -435,6 +460,7 @@ class CsvOrJSONRoute(FastJSONRoute):
             else None
         )  # the body model: its defaults are what a query value must agree with
         self.csv_output = model is not None and "output" in model.model_fields
+        self.csv_label = model is not None and "label" in model.model_fields
         # the CSV query parameters this route's body has (no output.* beside a compare body)
         fields = {
             name: path

@@ -68,6 +68,19 @@ class Settings(BaseSettings):
         "default: SQLite file data_dir/pmc.sqlite3",
     )
 
+    schedule_max: int = Field(
+        default=1000,
+        ge=1,
+        description="most stored schedules (POST /v1/schedules); beyond it the oldest "
+        "unlabelled ones leave first",
+    )
+    schedule_ttl: float = Field(
+        default=30 * 86400.0,
+        ge=0.0,
+        description="seconds an unlabelled stored schedule is kept (default 30 days; 0: "
+        "until schedule_max pushes it out); labelled ones stay until deleted",
+    )
+
     @field_validator("database_url", mode="after")
     @classmethod
     def _empty_url_is_none(cls, value: str | None) -> str | None:

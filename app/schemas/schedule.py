@@ -47,6 +47,7 @@ __all__ = [
     "ScheduleResponse",
     "ScheduleSetpoints",
     "ScheduleSummary",
+    "ScheduleSummaryFields",
 ]
 
 #: Library defaults the API takes over (``schedule`` and ``PoseTrajectory``).
@@ -277,8 +278,8 @@ class Limits(BaseModel):
     scheduled: LimitCheck
 
 
-class ScheduleSummary(BaseModel):
-    """What a PLC needs: ``include=summary``."""
+class ScheduleSummaryFields(BaseModel):
+    """A schedule's summary: what a PLC needs to judge it (a stored schedule's ``summary``)."""
 
     cycle_time: float = Field(..., description="T (s), kept by the scheduled grid")
     basis: Basis = Field(..., description="signal the critical points were chosen on")
@@ -296,6 +297,11 @@ class ScheduleSummary(BaseModel):
     axis_limits: AxisLimitsCheck | None = Field(
         None, description="only when the body gives axis_limits: the per-axis check"
     )
+
+
+class ScheduleSummary(ScheduleSummaryFields):
+    """What a PLC needs: ``include=summary``."""
+
     meta: Meta
 
 

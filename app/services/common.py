@@ -170,7 +170,7 @@ def resolve_robot(
 
 
 #: Body fields that are data, not options: ``meta.options`` leaves them out.
-_DATA_FIELDS = frozenset({"trajectory", "robot", "meta", "log", "payload"})
+_DATA_FIELDS = frozenset({"trajectory", "robot", "meta", "log", "payload", "label"})
 # (a ``motion`` is an option: its few fields are echoed in ``meta.options.motion``)
 
 
@@ -294,17 +294,23 @@ def build_trajectory(
 
 
 def request_trajectory(
-    req: Any, *, max_samples: int, store: RobotStore, cycle_time: bool = True
+    req: Any,
+    *,
+    max_samples: int,
+    store: RobotStore,
+    cycle_time: bool = True,
+    robot: RequestRobot | None = None,
 ) -> tuple[PoseTrajectory, RequestRobot]:
     """The prologue of every operation that takes ``trajectory`` or ``motion``, ``units``,
     ``robot``, ``payload``, ``cos_beta_max`` and ``forearm_sin_min``: the sample limit, the
-    robot (a stored profile when it is a name) and the validated trajectory in SI units, a
-    built motion over the body's ``cycle_time`` (``cycle_time=False``: the operation has
-    none, the motion is built at a nominal one)."""
+    robot (a stored profile when it is a name; ``robot`` when the caller resolved it already)
+    and the validated trajectory in SI units, a built motion over the body's ``cycle_time``
+    (``cycle_time=False``: the operation has none, the motion is built at a nominal one)."""
     motion = getattr(req, "motion", None)
     counts = motion_samples(motion) if motion is not None else trajectory_samples(req.trajectory)
     check_samples(counts, max_samples)
-    robot = resolve_robot(req.robot, req.payload, store)
+    if robot is None:
+        robot = resolve_robot(req.robot, req.payload, store)
     if motion is not None:
         trajectory = build_motion(
             motion, req.units, robot.params, req.cycle_time if cycle_time else None,

@@ -4,7 +4,7 @@ answer. Angles go back into the request's unit on the way out."""
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pmc_core import ScheduleResult, schedule
 from pmc_core.defaults import AUTO_GAIN, AUTO_GAIN_TORQUE
@@ -34,8 +34,13 @@ from .setpoints import (
     setpoints_page,
 )
 
+if TYPE_CHECKING:  # pmc_core.scheduling.setpoints loads scipy.interpolate on first use
+    from pmc_core import Setpoints
+
 __all__ = [
     "INLINE_SAMPLES",
+    "schedule_axis_limits",
+    "schedule_summary",
     "encode_schedule",
     "runs_inline",
     "run_schedule",
@@ -63,7 +68,11 @@ def runs_inline(req: ScheduleRequest) -> bool:
 
 
 def schedule_request(
-    req: ScheduleRequest, *, max_samples: int, store: RobotStore
+    req: ScheduleRequest,
+    *,
+    max_samples: int,
+    store: RobotStore,
+    robot: RequestRobot | None = None,
 ) -> tuple[ScheduleResult, RequestRobot]:
     """Validate and schedule with the library's defaults for everything not given; the
     result and the robot it was computed for (a stored profile when ``robot`` is a name).
@@ -71,7 +80,7 @@ def schedule_request(
     Shared by ``/v1/schedule`` and ``/v1/schedule/plot``, so the figure of a body is the
     figure of the very schedule the JSON endpoint answers for it.
     """
-    trajectory, robot = request_trajectory(req, max_samples=max_samples, store=store)
+    trajectory, robot = request_trajectory(req, max_samples=max_samples, store=store, robot=robot)
     result = schedule(
         trajectory,
         critical_points=library_points(req.critical_points),
@@ -114,12 +123,33 @@ def run_schedule(
     if sp is not None and include != "summary":
         answer["setpoints"] = setpoints_page(sp, req)
     if req.axis_limits is not None:
-        pair = None
-        if sp is not None:
-            pair = (resample_request(result, req, max_samples=max_samples, original=True), sp)
-        answer["axis_limits"] = axis_limits_answer(result, req, pair)
+        answer["axis_limits"] = schedule_axis_limits(result, req, sp, max_samples=max_samples)
     answer["meta"] = build_meta(robot, schedule_options(req, result), started=started)
     return encode(answer)
+
+
+def schedule_axis_limits(
+    result: ScheduleResult, req: ScheduleRequest, sp: Setpoints | None, *, max_samples: int
+) -> dict[str, Any]:
+    """The answer's ``axis_limits``: on the setpoints ``sp`` (and the unscheduled motion at
+    the same ticks) when the body has ``output``, else on the samples."""
+    pair = None
+    if sp is not None:
+        pair = (resample_request(result, req, max_samples=max_samples, original=True), sp)
+    return axis_limits_answer(result, req, pair)
+
+
+def schedule_summary(
+    result: ScheduleResult, req: ScheduleRequest, *, max_samples: int
+) -> dict[str, Any]:
+    """The summary of ``include=summary`` without ``meta`` (a stored schedule's)."""
+    answer = encode_schedule(result, req, summary=True)
+    if req.axis_limits is not None:
+        sp = None
+        if req.output is not None:
+            sp = resample_request(result, req, max_samples=max_samples)
+        answer["axis_limits"] = schedule_axis_limits(result, req, sp, max_samples=max_samples)
+    return answer
 
 
 def schedule_options(req: ScheduleRequest, result: ScheduleResult) -> dict[str, Any]:

@@ -1,16 +1,20 @@
-"""The robot profile store: named, revisioned robot parameter sets in a SQL database
-(SQLAlchemy Core; SQLite by default, PostgreSQL for several replicas). ``pmc_core`` knows
-nothing of it; the services resolve a request's ``"robot": "name"`` through it."""
+"""The service's store in one SQL database (SQLAlchemy Core; SQLite by default, PostgreSQL for
+several replicas; the schema by Alembic migrations): the named, revisioned robot profiles and
+the stored schedules. ``pmc_core`` knows nothing of it; the services resolve a request's
+``"robot": "name"`` and keep the schedules a PLC reads page by page through it."""
 
 from .canonical import canonical_parameters, default_sha256, parameters_sha256
-from .deps import StoreDep, app_store
+from .database import Database
+from .deps import SchedulesDep, StoreDep, app_schedules, app_store
 from .errors import (
     DatabaseUnavailable,
     PreconditionFailed,
     ReadOnlyRobot,
     UnknownRevision,
     UnknownRobot,
+    UnknownSchedule,
 )
+from .schedules import SCHEDULE_ID_PATTERN, ScheduleStore, StoredSchedule, valid_schedule_id
 from .store import (
     DEFAULT_ROBOT,
     NAME_PATTERN,
@@ -23,6 +27,14 @@ from .store import (
 
 __all__ = [
     "DEFAULT_ROBOT",
+    "SCHEDULE_ID_PATTERN",
+    "Database",
+    "ScheduleStore",
+    "SchedulesDep",
+    "StoredSchedule",
+    "UnknownSchedule",
+    "app_schedules",
+    "valid_schedule_id",
     "NAME_PATTERN",
     "REF_PATTERN",
     "DatabaseUnavailable",

@@ -12,6 +12,7 @@ __all__ = [
     "ReadOnlyRobot",
     "UnknownRevision",
     "UnknownRobot",
+    "UnknownSchedule",
 ]
 
 
@@ -85,3 +86,18 @@ class DatabaseUnavailable(ApiError):
             headers={"Retry-After": str(RETRY_AFTER_S)},
         )
         self.retryable = retryable
+
+
+class UnknownSchedule(ApiError):
+    """404 ``unknown_schedule``: no stored schedule of that id (never stored, deleted, expired,
+    or no id at all)."""
+
+    def __init__(self, schedule_id: str):
+        shown = schedule_id[:80]
+        super().__init__(
+            404,
+            "unknown_schedule",
+            f"id: no stored schedule {shown!r} (POST /v1/schedules stores one; "
+            "GET /v1/schedules lists them)",
+            {"field": "id", "id": shown},
+        )

@@ -15,14 +15,9 @@ A revision never changes, so each worker keeps the revisions it has read
 (:meth:`RobotStore.resolve`, an LRU of ``cache_size`` entries); a request by name costs one
 indexed lookup of the latest revision number, a pinned ``name@rev`` none at all once cached.
 
-Database faults. A pooled PostgreSQL connection dies when the server restarts; the pool's
-liveness check (``pool_pre_ping``: a ping at each checkout, one round trip) finds it dead
-before the request uses it, invalidates the pool and reconnects. A read that still meets a
-disconnect (the server went away between the ping and the query) is retried once on a fresh
-connection (:data:`READ_ATTEMPTS`): reads are idempotent. Writes are not retried on a
-disconnect (the commit may or may not have happened): they answer 503. While the database
-does not answer, every operation that needs it answers 503 ``database_unavailable`` with
-``Retry-After`` (:data:`RETRY_AFTER_S`), never a 500.
+The database (:class:`app.store.database.Database`, shared with the stored schedules) says how
+faults are met: a restarted PostgreSQL fails no request, a database that does not answer is
+503 ``database_unavailable`` with ``Retry-After``, never a 500.
 """
 
 from __future__ import annotations
@@ -32,16 +27,15 @@ import re
 import threading
 import time
 from collections import OrderedDict
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import UTC, datetime
-from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
 import orjson
-from sqlalchemy import Connection, Engine, create_engine, event, insert, select, text, update
-from sqlalchemy.engine import make_url
+from sqlalchemy import Connection, Engine, insert, select, update
+from sqlalchemy.engine import URL
 from sqlalchemy.exc import DBAPIError, IntegrityError, SQLAlchemyError
 
 from pmc_core import PMCParameters
@@ -49,6 +43,7 @@ from pmc_core import PMCParameters
 from ..core.errors import ApiError
 from ..core.names import NAME_LENGTH, NAME_PATTERN, REF_PATTERN
 from .canonical import canonical_parameters, parameters_sha256
+from .database import Database, db_errors
 from .errors import (
     DatabaseUnavailable,
     PreconditionFailed,
@@ -56,7 +51,7 @@ from .errors import (
     UnknownRevision,
     UnknownRobot,
 )
-from .schema import metadata, revisions, robots
+from .schema import revisions, robots
 
 __all__ = [
     "DEFAULT_ROBOT",
@@ -68,8 +63,6 @@ __all__ = [
     "etag_matches",
 ]
 
-_T = TypeVar("_T")
-
 #: The built-in profile (the library's defaults): read-only, never stored.
 DEFAULT_ROBOT = "default"
 _NAME = re.compile(NAME_PATTERN)
@@ -77,10 +70,6 @@ _NAME = re.compile(NAME_PATTERN)
 MAX_ATTEMPTS = 50
 #: PostgreSQL SQLSTATEs worth a retry: serialization failure, deadlock detected.
 _RETRY_SQLSTATES = frozenset({"40001", "40P01"})
-#: Seconds a SQLite writer waits for the write lock before giving up.
-SQLITE_BUSY_TIMEOUT = 30.0
-#: Attempts of an idempotent read that met a dropped connection: the first, one retry.
-READ_ATTEMPTS = 2
 
 
 def etag(name: str, revision: int) -> str:
@@ -135,111 +124,49 @@ def _retryable(exc: DBAPIError) -> bool:
     return getattr(exc.orig, "sqlstate", None) in _RETRY_SQLSTATES
 
 
-@contextmanager
-def _db_errors() -> Iterator[None]:
-    """A database that does not answer is a 503, not a 500."""
-    try:
-        yield
-    except SQLAlchemyError as exc:
-        raise DatabaseUnavailable(type(exc).__name__) from exc
-
-
-def _disconnected(exc: BaseException) -> bool:
-    """Whether a SQLAlchemy error is a dropped connection (the pool has invalidated it)."""
-    return isinstance(exc, DBAPIError) and bool(exc.connection_invalidated)
-
-
-def _sqlite_engine(url: str) -> Engine:
-    engine = create_engine(
-        url, connect_args={"check_same_thread": False, "timeout": SQLITE_BUSY_TIMEOUT}
-    )
-
-    @event.listens_for(engine, "connect")
-    def _connect(dbapi_conn: Any, _record: Any) -> None:
-        dbapi_conn.isolation_level = None  # SQLAlchemy's "begin" below emits BEGIN itself
-        cur = dbapi_conn.cursor()
-        # the wait first: switching to WAL takes a lock another worker may hold right now
-        cur.execute(f"PRAGMA busy_timeout={int(SQLITE_BUSY_TIMEOUT * 1000)}")
-        cur.execute("PRAGMA journal_mode=WAL")  # readers never wait for the writer
-        cur.execute("PRAGMA foreign_keys=ON")
-        cur.close()
-
-    @event.listens_for(engine, "begin")
-    def _begin(conn: Connection) -> None:
-        # a write takes SQLite's write lock at BEGIN: two PUTs never read the same latest
-        write = conn.get_execution_options().get("pmc_write", False)
-        conn.exec_driver_sql("BEGIN IMMEDIATE" if write else "BEGIN")
-
-    return engine
-
-
 class RobotStore:
     """Robot profiles in the database at ``url`` (SQLAlchemy URL). Thread-safe; blocking."""
 
-    def __init__(self, url: str, *, cache_size: int = 1024):
-        self.url = make_url(url)
-        self.is_sqlite = self.url.get_backend_name() == "sqlite"
-        if self.is_sqlite:
-            self.engine = _sqlite_engine(url)
-        else:
-            # pre-ping: a connection a server restart has killed is found dead at checkout
-            # and replaced (with every other pooled one), instead of failing its request
-            self.engine = create_engine(
-                url, pool_pre_ping=True, pool_recycle=3600, connect_args={"connect_timeout": 5}
-            )
+    def __init__(self, db: Database | str, *, cache_size: int = 1024):
+        self.db = db if isinstance(db, Database) else Database(db)
         # the hot lookup of latest_revision, in the driver's own parameter style
-        self._autocommit_reads = self.url.get_backend_name() == "postgresql"
-        self._named = self.engine.dialect.paramstyle in ("named", "pyformat")
-        marker = {"named": ":name", "pyformat": "%(name)s"}.get(self.engine.dialect.paramstyle, "?")
         self._latest_sql = (
-            f"SELECT latest_revision FROM {robots.name} WHERE name = {marker} AND NOT deleted"
+            f"SELECT latest_revision FROM {robots.name} WHERE name = {self.db.marker} "
+            "AND NOT deleted"
         )
         self._cache: OrderedDict[tuple[str, int], RobotProfile] = OrderedDict()
         self._cache_size = cache_size
         self._lock = threading.Lock()
-        self._schema_ready = False
+
+    @property
+    def url(self) -> URL:
+        """The database's URL."""
+        return self.db.url
+
+    @property
+    def engine(self) -> Engine:
+        """The database's engine."""
+        return self.db.engine
+
+    @property
+    def is_sqlite(self) -> bool:
+        return self.db.is_sqlite
 
     # -- lifecycle -----------------------------------------------------------------------
 
     def open(self) -> None:
-        """Create the SQLite file's directory and the schema (idempotent; replicas starting
-        together may race on ``CREATE TABLE``: the loser retries and finds the tables)."""
-        if self.is_sqlite and self.url.database not in (None, "", ":memory:"):
-            Path(self.url.database).parent.mkdir(parents=True, exist_ok=True)
-        for attempt in range(5):
-            try:
-                metadata.create_all(self.engine)
-                break
-            except SQLAlchemyError:
-                if attempt == 4:
-                    raise
-                time.sleep(0.1 * (attempt + 1))
-        self._schema_ready = True
+        """The database's schema (:meth:`Database.open`)."""
+        self.db.open()
 
     def check(self) -> str:
-        """``'ok'`` when the database answers (creating the schema if startup could not),
-        else why not; for ``/readyz``. Never raises."""
-        try:
-            if not self._schema_ready:
-                self.open()
-            with self.engine.connect() as conn:
-                conn.execute(text("SELECT 1"))
-            return "ok"
-        except Exception as exc:  # reported by /readyz, not raised
-            return f"unreachable: {type(exc).__name__}"
+        """``'ok'`` when the database answers, else why not (:meth:`Database.check`)."""
+        return self.db.check()
 
     def dispose(self) -> None:
         """Close the pooled connections."""
-        self.engine.dispose()
+        self.db.dispose()
 
     # -- writes --------------------------------------------------------------------------
-
-    @contextmanager
-    def _write(self) -> Iterator[Connection]:
-        with self.engine.connect() as conn:
-            conn.execution_options(pmc_write=True)
-            with conn.begin():
-                yield conn
 
     def put(
         self,
@@ -257,12 +184,12 @@ class RobotStore:
         :class:`ReadOnlyRobot`.
         """
         self._check_writable(name)
-        self._ensure_schema()
+        self.db.ensure_schema()
         canonical = canonical_parameters(parameters)
         sha = parameters_sha256(parameters)
         for attempt in range(MAX_ATTEMPTS):
             try:
-                with _db_errors_but_retryable(), self._write() as conn:
+                with _db_errors_but_retryable(), self.db.write() as conn:
                     row = conn.execute(
                         select(robots.c.latest_revision, robots.c.deleted)
                         .where(robots.c.name == name)
@@ -311,8 +238,8 @@ class RobotStore:
         """Delete the name: it answers :class:`UnknownRobot` from now on, but its revisions
         stay readable (:meth:`revision`). ``if_match`` as for :meth:`put`."""
         self._check_writable(name)
-        self._ensure_schema()
-        with _db_errors(), self._write() as conn:
+        self.db.ensure_schema()
+        with db_errors(), self.db.write() as conn:
             row = conn.execute(
                 select(robots.c.latest_revision, robots.c.deleted)
                 .where(robots.c.name == name)
@@ -332,50 +259,12 @@ class RobotStore:
 
     def latest_revision(self, name: str, field: str = "name") -> int:
         """The latest revision number of ``name``; :class:`UnknownRobot` if there is none
-        (never stored or deleted). One primary-key lookup, on the DBAPI connection itself:
-        it runs on every request by name, and SQLAlchemy's statement machinery costs ~5x
-        the query (0.2 ms against 0.04 ms on SQLite). A dropped connection is retried once
-        on a new one (:data:`READ_ATTEMPTS`)."""
-        self._ensure_schema()
-        for attempt in range(READ_ATTEMPTS):
-            try:
-                row = self._latest_row(name)
-                break
-            except DatabaseUnavailable as exc:
-                if not exc.retryable or attempt == READ_ATTEMPTS - 1:
-                    raise
+        (never stored or deleted). One primary-key lookup on the DBAPI connection
+        (:meth:`Database.fetch_one`): it runs on every request by name."""
+        row = self.db.fetch_one(self._latest_sql, name)
         if row is None:
             raise UnknownRobot(name, field)
         return int(row[0])
-
-    def _latest_row(self, name: str) -> Any:
-        try:
-            raw = self.engine.raw_connection()
-        except Exception as exc:  # no connection: 503
-            raise DatabaseUnavailable(type(exc).__name__) from exc
-        cur = None
-        try:
-            driver = raw.driver_connection
-            if self._autocommit_reads:  # one round trip: no BEGIN, no ROLLBACK on return
-                driver.autocommit = True  # type: ignore[union-attr]
-            cur = raw.cursor()
-            try:
-                cur.execute(self._latest_sql, {"name": name} if self._named else (name,))
-                row = cur.fetchone()
-            finally:
-                cur.close()
-            if self._autocommit_reads:
-                driver.autocommit = False  # type: ignore[union-attr]
-            return row
-        except Exception as exc:  # a driver error: drop the connection, answer 503
-            dbapi = self.engine.dialect.loaded_dbapi
-            lost = isinstance(exc, dbapi.Error) and self.engine.dialect.is_disconnect(
-                exc, raw.driver_connection, cur
-            )
-            raw.invalidate(exc)
-            raise DatabaseUnavailable(type(exc).__name__, retryable=lost) from exc
-        finally:
-            raw.close()
 
     def latest(self, name: str) -> RobotProfile:
         """The latest revision of ``name`` (:class:`UnknownRobot` if none)."""
@@ -400,7 +289,7 @@ class RobotStore:
             )
             return row, known
 
-        row, known = self._read(read)
+        row, known = self.db.read(read)
         if row is None:
             if not known:
                 raise UnknownRobot(name, "name" if field == "revision" else field)
@@ -433,30 +322,9 @@ class RobotStore:
             .where(robots.c.deleted.is_(False))
             .order_by(revisions.c.name)
         )
-        return self._read(lambda conn: [_profile(row) for row in conn.execute(query)])
+        return self.db.read(lambda conn: [_profile(row) for row in conn.execute(query)])
 
     # -- helpers -------------------------------------------------------------------------
-
-    def _ensure_schema(self) -> None:
-        """The schema, if startup could not create it (the database was down then)."""
-        if not self._schema_ready:
-            try:
-                self.open()
-            except (SQLAlchemyError, OSError) as exc:  # no server, no directory for the file
-                raise DatabaseUnavailable(type(exc).__name__) from exc
-
-    def _read(self, read: Callable[[Connection], _T]) -> _T:
-        """``read(conn)`` on a pooled connection; once more on a new one when the first
-        meets a dropped connection (reads are idempotent); 503 when the database is down."""
-        self._ensure_schema()
-        for attempt in range(READ_ATTEMPTS):
-            try:
-                with self.engine.connect() as conn:
-                    return read(conn)
-            except SQLAlchemyError as exc:
-                if not _disconnected(exc) or attempt == READ_ATTEMPTS - 1:
-                    raise DatabaseUnavailable(type(exc).__name__) from exc
-        raise AssertionError("unreachable")  # pragma: no cover
 
     @staticmethod
     def _check_writable(name: str) -> None:

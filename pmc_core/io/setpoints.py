@@ -30,6 +30,8 @@ __all__ = [
     "DEFAULT_SETPOINT_FIELDS",
     "setpoints_json",
     "cam_columns",
+    "cam_head",
+    "cam_rows",
     "to_cam_csv",
     "write_cam_csv",
     "axis_limits_json",
@@ -189,24 +191,58 @@ def to_cam_csv(
     ``t,psi1,psi2,psi3,psi4,psi_dot1,...`` (:func:`cam_columns`), one tick a line.
 
     Arguments as :func:`setpoints_json`; the numbers are the same as its page's (``decimals``
-    fixed-point, else the shortest text that reads back exactly).
+    fixed-point, else the shortest text that reads back exactly). The lines are
+    :func:`cam_head` and the page's :func:`cam_rows`.
     """
-    names, times, arrays = _page(
-        setpoints, fields, decimals, offset, limit, length_unit, angle_unit
-    )
+    rows = cam_rows(setpoints, fields=fields, decimals=decimals, offset=offset, limit=limit,
+                    length_unit=length_unit, angle_unit=angle_unit)  # fmt: skip
+    head = cam_head(setpoints, fields=fields, offset=offset, count=len(rows),
+                    length_unit=length_unit, angle_unit=angle_unit)  # fmt: skip
+    return "\n".join([*head, *rows]) + "\n"
+
+
+def cam_head(
+    setpoints: Setpoints,
+    *,
+    fields: Sequence[str] = DEFAULT_SETPOINT_FIELDS,
+    offset: int = 0,
+    count: int,
+    length_unit: str = "m",
+    angle_unit: str = "rad",
+) -> list[str]:
+    """The lines of a cam table above its rows, for ``count`` ticks from ``offset``: the
+    ``#`` comment lines (tick count, period, the page's ticks, motor order, units,
+    interpolation) and the header of :func:`cam_columns`."""
+    names = _fields(fields)
     units = _units(length_unit, angle_unit)
-    head = [
+    return [
         f"# pmc cam table: {len(setpoints)} ticks, period {setpoints.period!r} s, "
-        f"ticks {int(offset)}..{int(offset) + len(times) - 1}",
+        f"ticks {int(offset)}..{int(offset) + int(count) - 1}",
         "# motor columns 1..4 are motors 1L, 1R, 2L, 2R",
         "# units: t s; " + "; ".join(f"{f} {units[f]}" for f in names),
         "# " + setpoints.interpolation,
         ",".join(cam_columns(names)),
     ]
+
+
+def cam_rows(
+    setpoints: Setpoints,
+    *,
+    fields: Sequence[str] = DEFAULT_SETPOINT_FIELDS,
+    decimals: int | None = None,
+    offset: int = 0,
+    limit: int | None = None,
+    length_unit: str = "m",
+    angle_unit: str = "rad",
+) -> list[str]:
+    """The rows of a cam table (no line ends), one a tick of the page (arguments as
+    :func:`setpoints_json`): a page's rows are the whole table's rows of its ticks."""
+    names, times, arrays = _page(
+        setpoints, fields, decimals, offset, limit, length_unit, angle_unit
+    )
     table = np.column_stack([times, *(arrays[f] for f in names)])
     fmt = (lambda v: f"{v:.{decimals}f}") if decimals is not None else (lambda v: repr(float(v)))
-    rows = (",".join(fmt(v) for v in row) for row in table.tolist())
-    return "\n".join([*head, *rows]) + "\n"
+    return [",".join(fmt(v) for v in row) for row in table.tolist()]
 
 
 def write_cam_csv(path: str | Path, setpoints: Setpoints, **options: Any) -> None:

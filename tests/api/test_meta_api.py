@@ -42,7 +42,11 @@ def test_every_json_answer_of_every_operation_carries_meta(client):
             continue
         data = r.json()
         if r.status_code >= 400:
-            # only the read-only built-in robot's documented answers may be errors
+            # only the read-only built-in robot's documented answers may be errors, and the
+            # 404 of a stored schedule the example id names (none is stored under it)
+            if url.startswith("/v1/schedules/") and r.status_code == 404:
+                assert data["detail"]["request_id"] == f"meta-{seen}", url
+                continue
             assert (method, r.status_code) in READ_ONLY_ANSWERS and "default" in url, (
                 method,
                 url,

@@ -1,0 +1,1 @@
+"""Alembic's scripts of the store's schema (:mod:`app.store.migrate` runs them)."""
