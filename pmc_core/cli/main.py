@@ -11,6 +11,8 @@
     pmc simulate --controller lqr --frequency 4       closed loop on the 11-body plant
     pmc sweep                                         PID / LQR / LQR+VS at 1-4 Hz (Fig. 8)
     pmc figures out/                                  every figure of the paper's sections 2-5
+    pmc schedules post body.json --url URL            store a schedule on a service: its id
+    pmc schedules pages ID --period 0.004 --max-bytes 20000 --csv cam.csv   page by page
 
 Trajectories are CSV with the header ``t,x,y,z,phi`` (units by ``--length-unit m|mm`` and
 ``--angle-unit rad|deg``; time in s) or JSON as the service takes it

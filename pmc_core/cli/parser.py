@@ -17,6 +17,7 @@ from .commands import (
     cmd_simulate,
     cmd_sweep,
 )
+from .remote import add_schedules
 
 __all__ = ["COMMANDS", "add_figure", "add_motion", "add_robot", "add_units", "build_parser"]
 
@@ -215,7 +216,7 @@ def _identify(command: Adder) -> None:
 
 
 #: The subcommands, in the order ``pmc --help`` lists them.
-COMMANDS = (_adept, _schedule, _compare, _simulate, _sweep, _figures, _identify)
+COMMANDS = (_adept, _schedule, _compare, _simulate, _sweep, _figures, _identify, add_schedules)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -64,7 +64,12 @@ def _expected(path: str, op: dict[str, Any]) -> tuple[set[int], set[str]]:
     ``default``, also its documented 404 (no revision 1) and 409 (read-only)."""
     codes = {int(c) for c in op["responses"] if c.isdigit()}
     ok = {c for c in codes if 200 <= c < 300}
-    if path.startswith("/v1/robots/") and path != "/v1/robots/default" or not ok:
+    # the examples name the built-in robot (read-only) and a schedule id none is stored under
+    if (
+        path.startswith(("/v1/robots/", "/v1/schedules/"))
+        and path != "/v1/robots/default"
+        or not ok
+    ):
         ok |= codes & {404, 409}
     types: set[str] = set()
     for c in ok:

@@ -123,7 +123,12 @@ def test_every_operation_through_the_generated_client(generated, keyed_server, m
     response = module.sync_detailed(client=client, **kwargs)
     codes = {int(c) for c in op["responses"] if c.isdigit()}
     ok = {c for c in codes if 200 <= c < 300}
-    if path.startswith("/v1/robots/") and path != "/v1/robots/default" or not ok:
+    # the examples name the built-in robot (read-only) and a schedule id none is stored under
+    if (
+        path.startswith(("/v1/robots/", "/v1/schedules/"))
+        and path != "/v1/robots/default"
+        or not ok
+    ):
         ok |= codes & {404, 409}  # the example is the read-only built-in robot
     assert response.status_code in ok, (response.status_code, response.content[:300])
     if response.status_code >= 300:
