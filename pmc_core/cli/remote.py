@@ -10,8 +10,9 @@ library's ``urllib``: no dependency of its own).
 ``pages`` fetches every page of the cam table as a PLC with a small buffer would (each at most
 ``--max-bytes``, following ``# page.next_offset``) and writes the whole table: the first page's
 ``#`` lines (but the page's own, and naming all the ticks), the header, every page's rows: the
-table ``POST /v1/schedule`` answers for the same body and output, but its per-request lines. The URL is ``--url``, else
-``PMC_URL``, else ``http://127.0.0.1:8000``; an API key ``--api-key``, else ``PMC_API_KEY``.
+table ``POST /v1/schedule`` answers for the same body and output, but its per-request lines.
+The URL is ``--url``, else ``PMC_URL``, else ``http://127.0.0.1:8000``; an API key
+``--api-key``, else ``PMC_API_KEY``.
 """
 
 from __future__ import annotations
