@@ -47,6 +47,7 @@ IdPath = Annotated[
     ),
 ]
 _E404 = {"model": ErrorBody, "description": "no such stored schedule (unknown_schedule)"}
+_E422 = {"model": ErrorBody, "description": "an invalid query parameter (named)"}
 _E503 = {"model": ErrorBody, "description": "the database is unavailable (Retry-After)"}
 _ETAG = {"ETag": {"description": "the representation's (immutable)", "schema": {"type": "string"}}}
 _CAM = {
@@ -113,6 +114,7 @@ router.add_api_route(
     response_model=ScheduleList,
     responses={
         404: {"model": ErrorBody, "description": "after names no stored schedule"},
+        422: _E422,
         503: _E503,
     },  # fmt: skip
 )
@@ -149,6 +151,7 @@ async def list_schedules_route(
         200: {"headers": _ETAG, "description": "the stored schedule"},
         304: {"description": "If-None-Match names its ETag"},
         404: _E404,
+        422: _E422,
         503: _E503,
     },  # fmt: skip
 )
@@ -172,7 +175,7 @@ async def get_schedule_route(
     summary="Delete a stored schedule",
     status_code=204,
     response_class=Response,
-    responses={404: _E404, 503: _E503},
+    responses={404: _E404, 422: _E422, 503: _E503},
 )
 async def delete_schedule_route(schedule_id: IdPath, schedules: SchedulesDep) -> Response:
     """Gone: its id and its pages answer 404 ``unknown_schedule`` from now on (the same

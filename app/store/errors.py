@@ -90,14 +90,15 @@ class DatabaseUnavailable(ApiError):
 
 class UnknownSchedule(ApiError):
     """404 ``unknown_schedule``: no stored schedule of that id (never stored, deleted, expired,
-    or no id at all)."""
+    or no id at all). Only the form of an id (32 hex digits) is echoed back."""
 
     def __init__(self, schedule_id: str):
-        shown = schedule_id[:80]
+        wellformed = len(schedule_id) == 32 and set(schedule_id) <= set("0123456789abcdef")
+        what = repr(schedule_id) if wellformed else "of that id (an id is 32 hex digits)"
         super().__init__(
             404,
             "unknown_schedule",
-            f"id: no stored schedule {shown!r} (POST /v1/schedules stores one; "
-            "GET /v1/schedules lists them)",
-            {"field": "id", "id": shown},
+            f"id: no stored schedule {what} (POST /v1/schedules stores one; GET /v1/schedules "
+            "lists them)",
+            {"field": "id", **({"id": schedule_id} if wellformed else {})},
         )
