@@ -12,6 +12,7 @@ __all__ = [
     "ReadOnlyRobot",
     "UnknownRevision",
     "UnknownRobot",
+    "UnknownSchedule",
 ]
 
 
@@ -85,3 +86,19 @@ class DatabaseUnavailable(ApiError):
             headers={"Retry-After": str(RETRY_AFTER_S)},
         )
         self.retryable = retryable
+
+
+class UnknownSchedule(ApiError):
+    """404 ``unknown_schedule``: no stored schedule of that id (never stored, deleted, expired,
+    or no id at all). Only the form of an id (32 hex digits) is echoed back."""
+
+    def __init__(self, schedule_id: str):
+        wellformed = len(schedule_id) == 32 and set(schedule_id) <= set("0123456789abcdef")
+        what = repr(schedule_id) if wellformed else "of that id (an id is 32 hex digits)"
+        super().__init__(
+            404,
+            "unknown_schedule",
+            f"id: no stored schedule {what} (POST /v1/schedules stores one; GET /v1/schedules "
+            "lists them)",
+            {"field": "id", **({"id": schedule_id} if wellformed else {})},
+        )
