@@ -305,11 +305,7 @@ def test_store_shows_an_id_the_api_knows(watched, server):
     page.get_by_role("button", name="Store", exact=True).click()
     out = page.locator("#store-out")
     page.wait_for_selector("#store-out:is([data-state=done], [data-state=error])")
-    if out.get_attribute("data-state") == "error":
-        probe = httpx.post(f"{server.url}/v1/schedules", json=PICK_PLACE, timeout=60)
-        if probe.status_code in (404, 405):
-            pytest.skip("POST /v1/schedules is not on this branch yet")
-        pytest.fail(out.inner_text())
+    assert out.get_attribute("data-state") == "done", out.inner_text()
     stored = page.locator("#stored-id").inner_text().strip()
     r = httpx.get(f"{server.url}/v1/schedules/{stored}", timeout=30)
     assert r.status_code == 200, r.text
