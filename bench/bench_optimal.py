@@ -6,12 +6,16 @@
    at 1, 2, 3 and 4 Hz (each peak re-evaluated on the trajectory rebuilt from the grid).
 3. The minimum cycle time of every method for the default motors.
 
-4. Peak / bound and compute time per frequency (1-4 Hz), free and at ``max_jerk_ratio`` 2
-   (issue 17's targets: <= 1.01 in <= 0.2 s free, <= 1.04 in <= 0.4 s at jerk ratio 2),
-   for this tree and, with ``--base DIR`` (e.g. ``git archive <commit> | tar -x -C DIR``),
-   for that tree in the same run: the same table, same bounds, same machine load.
+4. Peak / bound and solve time per frequency (1-4 Hz), free and at ``max_jerk_ratio`` 2,
+   against the automatic schedule (``schedule(tr)``) timed in the same process (issue 17's
+   targets: peak / bound <= 1.01 free, <= 1.04 at jerk ratio 2, solve <= 100 x auto), for
+   this tree and, with ``--base DIR`` (e.g. ``git archive <commit> | tar -x -C DIR``), for
+   that tree in the same run: the same bounds, same machine load.
 
-Run: ``.venv/bin/python bench/bench_optimal.py [--base DIR] [--table-only]``.
+The tree measured is the one this file is in (``sys.path``, as bench/bench_perf.py does), or
+``PMC_BENCH_TREE`` (how ``--base`` runs the other tree).
+
+Run: ``.venv/bin/python bench/bench_optimal.py [--base DIR] [--table-only]`` (section 4 only).
 """
 
 from __future__ import annotations
@@ -23,14 +27,18 @@ import statistics
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
-from pmc_core import PoseTrajectory, adept_cycle, schedule
-from pmc_core.dynamics import motor_torques
-from pmc_core.scheduling.optimal import optimal_schedule
-from pmc_core.topp import compare_toppra
-from pmc_core.topp.cycle_time import minimum_cycle_time
+TREE = os.environ.get("PMC_BENCH_TREE", str(Path(__file__).resolve().parent.parent))
+sys.path.insert(0, TREE)  # the script's directory (bench/) is first otherwise, not the tree
+
+from pmc_core import PoseTrajectory, adept_cycle, schedule  # noqa: E402
+from pmc_core.dynamics import motor_torques  # noqa: E402
+from pmc_core.scheduling.optimal import optimal_schedule  # noqa: E402
+from pmc_core.topp import compare_toppra  # noqa: E402
+from pmc_core.topp.cycle_time import minimum_cycle_time  # noqa: E402
 
 CAPS = (1.5, 2.0, 4.0, None)
 FREQUENCIES = (1.0, 2.0, 3.0, 4.0)
@@ -87,15 +95,18 @@ def main() -> None:
                   f"{mct.method_ms[name]:7.0f} ms")  # fmt: skip
 
 
-def ratio_table(bounds: dict[str, float], repeats: int = 3) -> dict[str, list[float]]:
-    """``{"f-cap": [peak / bound, median s, iterations]}``; only APIs every tree has."""
-    out = {}
+def ratio_table(bounds: dict[str, float], repeats: int = 3) -> dict[str, list[object]]:
+    """``{"f-cap": [peak / bound, median s, iterations, status, auto median s]}``; only APIs
+    every tree has. The automatic schedule is timed next to each optimal one (median of
+    ``3 * repeats``), so the ratio sees the same machine load."""
+    out: dict[str, list[object]] = {}
     for f in FREQUENCIES:
         tr = adept_cycle(f)
         for cap in (None, 2.0):
+            t_auto, _ = timed(lambda: schedule(tr), 3 * repeats)
             t, res = timed(lambda: optimal_schedule(tr, max_jerk_ratio=cap), repeats)
             out[f"{f:g}-{cap}"] = [peak(res, tr.poses) / bounds[f"{f:g}"], t,
-                                   res.optimizer.iterations, str(res.status)]  # fmt: skip
+                                   res.optimizer.iterations, str(res.status), t_auto]  # fmt: skip
     return out
 
 
@@ -104,33 +115,36 @@ def print_ratio_tables(base: str | None) -> None:
               for f in FREQUENCIES}  # fmt: skip
     tables = {"this tree": ratio_table(bounds)}
     if base:
-        env = dict(os.environ, PYTHONPATH=os.path.abspath(base))
+        env = dict(os.environ, PMC_BENCH_TREE=os.path.abspath(base),
+                   PYTHONPATH=os.path.abspath(base))  # fmt: skip
         done = subprocess.run(
-            [sys.executable, os.path.abspath(__file__), "--table-only", json.dumps(bounds)],
+            [sys.executable, os.path.abspath(__file__), "--json", json.dumps(bounds)],
             env=env, cwd=os.path.abspath(base), capture_output=True, text=True, check=True,
         )  # fmt: skip
         tables = {f"base {base}": json.loads(done.stdout.splitlines()[-1]), **tables}
-    print("\noptimal C_t peak / min_peak_bound, median s of 3 (targets: free <= 1.01 in "
-          "<= 0.2 s; jerk ratio 2 <= 1.04 in <= 0.4 s)")  # fmt: skip
-    print(f"{'':<26}" + "".join(f"{f:>5g} Hz free   " for f in FREQUENCIES)
-          + "".join(f"{f:>5g} Hz jerk 2 " for f in FREQUENCIES))  # fmt: skip
+    print("\noptimal C_t: peak / min_peak_bound (re-evaluated on the rebuilt trajectory) and "
+          "solve time / automatic schedule's, medians of 3 and 9 in the same process\n"
+          "(targets: free <= 1.01, jerk ratio 2 <= 1.04, <= 100 x auto)")  # fmt: skip
+    print(f"{'tree':<26}{'Hz':>3} {'cap':<7}{'peak/bound':>11}{'solve ms':>10}{'auto ms':>9}"
+          f"{'x auto':>8}{'iter':>6}  status")  # fmt: skip
     for name, tab in tables.items():
-        row = f"{name[-26:]:<26}"
         for cap in (None, 2.0):
             for f in FREQUENCIES:
-                r, t, _, status = tab[f"{f:g}-{cap}"]
-                row += f"{r:6.4f} {t:4.2f}s{'*' if status != 'optimal' else ' '}  "
-        print(row)
-    print("* = not 'optimal'")
+                r, t, it, status, t_auto = tab[f"{f:g}-{cap}"]
+                print(f"{name[-26:]:<26}{f:>3g} {'free' if cap is None else 'jerk 2':<7}"
+                      f"{r:>11.4f}{1e3 * t:>10.1f}{1e3 * t_auto:>9.2f}{t / t_auto:>8.0f}"
+                      f"{it:>6}  {status}")  # fmt: skip
 
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--base", help="another tree to measure in the same run (before/after)")
-    ap.add_argument("--table-only", metavar="BOUNDS_JSON", help=argparse.SUPPRESS)
+    ap.add_argument("--table-only", action="store_true", help="section 4 only")
+    ap.add_argument("--json", metavar="BOUNDS_JSON", help=argparse.SUPPRESS)
     args = ap.parse_args()
-    if args.table_only:
-        print(json.dumps(ratio_table(json.loads(args.table_only))))
+    if args.json:
+        print(json.dumps(ratio_table(json.loads(args.json))))
     else:
-        main()
+        if not args.table_only:
+            main()
         print_ratio_tables(args.base)
