@@ -1,8 +1,8 @@
 """The C_t that minimises the peak motor torque, and the shortest feasible cycle time.
 
-Shows: ``optimal_schedule`` (a spline C_t found by IPOPT at a fixed cycle time) against the
-automatic C_t, and ``minimum_cycle_time`` (the shortest cycle time keeping the motor torque
-and speed limits: unscheduled, automatic C_t, optimal C_t, TOPP-RA).
+Shows: ``optimal_schedule`` (a spline C_t found by an interior point at a fixed cycle time)
+against the automatic C_t, and ``minimum_cycle_time`` (the shortest cycle time keeping the
+motor torque and speed limits: unscheduled, automatic C_t, optimal C_t, TOPP-RA).
 
 Run: python examples/04_optimal_ct.py
 """

@@ -17,6 +17,7 @@ __all__ = [
     "DEFAULT_MAX_ITERATIONS",
     "MAX_ITERATIONS_LIMIT",
     "DEFAULT_KNOTS",
+    "OPTIMAL_KNOTS",
     "CT_MIN",
     "CYCLE_TIME_MAX_ITERATIONS",
     "DEFAULT_GRIDPOINTS",
@@ -59,16 +60,21 @@ AUTO_GAIN_TORQUE = 0.35
 
 # --- optimal C_t (pmc_core.scheduling.optimal)
 
-#: Iteration budget of one optimal C_t solve: IPOPT's ``max_iter``. The solve stops on it,
-#: never on the wall clock, so an answer does not depend on the machine's load. The Adept
-#: cycle converges in 50-55 iterations free (the rough and the refined solve) and 60-120
-#: with a jerk cap at 1-4 Hz, summed over the active-set solves (bench/bench_perf.py);
-#: 200 leaves at least 1.7 times that.
+#: Iteration budget of one optimal C_t solve: the interior point's Newton steps (spline form)
+#: or IPOPT's ``max_iter`` (eq. 2 form). The solve stops on it, never on the wall clock, so
+#: an answer does not depend on the machine's load. The spline form converges on the Adept
+#: cycle in 28-36 steps at 1-4 Hz, free or with a jerk cap (bench/bench_optimal.py); 200
+#: leaves more than 5 times that.
 DEFAULT_MAX_ITERATIONS = 200
 #: Largest accepted ``max_iterations`` (of the optimal C_t and of the minimum cycle time).
 MAX_ITERATIONS_LIMIT = 3000
-#: Coefficients of the spline form (uniform knots). 40 brings the Adept cycle within 2 %
-#: of the TOPP-RA bound at 1-4 Hz (bench/bench_optimal.py).
+#: Coefficients of the optimal C_t's spline form (uniform knots). The peak is limited by
+#: them: on the Adept cycle at 1-4 Hz 40 come within 1.7-3.6 % of TOPP-RA's bound, 80
+#: within 0.4-0.9 %, 100 within 0.3-0.6 % (bench/bench_optimal.py). Above 100 the motor
+#: jerk of the chain rule (the cap's model) and that of the rebuilt trajectory part by more
+#: than 0.1 % at a jerk cap of 2 (1.6 % at 120): the C_t varies too fast for the grid.
+OPTIMAL_KNOTS = 100
+#: Coefficients of the spline form of the minimum cycle time (``ct_optimal``, uniform knots).
 DEFAULT_KNOTS = 40
 #: Default lower bound on C_t: the scheduled steps stay positive (``C_t > 0``).
 CT_MIN = 1e-2

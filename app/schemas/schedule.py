@@ -81,7 +81,8 @@ class ScheduleOptions(RequestModel):
         SCHEDULE_DEFAULTS["max_iterations"],
         ge=1,
         le=MAX_ITERATIONS_LIMIT,
-        description="'optimal' only: iteration budget of the solve (IPOPT's max_iter), default "
+        description="'optimal' only: iteration budget of the solve (Newton steps of its "
+        "interior point), default "
         f"{SCHEDULE_DEFAULTS['max_iterations']}, 1-{MAX_ITERATIONS_LIMIT}; when it runs out "
         "the status is 'improved' or 'not_improved'. The solve never stops on the wall clock, "
         "so the same request gives the same numbers on an idle and on a loaded server",

@@ -5,7 +5,8 @@ section 6), and the shortest cycle time that keeps the motor limits.
 - :mod:`.critical`: the automatic critical points (the peak/RMS rule);
 - :mod:`.result`: :class:`ScheduleResult` with its peaks, RMS and limit checks;
 - :mod:`.eq2`: scheduling with eq. 2's points; :mod:`.schedule`: :func:`schedule`;
-- :mod:`.optimal`: the C_t that minimises the peak (casadi/IPOPT, loaded on first use);
+- :mod:`.optimal`: the C_t that minimises the peak (a spline by the interior point of
+  :mod:`.ipm` on the rows of :mod:`.lifted`, or eq. 2 by casadi/IPOPT; loaded on first use);
 - :mod:`.cycle_time`: the C_t methods of the minimum cycle time;
 - :mod:`.setpoints`: :func:`resample`, fixed-period motor setpoints of a motion (loads
   scipy.interpolate on first use); :mod:`.axis_limits`: :func:`check_axis_limits`, per-axis

@@ -48,9 +48,11 @@ IPOPT_SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 IPOPT_BUDGET = "Maximum_Iterations_Exceeded"
 
 
-def ipopt_outcome(ret: str, iterations: int, max_iterations: int) -> str:
-    """``"IPOPT <status> after <n> iterations"``, naming the budget when it ran out."""
-    msg = f"IPOPT {ret} after {iterations} iterations"
+def ipopt_outcome(ret: str, iterations: int, max_iterations: int, solver: str = "IPOPT") -> str:
+    """``"<solver> <status> after <n> iterations"`` (IPOPT's status strings, which the
+    interior point of :mod:`pmc_core.scheduling.ipm` shares), naming the budget when it ran
+    out."""
+    msg = f"{solver} {ret} after {iterations} iterations"
     if ret == IPOPT_BUDGET:
         msg += f" (the iteration budget max_iterations={max_iterations} ran out)"
     return msg

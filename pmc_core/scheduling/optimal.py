@@ -16,36 +16,38 @@ exactly differentiable function of the parameters of ``C``, and the optimum's to
 one :func:`~pmc_core.scheduling.schedule` itself would report for that grid. The motor jerk
 follows the same way (:func:`pmc_core.scheduling.retime_profiles`).
 
-Minimax in epigraph form, solved by IPOPT through casadi (MX graph, exact Hessian), on an
-active set of the rows (per sample and motor: those the solution reaches, added in rounds,
-:func:`~pmc_core.scheduling.minimax.solve_active`)::
+Minimax in epigraph form::
 
-    min Z   s.t.  (tau_km / tau_ref)^2 <= Z                      every sample k, motor m
-                  (jerk_km / jerk_0)^2 <= max_jerk_ratio^2       (optional)
+    min Z   s.t.  (tau_km / tau_ref) in [-Z, Z]                  every sample k, motor m
+                  |jerk_km / jerk_0| <= max_jerk_ratio          (optional)
                   sum_k C_k dt_k = T,   C_k >= ct_min > 0,   C_k <= ct_max (optional)
 
 Two forms of ``C``:
 
 ``form="spline"`` (default)
     ``C = sum_j w_j B_j(t)``, a clamped cubic B-spline with ``knots`` coefficients on uniform
-    knots over ``[0, T]``. ``B_j >= 0`` and ``sum_j B_j = 1``, so ``ct_min <= w_j <= ct_max``
-    bounds ``C`` everywhere (the convex-hull property) with simple bounds, and the cycle time
-    is one linear equality. Warm start: the least-squares fit of the automatic ``C_t``.
-    Without a jerk cap it is solved twice: roughly on uniform knots, then on knots placed
-    densest where that solution leaves the peak unreached (a rest, a sign change of the
-    torque), where uniform knots lack the resolution (:func:`refined_breaks`).
+    knots over ``[0, T]`` (:data:`~pmc_core.defaults.OPTIMAL_KNOTS` by default). ``B_j >= 0``
+    and ``sum_j B_j = 1``, so ``ct_min <= w_j <= ct_max`` bounds ``C`` everywhere (the
+    convex-hull property) with simple bounds, and the cycle time is one linear equality.
+    Solved by a primal-dual interior-point method on every sample and motor at once
+    (:func:`~pmc_core.scheduling.ipm.solve_ipm`): each row depends on ``w`` through its
+    sample's ``(s1, s2, s3)`` only, so a Newton step is one dense solve of the size of ``w``
+    (:mod:`pmc_core.scheduling.lifted`). Start: the least-squares fit of the automatic C_t.
 ``form="eq2"``
     The paper's eq. 2 with ``bumps`` critical points ``(t_i/T, A_i, B_i/T)``, normalised on the
-    grid as :func:`~pmc_core.scheduling.scale_steps` does; warm start: the automatic points.
+    grid as :func:`~pmc_core.scheduling.scale_steps` does; solved by IPOPT through casadi on an
+    active set of the rows (:func:`~pmc_core.scheduling.minimax.solve_active`); start: the
+    automatic points.
 
 The result is a normal :class:`~pmc_core.scheduling.ScheduleResult` with ``status``:
-``"optimal"`` (IPOPT converged), ``"improved"`` (stopped early, e.g. when the iteration budget
-``max_iterations`` ran out, at a feasible point better than the automatic schedule) or
+``"optimal"`` (the solver converged), ``"improved"`` (stopped early, e.g. when the iteration
+budget ``max_iterations`` ran out, at a feasible point better than the automatic schedule) or
 ``"not_improved"`` (the automatic schedule is returned, the message says why); ``optimizer``
 holds the details (:class:`~pmc_core.scheduling.measures.OptimizerInfo`).
 
-Deterministic: the solve stops on its iteration budget (IPOPT's ``max_iter``), never on the
-wall clock, so the same input gives bit-identical numbers on an idle and on a loaded machine.
+Deterministic: the solve stops on its tolerance or its iteration budget (Newton steps of the
+interior point, IPOPT's ``max_iter`` for eq. 2), never on the wall clock, so the same input
+gives bit-identical numbers on an idle and on a loaded machine.
 A caller that needs a wall-clock limit aborts around the call (the service answers 504).
 """
 
@@ -59,14 +61,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 
-from ..defaults import CT_MIN, DEFAULT_KNOTS, DEFAULT_MAX_ITERATIONS, MAX_ITERATIONS_LIMIT
+from ..defaults import CT_MIN, DEFAULT_MAX_ITERATIONS, MAX_ITERATIONS_LIMIT, OPTIMAL_KNOTS
 from ..errors import SchedulingError
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
 from .ct import CriticalPoint
 from .eq2 import schedule_ct
+from .ipm import IpmProblem, solve_ipm
+from .lifted import RowFamily, SplineRows, jerk_coefficients, torque_coefficients
 from .measures import OptimizerInfo, ScheduleStatus
-from .minimax import Masks, Model, Problem, solve_active
+from .minimax import Model, Problem, solve_active
 from .nlp import (
     IPOPT_SUCCESS,
     SPLINE_DEGREE,
@@ -97,18 +101,6 @@ S1_MIN_FRACTION = 0.5
 #: divided by the number of bumps, so ``1 + sum A_i exp(..) >= 0.05``: C_t > 0 without a
 #: constraint per sample (those are added only for explicit ``ct_bounds``).
 _EQ2_BOUNDS = ((0.0, 1.0), (-0.95, 20.0), (0.01, 2.0))
-#: Without a jerk cap the spline form is solved twice: first on uniform breakpoints, once
-#: (one active-set round) to IPOPT's tolerance FIRST_TOL, then on breakpoints with up to
-#: ``1 + REFINE_GAIN`` times the uniform density where the first left the peak unreached
-#: (:func:`refined_breaks`), starting from the first's rows. With a cap the second solve
-#: starts from a least-squares fit that breaks the cap, and was no better (bench_optimal).
-FIRST_TOL = 1e-3
-REFINE_GAIN = 4.0
-#: Active-set solves of the second (it starts from the first's rows). A third and fourth
-#: round added a few rows for 15-30 iterations and moved the peak by 1e-4 (bench_optimal);
-#: rows left out can only raise the measured peak, which the candidate's check sees. The
-#: jerk cap needs every round: a row left out breaks the cap and the candidate is refused.
-REFINE_ROUNDS = 2
 
 
 def _check_options(
@@ -174,7 +166,7 @@ def optimal_schedule(
     wrench: ArrayLike | None = None,
     gain: float | None = None,
     form: Form = "spline",
-    knots: int = DEFAULT_KNOTS,
+    knots: int = OPTIMAL_KNOTS,
     bumps: int | None = None,
     max_jerk_ratio: float | None = None,
     ct_bounds: tuple[float | None, float | None] = (None, None),
@@ -190,7 +182,8 @@ def optimal_schedule(
     form : {"spline", "eq2"}
         The family of ``C_t`` (module doc).
     knots : int
-        Coefficients of the spline form, 4-400.
+        Coefficients of the spline form, 4-400 (default
+        :data:`~pmc_core.defaults.OPTIMAL_KNOTS`).
     bumps : int, optional
         Critical points of the eq. 2 form; default: as many as the automatic rule finds.
     max_jerk_ratio : float, optional
@@ -200,7 +193,7 @@ def optimal_schedule(
         Bounds on ``C_t`` (each ``None`` for the default :data:`CT_MIN` / none); must
         contain 1.
     max_iterations : int
-        Iteration budget of the solve (IPOPT's ``max_iter``), 1 to
+        Iteration budget of the solve (Newton steps; IPOPT's ``max_iter`` for eq. 2), 1 to
         :data:`~pmc_core.defaults.MAX_ITERATIONS_LIMIT`; default
         :data:`~pmc_core.defaults.DEFAULT_MAX_ITERATIONS` (200). When it runs out the status
         is ``"improved"`` (a better C_t than the automatic one) or ``"not_improved"``; the
@@ -230,33 +223,17 @@ def optimal_schedule(
     y_orig = auto.torque_original if basis == "torque" else J.psi_ddot
     assert y_orig is not None
     ref = max(float(np.abs(y_orig).max()), 1e-12)
-    tmap = TimeMap(t)
-    if form == "spline":
-        problem = _spline_problem(
-            t, T, knots, lo, hi, auto.ct, tmap, np.linspace(0.0, T, knots - 2)
-        )
-    else:
-        problem = _eq2_problem(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, tmap)
-    # ---- epigraph of the peak (module doc), on the active samples
     cap = max_jerk_ratio if max_jerk_ratio is not None and jerk0 > 0 else None
-    model = Model(problem, retiming_coefficients(base, P, wrench, basis), ref, J, jerk0, cap,
-                   S1_MIN_FRACTION * lo)  # fmt: skip
-    if form == "spline" and cap is None:  # a rough first solve places the breakpoints
-        xs, ret, iterations, masks = solve_active(
-            model, problem.x0, int(max_iterations), FIRST_TOL, rounds=1
-        )
-        if iterations < max_iterations:
-            model, xs, ret, iterations = _refine(model, xs, ret, iterations,
-                                                 int(max_iterations), t, T, knots, lo, hi,
-                                                 tmap, masks)  # fmt: skip
-        problem = model.problem
+    abcf = retiming_coefficients(base, P, wrench, basis)
+    if form == "spline":
+        solved = _solve_spline(t, T, knots, lo, hi, auto.ct, abcf, ref, J, jerk0, cap,
+                               int(max_iterations))  # fmt: skip
     else:
-        xs, ret, iterations, _ = solve_active(model, problem.x0, int(max_iterations))
-        problem = model.problem
-    model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
-    factor, points, form_info = _factor_of(problem, xs[:-1], t, T)
+        solved = _solve_eq2(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, abcf, ref,
+                            J, jerk0, cap, int(max_iterations))  # fmt: skip
+    factor, points, ret, iterations, model_peak, solver, form_info = solved
     info = OptimizerInfo(
-        form=form, solver="ipopt", return_status=ret, iterations=iterations,
+        form=form, solver=solver, return_status=ret, iterations=iterations,
         max_iterations=int(max_iterations), max_jerk_ratio=cap,
         ct_bounds=(lo, None if not np.isfinite(hi) else hi), model_peak=model_peak,
         auto_peak=peak_auto, auto_jerk_ratio=jerk_auto, basis=basis,
@@ -280,58 +257,85 @@ def optimal_schedule(
             reason = f"its peak {peak:.6g} does not beat the automatic {peak_auto:.6g}"
     if cand is not None and reason is None:
         status = ScheduleStatus.OPTIMAL if ret in IPOPT_SUCCESS else ScheduleStatus.IMPROVED
-        outcome = ipopt_outcome(ret, iterations, int(max_iterations))
+        outcome = ipopt_outcome(ret, iterations, int(max_iterations), SOLVER_NAMES[solver])
         msg = f"{outcome}: peak {info.peak:.6g} vs automatic {peak_auto:.6g}"
         return replace(cand, status=status, message=msg, optimizer=info)
-    outcome = ipopt_outcome(ret, iterations, int(max_iterations))
+    outcome = ipopt_outcome(ret, iterations, int(max_iterations), SOLVER_NAMES[solver])
     msg = f"{outcome}; the automatic schedule is kept: {reason}"
     if cap is not None and jerk_auto > cap * (1.0 + JERK_RTOL):
         msg += f" (the automatic schedule's peak jerk is {jerk_auto:.4g} x, above the cap)"
     return replace(auto, status=ScheduleStatus.NOT_IMPROVED, message=msg, optimizer=info)
 
 
-def refined_breaks(t: Array, deficit: Array, T: float, knots: int) -> Array:
-    """Breakpoints of the spline form (``knots - SPLINE_DEGREE + 1`` values from 0 to ``T``),
-    denser where a first solve left the torque below its peak.
+Solved = tuple[Array, list[CriticalPoint], str, int, float, str, dict[str, Any]]
 
-    Where the peak is reached the C_t is already as good as the family allows; where it is
-    not (``deficit = 1 - max_m |y_m| / peak`` per sample, e.g. at a rest or where the torque
-    changes sign) the C_t lacks resolution. The density is ``1 + REFINE_GAIN deficit /
-    max(deficit)``; the breakpoints are its equal-mass quantiles in ``t``.
-    """
-    rho = 1.0 + REFINE_GAIN * deficit / max(float(deficit.max()), 1e-300)
-    tt = t - t[0]
-    mass = np.r_[0.0, np.cumsum(0.5 * (rho[1:] + rho[:-1]) * np.diff(tt))]
-    b = np.interp(np.linspace(0.0, mass[-1], knots - SPLINE_DEGREE + 1), mass, tt)
-    b[0], b[-1] = 0.0, T
-    return b
+#: The solvers' names in :class:`OptimizerInfo` and in the messages.
+SOLVER_NAMES = {"ipm": "interior point", "ipopt": "IPOPT"}
 
 
-def _spline_problem(
+def _solve_spline(
     t: Array,
     T: float,
     knots: int,
     lo: float,
     hi: float,
     auto_ct: Array,
-    tmap: TimeMap,
-    breaks: Array,
-) -> Problem:
-    """The spline form on ``breaks``, warm-started by the least-squares fit of the automatic
-    C_t."""
+    abcf: tuple[Array, ...],
+    ref: float,
+    J: Any,
+    jerk0: float,
+    cap: float | None,
+    max_iterations: int,
+) -> Solved:
+    """The spline form on uniform breakpoints, by the interior point on every sample, from the
+    least-squares fit of the automatic C_t: ``(factor, [], status, iterations, model peak,
+    "ipm", the form's fields of OptimizerInfo)``."""
     dt = np.diff(t)
-    Bm = spline_basis(t[:-1] - t[0], T, knots, breaks)
-    w0 = np.linalg.lstsq(Bm, auto_ct, rcond=None)[0]
-    w0 = np.clip(w0, lo, hi)
+    Bm = spline_basis(t[:-1] - t[0], T, knots)
+    w0 = np.clip(np.linalg.lstsq(Bm, auto_ct, rcond=None)[0], lo, hi)
     w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
-    x = ca.MX.sym("w", knots)
-    Bh = sparse.csr_matrix(Bm * dt[:, None])
-    maps = [sparse.csr_matrix(D @ Bh) for D in tmap.D]
-    g = [ca.mtimes(ca.DM(dt @ Bm).T, x) - T]
-    return Problem(
-        "spline", x, x, maps, g, [0.0], [0.0], w0, np.full(knots, lo), np.full(knots, hi),
-        design=Bm, breaks=breaks / T,
-    )  # fmt: skip
+    torque = RowFamily(np.stack(abcf) / ref, torque_coefficients)
+    jerk = None
+    if cap is not None:
+        jerk = RowFamily(np.stack((J.psi_dot, J.psi_ddot, J.psi_dddot)) / jerk0, jerk_coefficients)
+    problem = IpmProblem(SplineRows(t, Bm), torque, jerk, cap, S1_MIN_FRACTION * lo, lo, hi, T)
+    res = solve_ipm(problem, w0, max_iterations)
+    fields = {"coefficients": res.w.tolist(),
+              "knots": np.linspace(0.0, 1.0, knots - SPLINE_DEGREE + 1).tolist(),
+              "degree": SPLINE_DEGREE}  # fmt: skip
+    return Bm @ res.w, [], res.status, res.iterations, res.peak * ref, "ipm", fields
+
+
+def _solve_eq2(
+    t: Array,
+    T: float,
+    auto_points: list[CriticalPoint],
+    bumps: int | None,
+    lo: float,
+    hi: float,
+    ct_bounds: tuple[float | None, float | None],
+    abcf: tuple[Array, ...],
+    ref: float,
+    J: Any,
+    jerk0: float,
+    cap: float | None,
+    max_iterations: int,
+) -> Solved:
+    """The eq. 2 form by IPOPT on an active set of the rows, from the automatic points."""
+    problem = _eq2_problem(t, T, auto_points, bumps, lo, hi, ct_bounds, TimeMap(t))
+    model = Model(problem, abcf, ref, J, jerk0, cap, S1_MIN_FRACTION * lo)
+    xs, ret, iterations, _ = solve_active(model, problem.x0, max_iterations)
+    model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
+    pts = xs[:-1].reshape(-1, 3)
+    points = [(float(p[0]), float(p[1]), float(p[2])) for p in pts]
+    tr = (t[:-1] - t[0]) / T
+    bumps_sum = np.zeros_like(tr)  # summed in the order sum() did, bit for bit
+    for ti, A, Bi in points:
+        bumps_sum += A * np.exp(-3.0 * ((tr - ti) / Bi) ** 2)
+    raw_np = 1.0 + bumps_sum
+    factor = raw_np * (T / float(raw_np @ np.diff(t)))
+    fields = {"critical_points": [list(p) for p in points]}
+    return factor, points, ret, iterations, model_peak, "ipopt", fields
 
 
 def _eq2_problem(
@@ -366,72 +370,6 @@ def _eq2_problem(
     bu = np.array([b_[1] for b_ in bounds] * nb)
     maps = [sparse.csr_matrix(D) for D in tmap.D]
     return Problem("eq2", x, h, maps, g, g_lb, g_ub, np.clip(p0, bl, bu), bl, bu)
-
-
-def _refine(
-    model: Model,
-    xs: Array,
-    ret: str,
-    iterations: int,
-    max_iterations: int,
-    t: Array,
-    T: float,
-    knots: int,
-    lo: float,
-    hi: float,
-    tmap: TimeMap,
-    masks: Masks,
-) -> tuple[Model, Array, str, int]:
-    """The spline form's second solve, on :func:`refined_breaks` from the first solution
-    ``xs``, warm-started by the least-squares fit of its C_t; the better of the two (its
-    peak over every sample, the jerk cap kept) with the iterations of both."""
-    first = model.problem
-    assert first.design is not None
-    y, jerk, _ = model.evaluate(xs[:-1])
-    ym = np.abs(y).max(axis=1)
-    breaks = refined_breaks(t, 1.0 - ym / ym.max(), T, knots)
-    problem = _spline_problem(t, T, knots, lo, hi, first.design @ xs[:-1], tmap, breaks)
-    second = replace(model, problem=problem, full=None)
-    xs2, ret2, it2, _ = solve_active(
-        second, problem.x0, max_iterations - iterations, masks=masks, rounds=REFINE_ROUNDS
-    )
-    y2, jerk2, _ = second.evaluate(xs2[:-1])
-
-    def within_cap(j: Array | None) -> bool:
-        return j is None or float(np.abs(j).max()) <= (model.cap or np.inf) * (1 + JERK_RTOL)
-
-    better = float(np.abs(y2).max()) < float(ym.max()) and within_cap(jerk2)
-    if better or not within_cap(jerk):
-        return second, xs2, ret2, iterations + it2
-    return model, xs, ret, iterations + it2
-
-
-def _factor_of(
-    problem: Problem, xs: Array, t: Array, T: float
-) -> tuple[Array, list[CriticalPoint], dict[str, Any]]:
-    """Per-step factors of the solution ``xs``, its critical points (eq. 2 form) and the
-    form's fields of :class:`OptimizerInfo`."""
-    dt = np.diff(t)
-    if problem.form == "spline":
-        assert problem.design is not None and problem.breaks is not None
-        return (
-            problem.design @ xs,
-            [],
-            {
-                "coefficients": xs.tolist(),
-                "knots": problem.breaks.tolist(),
-                "degree": SPLINE_DEGREE,
-            },
-        )
-    pts = xs.reshape(-1, 3)
-    points = [(float(p[0]), float(p[1]), float(p[2])) for p in pts]
-    tr = (t[:-1] - t[0]) / T
-    bumps = np.zeros_like(tr)  # summed in the order sum() did, bit for bit
-    for ti, A, Bi in points:
-        bumps += A * np.exp(-3.0 * ((tr - ti) / Bi) ** 2)
-    raw_np = 1.0 + bumps
-    factor = raw_np * (T / float(raw_np @ dt))
-    return factor, points, {"critical_points": [list(p) for p in points]}
 
 
 def _candidate(

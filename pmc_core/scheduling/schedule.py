@@ -60,7 +60,7 @@ def schedule(
     max_jerk_ratio : float, optional
         ``"optimal"`` only: cap on the peak motor jerk relative to the unscheduled one.
     max_iterations : int
-        ``"optimal"`` only: the solve's iteration budget (IPOPT's ``max_iter``, 1 to
+        ``"optimal"`` only: the solve's iteration budget (Newton steps, 1 to
         :data:`~pmc_core.defaults.MAX_ITERATIONS_LIMIT`, default
         :data:`~pmc_core.defaults.DEFAULT_MAX_ITERATIONS`); the solve never stops on the wall
         clock, so the result does not depend on the machine's load.
@@ -80,7 +80,7 @@ def schedule(
             f"basis: expected 'torque' or 'acceleration', got {basis!r}", field="basis"
         )
     if isinstance(critical_points, str) and critical_points == "optimal":
-        from .optimal import optimal_schedule  # defers casadi (IPOPT) to the first use
+        from .optimal import optimal_schedule  # defers casadi (eq. 2 form) to the first use
 
         return optimal_schedule(
             trajectory, basis=basis, params=params, cycle_time=cycle_time, wrench=wrench,

@@ -22,6 +22,12 @@ from pmc_core.topp.cycle_time import minimum_cycle_time
 INDEPENDENT_RTOL = 1e-3
 #: TOPP-RA's bound is computed on its own grid: allow it this much above a true re-timing.
 BOUND_SLACK = 0.02
+#: The same, tighter, for the default grid (1000 points): the bound moves by less than 1e-3
+#: between 1000 and 8000 gridpoints on the Adept cycle, and a C_t is measured at its samples
+#: only (its peak between samples is not seen): no C_t may come below it by more.
+BOUND_GRID_RTOL = 2e-3
+#: The issue's target for the optimal C_t without a jerk cap: within 1 % of the bound.
+FREE_TARGET = 1.01
 
 
 @pytest.fixture(scope="module")
@@ -76,7 +82,7 @@ def test_closed_form_torque_is_the_inverse_dynamics_of_schedule(cycle):
 # --------------------------------------------------------------------------- optimal C_t
 
 
-@pytest.mark.parametrize("name, ratio, cap", [("free", 1.10, None), ("capped", 1.25, 2.0)])
+@pytest.mark.parametrize("name, ratio, cap", [("free", FREE_TARGET, None), ("capped", 1.06, 2.0)])
 def test_optimal_peak_against_the_bound_and_an_independent_evaluation(
     request, cycle, bound, name, ratio, cap
 ):
@@ -97,6 +103,30 @@ def test_optimal_peak_against_the_bound_and_an_independent_evaluation(
         assert jerk_ind <= cap * jerk0 * (1.0 + INDEPENDENT_RTOL)
     info = res.optimizer
     assert 0 < info.iterations <= info.max_iterations  # the budget bounds the solve
+
+
+@pytest.mark.parametrize("frequency", [1.0, 4.0])
+def test_free_optimum_is_at_the_bound_within_the_target(frequency):
+    # the bound is the convex program's lowest peak over every re-timing of the path
+    # (pmc_core.topp), a method independent of the C_t's: the optimum cannot beat it beyond
+    # the grids' tolerance, and it comes within FREE_TARGET of it
+    tr = adept_cycle(frequency)
+    bound = compare_toppra(tr).methods["min_peak_bound"].value
+    res = optimal_schedule(tr)
+    assert res.status == "optimal", res.message
+    peak, _ = independent(res, tr.poses)
+    assert (1.0 - BOUND_GRID_RTOL) * bound <= peak <= FREE_TARGET * bound
+
+
+def test_jerk_cap_holds_on_the_rebuilt_trajectory_at_4_hz():
+    tr = adept_cycle(4.0)
+    res = optimal_schedule(tr, max_jerk_ratio=2.0)
+    assert res.status == "optimal", res.message
+    peak, jerk = independent(res, tr.poses)
+    jerk0 = float(np.abs(tr.joints.psi_dddot).max())
+    assert jerk <= 2.0 * jerk0 * (1.0 + INDEPENDENT_RTOL)
+    assert res.optimizer.jerk_ratio <= 2.0 * (1.0 + 1e-4)  # the cap as the model measures it
+    assert peak < float(np.abs(schedule(tr).torque_scheduled).max())
 
 
 def test_the_jerk_cap_costs_peak_torque(free, capped):

@@ -1,0 +1,186 @@
+"""The spline form's minimax rows, sample by sample, for a structured interior-point solve.
+
+Every row of the optimal C_t's NLP (:mod:`pmc_core.scheduling.optimal`) at sample ``k``, the
+torque (or acceleration) of a motor, its jerk, the floor of ``s1``, depends on the spline's
+coefficients ``w`` only through the time map's derivatives at that sample,
+``u_k = (s1_k, s2_k, s3_k) = (M1 w, M2 w, M3 w)_k``: ``M_n = D_n B dt`` are the banded linear
+maps of :class:`~pmc_core.scheduling.timemap.TimeMap` composed with the spline's design
+matrix. The Jacobian of the rows is ``(dc/du) M``, and the Hessian of any weighted sum of
+rows is ``sum_k M_k' Phi_k M_k`` with ``Phi_k`` a 3 x 3 matrix per sample.
+
+Each row is moreover linear in fixed per-motor data with per-sample coefficients: the torque
+``y = a (-s2/s1^3) + b/s1^2 + c + f/s1`` in ``(a, b, c, f)``, the jerk in the original
+``(psi_dot, psi_ddot, psi_dddot)`` (:class:`RowFamily`). So the values, the products with
+the Jacobian and the blocks ``Phi`` are a few contractions over the samples: a Newton step
+of the whole NLP, every sample and motor included, costs a few vectorised passes and one
+dense solve of the size of ``w`` (:mod:`pmc_core.scheduling.ipm`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import sparse
+
+from .timemap import TimeMap
+
+Array = NDArray[np.float64]
+U = tuple[Array, Array, Array]
+Coefficients = tuple[Array, Array, Array]
+
+__all__ = ["PAIRS", "RowFamily", "SplineRows", "jerk_coefficients", "torque_coefficients"]
+
+#: The (a, b) entries of the symmetric 3 x 3 blocks ``Phi``, in the order of their stacking.
+PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+
+
+def torque_coefficients(u: U) -> Coefficients:
+    """Per-sample coefficients of ``y = a (-s2/s1^3) + b/s1^2 + c + f/s1`` on ``(a, b, c, f)``:
+    the value (4, N), the gradient in ``u`` (3, 4, N) and the Hessian (6, 4, N, by
+    :data:`PAIRS`)."""
+    i1 = 1.0 / u[0]
+    s2 = u[1]
+    i2 = i1 * i1
+    i3 = i2 * i1
+    i4 = i2 * i2
+    one, zero = np.ones_like(i1), np.zeros_like(i1)
+    value = np.stack((-s2 * i3, i2, one, i1))
+    grad = np.zeros((3, 4, i1.size))
+    grad[0] = (3.0 * s2 * i4, -2.0 * i3, zero, -i2)
+    grad[1, 0] = -i3
+    hess = np.zeros((6, 4, i1.size))
+    hess[0] = (-12.0 * s2 * i4 * i1, 6.0 * i4, zero, 2.0 * i3)
+    hess[1, 0] = 3.0 * i4
+    return value, grad, hess
+
+
+def jerk_coefficients(u: U) -> Coefficients:
+    """Per-sample coefficients of the motor jerk
+    ``P3/s1^3 - 3 P2 s2/s1^4 - P1 s3/s1^4 + 3 P1 s2^2/s1^5`` on the original
+    ``(P1, P2, P3) = (psi_dot, psi_ddot, psi_dddot)`` (the chain rule of
+    :func:`pmc_core.scheduling.retime_profiles`), as :func:`torque_coefficients`."""
+    i1 = 1.0 / u[0]
+    s2, s3 = u[1], u[2]
+    i3 = i1 * i1 * i1
+    i4 = i3 * i1
+    i5 = i4 * i1
+    i6 = i5 * i1
+    zero = np.zeros_like(i1)
+    value = np.stack((-s3 * i4 + 3.0 * s2 * s2 * i5, -3.0 * s2 * i4, i3))
+    grad = np.stack((
+        (4.0 * s3 * i5 - 15.0 * s2 * s2 * i6, 12.0 * s2 * i5, -3.0 * i4),
+        (6.0 * s2 * i5, -3.0 * i4, zero),
+        (-i4, zero, zero),
+    ))  # fmt: skip
+    hess = np.zeros((6, 3, i1.size))
+    hess[0] = (-20.0 * s3 * i6 + 90.0 * s2 * s2 * i6 * i1, -60.0 * s2 * i6, 12.0 * i5)
+    hess[1, :2] = (-30.0 * s2 * i6, 12.0 * i5)
+    hess[2, 0] = 4.0 * i5
+    hess[3, 0] = 6.0 * i5
+    return value, grad, hess
+
+
+class RowFamily:
+    """Rows (N, 4) linear in the per-motor ``data`` (C, N, 4) with per-sample coefficients
+    ``coefficients(u)`` (value (C, N), gradient (3, C, N), Hessian (6, C, N))."""
+
+    def __init__(self, data: Array, coefficients: Callable[[U], Coefficients]):
+        self.data = data
+        self.coefficients = coefficients
+        # the products of the data per motor, summed in :meth:`blocks` with the row weights
+        self._square: Array = np.einsum("ckm,dkm->cdkm", data, data)
+
+    def value(self, coef: Coefficients) -> Array:
+        """The rows (N, 4)."""
+        return np.einsum("ck,ckm->km", coef[0], self.data)
+
+    def along(self, coef: Coefficients, du: Array) -> Array:
+        """The rows' change (N, 4) along ``du`` (3, N), to first order."""
+        return np.einsum("ck,ckm->km", np.einsum("ack,ak->ck", coef[1], du), self.data)
+
+    def gradient_sums(self, coef: Coefficients, v: Array) -> Array:
+        """``sum_m v_km d(row_km)/du_a`` (3, N) for row weights ``v`` (N, 4)."""
+        return np.einsum("ack,ck->ak", coef[1], np.einsum("km,ckm->ck", v, self.data))
+
+    def blocks(self, coef: Coefficients, d: Array, lam: Array) -> Array:
+        """``Phi`` (6, N, by :data:`PAIRS`): ``sum_m d g_a g_b + lam h_ab`` per sample for
+        weights ``d`` and multipliers ``lam`` (N, 4), ``g``, ``h`` the rows' gradient and
+        Hessian in ``u``."""
+        sq = np.einsum("cdkm,km->cdk", self._square, d)
+        full = np.einsum("ack,bdk,cdk->abk", coef[1], coef[1], sq)
+        a, b = zip(*PAIRS, strict=True)
+        curv = np.einsum("pck,ck->pk", coef[2], np.einsum("km,ckm->ck", lam, self.data))
+        return full[list(a), list(b)] + curv
+
+
+class SplineRows:
+    """The maps ``w -> u_k`` of a spline form and the lifting of per-sample blocks.
+
+    Parameters
+    ----------
+    times : ndarray, shape (N,)
+        The original grid.
+    design : ndarray, shape (N-1, K)
+        The spline's design matrix at the steps' start times: ``C = design @ w``.
+    """
+
+    def __init__(self, times: Array, design: Array):
+        dt = np.diff(times)
+        steps = sparse.csr_matrix(design * dt[:, None])
+        self.M = [sparse.csr_matrix(D @ steps) for D in TimeMap(times).D]
+        self.MT = [m.T.tocsr() for m in self.M]
+        self.n, self.K = self.M[0].shape
+        self.cycle = dt @ design  # sum_k C_k dt_k = cycle @ w
+        self._lift = self._lifting()
+
+    def u(self, w: Array) -> Array:
+        """``(s1, s2, s3)`` (3, N) at the coefficients ``w``."""
+        return np.stack([m @ w for m in self.M])
+
+    def pull(self, v: Array) -> Array:
+        """``sum_a M_a' v_a`` (K,) for per-sample derivatives ``v`` (3, N) in ``u``."""
+        return self.MT[0] @ v[0] + self.MT[1] @ v[1] + self.MT[2] @ v[2]
+
+    def lift(self, phi: Array) -> Array:
+        """``sum_k M_k' Phi_k M_k`` (K, K) for the symmetric per-sample blocks ``phi``
+        (6, N, by :data:`PAIRS`)."""
+        return np.asarray(self._lift @ phi.ravel()).reshape(self.K, self.K)
+
+    def _lifting(self) -> sparse.csr_matrix:
+        """The sparse (K^2, 6 N) map of :meth:`lift`: column ``(pair, k)`` holds
+        ``vec(M_a[k]' M_b[k] + M_b[k]' M_a[k])`` (one term for ``a = b``)."""
+        n, K = self.n, self.K
+        union = (abs(self.M[0]) + abs(self.M[1]) + abs(self.M[2])).tocsr()  # a band per row
+        union.sort_indices()
+        counts = np.diff(union.indptr)
+        width = int(counts.max())
+        rows = np.repeat(np.arange(n), counts)
+        slot = np.arange(rows.size) - union.indptr[rows]
+        key = rows * K + union.indices
+        idx = np.full((n, width), -1)
+        idx[rows, slot] = union.indices
+        vals = []
+        for m in self.M:
+            c = m.tocoo()
+            v = np.zeros((n, width))
+            pos = np.searchsorted(key, c.row * K + c.col)
+            v[rows[pos], slot[pos]] = c.data
+            vals.append(v)
+        p, q = (g.ravel() for g in np.meshgrid(np.arange(width), np.arange(width), indexing="ij"))
+        ip, iq = idx[:, p], idx[:, q]  # (n, width^2)
+        ok = (ip >= 0) & (iq >= 0)
+        k = np.broadcast_to(np.arange(n)[:, None], ip.shape)
+        r_all, c_all, v_all = [], [], []
+        for i, (a, b) in enumerate(PAIRS):
+            va = vals[a][:, p] * vals[b][:, q]
+            if a != b:
+                va = va + vals[b][:, p] * vals[a][:, q]
+            r_all.append((ip * K + iq)[ok])
+            c_all.append((i * n + k)[ok])
+            v_all.append(va[ok])
+        return sparse.csr_matrix(
+            (np.concatenate(v_all), (np.concatenate(r_all), np.concatenate(c_all))),
+            shape=(K * K, len(PAIRS) * n),
+        )
