@@ -63,7 +63,7 @@ AUTO_GAIN_TORQUE = 0.35
 #: Iteration budget of one optimal C_t solve: the interior point's Newton steps (spline form)
 #: or IPOPT's ``max_iter`` (eq. 2 form). The solve stops on it, never on the wall clock, so
 #: an answer does not depend on the machine's load. The spline form converges on the Adept
-#: cycle in 28-36 steps at 1-4 Hz, free or with a jerk cap (bench/bench_optimal.py); 200
+#: cycle in 24-29 steps at 1-4 Hz, free or with a jerk cap (bench/bench_optimal.py); 200
 #: leaves more than 5 times that.
 DEFAULT_MAX_ITERATIONS = 200
 #: Largest accepted ``max_iterations`` (of the optimal C_t and of the minimum cycle time).

@@ -28,6 +28,7 @@ IPOPT's ``max_iter``), never on the clock; the status strings are IPOPT's.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,8 +50,11 @@ __all__ = [
     "solve_ipm",
 ]
 
-#: Stopping tolerance on the scaled KKT error (IPOPT's default ``tol``).
-IPM_TOL = 1e-8
+#: Stopping tolerance on the scaled KKT error. The barrier parameter ends at a tenth of it and
+#: every row (about 17 000 at 1001 samples with a jerk cap) keeps ``s lam = mu``, so the gap
+#: in ``Z`` is at most ``m mu``: 1e-7 moved the Adept cycle's peaks by less than 1e-5 from
+#: IPOPT's 1e-8, in 15 % fewer steps (1e-6: 2e-4, 38 %).
+IPM_TOL = 1e-7
 #: ``rho``: the price of the jerk cap's violation ``V`` (jerk ratio) in units of ``Z``.
 JERK_PENALTY = 100.0
 #: The barrier parameter's decrease ``mu <- max(tol/10, min(KAPPA_MU mu, mu^THETA_MU))`` once
@@ -121,22 +125,23 @@ class Rows:
             self.families.append((p.jerk, "jp", "jm", self.K + 1))
 
     def part(self, v: Array, key: str) -> Array:
-        """The part of a row vector ``v`` of one group, (N, 4) for the motor rows."""
+        """The part of a row vector ``v`` of one group, (4, N) for the motor rows."""
         out = v[self.sl[key]]
-        return out.reshape(-1, 4) if key in _MOTOR_ROWS else out
+        return out.reshape(4, -1) if key in _MOTOR_ROWS else out
 
-    def coefficients(self, x: Array) -> list[Coefficients]:
+    def coefficients(self, x: Array, derivatives: bool = True) -> list[Coefficients]:
         """The per-sample coefficients of the torque (and jerk) rows at ``x``."""
         u = self.p.rows.u(x[: self.K])
-        return [fam.coefficients((u[0], u[1], u[2])) for fam, *_ in self.families]
+        return [fam.coefficients(u, derivatives) for fam, *_ in self.families]
 
     def values(self, x: Array) -> tuple[Array, list[Array]]:
-        """``(c, [y, j])`` at ``x``: the rows and the torque (and jerk) values (N, 4)."""
+        """``(c, [y, j])`` at ``x``: the rows and the torque (and jerk) values (4, N)."""
         p, K = self.p, self.K
         w = x[:K]
         c = np.empty(self.m)
         signals = []
-        for (fam, plus, minus, col), coef in zip(self.families, self.coefficients(x), strict=True):
+        coefs = self.coefficients(x, derivatives=False)
+        for (fam, plus, minus, col), coef in zip(self.families, coefs, strict=True):
             y = fam.value(coef)
             bound = x[col] + (p.cap if col > K and p.cap is not None else 0.0)
             c[self.sl[plus]] = (y - bound).ravel()
@@ -227,26 +232,29 @@ def _max_step(v: Array, dv: Array, tau: float) -> float:
     return float(min(1.0, tau * np.min(-v[neg] / dv[neg])))
 
 
-def _newton(Q: Array, e: Array, rhs: Array, r_e: float, K: int, delta: float
-            ) -> tuple[Array, float, float]:  # fmt: skip
-    """Solve ``[[Q + delta_w I_w, e], [e', 0]] (dx, d_eta) = (rhs, -r_e)`` with ``delta_w``
-    the first of IPOPT's trial regularisations (from ``delta``, the last one) that makes the
-    matrix positive definite; returns ``(dx, d_eta, delta_w)``."""
+def _factor(Q: Array, K: int, delta: float) -> tuple[Any, float]:
+    """Cholesky of ``Q + delta_w I_w`` with ``delta_w`` the first of IPOPT's trial
+    regularisations (from ``delta``, the last one) that makes it positive definite."""
     trial = 0.0
     first = max(delta / 3.0, 1e-20) if delta > 0 else 1e-4
     while True:
         A = Q.copy()
         A[np.arange(K), np.arange(K)] += trial
         try:
-            factor = cho_factor(A)
-            break
+            return cho_factor(A, check_finite=False), trial
         except LinAlgError:
             trial = first if trial == 0.0 else trial * (8.0 if delta > 0 else 100.0)
             if trial > 1e40:
                 raise
-    qr, qe = cho_solve(factor, rhs), cho_solve(factor, e)
+
+
+def _solve(factor: Any, e: Array, rhs: Array, r_e: float) -> tuple[Array, float]:
+    """``(dx, d_eta)`` of ``[[Q, e], [e', 0]] (dx, d_eta) = (rhs, -r_e)`` by the factor of
+    ``Q`` and the Schur complement of the one bordering row."""
+    qr = cho_solve(factor, rhs, check_finite=False)
+    qe = cho_solve(factor, e, check_finite=False)
     d_eta = (e @ qr + r_e) / (e @ qe)
-    return qr - d_eta * qe, float(d_eta), trial
+    return qr - d_eta * qe, float(d_eta)
 
 
 def _kkt_error(r_d: Array, r_e: float, comp: Array, lam: Array) -> float:
@@ -310,15 +318,15 @@ def solve_ipm(p: IpmProblem, w0: Array, max_iterations: int, tol: float = IPM_TO
             break
         it += 1
         D = lam / s
-        Q = R.normal_matrix(D, lam, d)
-        rhs = -grad - eta * e - R.jac_t(mu / s, d)
-        dx, d_eta, delta = _newton(Q, e, rhs, r_e, K, delta)
+        factor, delta = _factor(R.normal_matrix(D, lam, d), K, delta)
+        jmu = R.jac_t(mu / s, d)  # the barrier's gradient, less grad
+        dx, d_eta = _solve(factor, e, -grad - eta * e - jmu, r_e)
         ds = -R.jac(dx, d)  # the rows' slacks -c, linearised
         dlam = (mu - s * lam) / s - D * ds
         tau = max(TAU_MIN, 1.0 - mu)
         alpha, a_d = _max_step(s, ds, tau), _max_step(lam, dlam, tau)
         phi0 = float(grad @ x) - mu * float(np.log(s).sum())
-        slope = float((grad - R.jac_t(mu / s, d)) @ dx)
+        slope = float((grad - jmu) @ dx)
         for _ in range(MAX_BACKTRACKS):
             xt = x + alpha * dx
             ct, st_signals = R.values(xt)

@@ -27,26 +27,28 @@ from scipy import sparse
 from .timemap import TimeMap
 
 Array = NDArray[np.float64]
-U = tuple[Array, Array, Array]
 Coefficients = tuple[Array, Array, Array]
 
 __all__ = ["PAIRS", "RowFamily", "SplineRows", "jerk_coefficients", "torque_coefficients"]
 
 #: The (a, b) entries of the symmetric 3 x 3 blocks ``Phi``, in the order of their stacking.
 PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+_EMPTY = np.zeros(0)
 
 
-def torque_coefficients(u: U) -> Coefficients:
-    """Per-sample coefficients of ``y = a (-s2/s1^3) + b/s1^2 + c + f/s1`` on ``(a, b, c, f)``:
-    the value (4, N), the gradient in ``u`` (3, 4, N) and the Hessian (6, 4, N, by
-    :data:`PAIRS`)."""
+def torque_coefficients(u: Array, derivatives: bool = True) -> Coefficients:
+    """Per-sample coefficients of ``y = a (-s2/s1^3) + b/s1^2 + c + f/s1`` on ``(a, b, c, f)``
+    at ``u = (s1, s2, s3)`` (3, N): the value (4, N), the gradient in ``u`` (3, 4, N) and the
+    Hessian (6, 4, N, by :data:`PAIRS`); the last two empty without ``derivatives``."""
     i1 = 1.0 / u[0]
     s2 = u[1]
     i2 = i1 * i1
     i3 = i2 * i1
-    i4 = i2 * i2
     one, zero = np.ones_like(i1), np.zeros_like(i1)
     value = np.stack((-s2 * i3, i2, one, i1))
+    if not derivatives:
+        return value, _EMPTY, _EMPTY
+    i4 = i2 * i2
     grad = np.zeros((3, 4, i1.size))
     grad[0] = (3.0 * s2 * i4, -2.0 * i3, zero, -i2)
     grad[1, 0] = -i3
@@ -56,7 +58,7 @@ def torque_coefficients(u: U) -> Coefficients:
     return value, grad, hess
 
 
-def jerk_coefficients(u: U) -> Coefficients:
+def jerk_coefficients(u: Array, derivatives: bool = True) -> Coefficients:
     """Per-sample coefficients of the motor jerk
     ``P3/s1^3 - 3 P2 s2/s1^4 - P1 s3/s1^4 + 3 P1 s2^2/s1^5`` on the original
     ``(P1, P2, P3) = (psi_dot, psi_ddot, psi_dddot)`` (the chain rule of
@@ -66,9 +68,11 @@ def jerk_coefficients(u: U) -> Coefficients:
     i3 = i1 * i1 * i1
     i4 = i3 * i1
     i5 = i4 * i1
+    value = np.stack((-s3 * i4 + 3.0 * s2 * s2 * i5, -3.0 * s2 * i4, i3))
+    if not derivatives:
+        return value, _EMPTY, _EMPTY
     i6 = i5 * i1
     zero = np.zeros_like(i1)
-    value = np.stack((-s3 * i4 + 3.0 * s2 * s2 * i5, -3.0 * s2 * i4, i3))
     grad = np.stack((
         (4.0 * s3 * i5 - 15.0 * s2 * s2 * i6, 12.0 * s2 * i5, -3.0 * i4),
         (6.0 * s2 * i5, -3.0 * i4, zero),
@@ -83,35 +87,37 @@ def jerk_coefficients(u: U) -> Coefficients:
 
 
 class RowFamily:
-    """Rows (N, 4) linear in the per-motor ``data`` (C, N, 4) with per-sample coefficients
-    ``coefficients(u)`` (value (C, N), gradient (3, C, N), Hessian (6, C, N))."""
+    """Rows linear in per-motor ``data`` (C, N, 4) with per-sample coefficients
+    ``coefficients(u)`` (value (C, N), gradient (3, C, N), Hessian (6, C, N)). Rows and row
+    weights are motor-major, (4, N): the contractions then run along the samples."""
 
-    def __init__(self, data: Array, coefficients: Callable[[U], Coefficients]):
-        self.data = data
+    def __init__(self, data: Array, coefficients: Callable[[Array, bool], Coefficients]):
+        self.data = np.ascontiguousarray(np.swapaxes(data, 1, 2))  # (C, 4, N)
         self.coefficients = coefficients
         # the products of the data per motor, summed in :meth:`blocks` with the row weights
-        self._square: Array = np.einsum("ckm,dkm->cdkm", data, data)
+        self._square: Array = np.einsum("cmk,dmk->cdmk", self.data, self.data)
 
     def value(self, coef: Coefficients) -> Array:
-        """The rows (N, 4)."""
-        return np.einsum("ck,ckm->km", coef[0], self.data)
+        """The rows (4, N)."""
+        return np.einsum("ck,cmk->mk", coef[0], self.data)
 
     def along(self, coef: Coefficients, du: Array) -> Array:
-        """The rows' change (N, 4) along ``du`` (3, N), to first order."""
-        return np.einsum("ck,ckm->km", np.einsum("ack,ak->ck", coef[1], du), self.data)
+        """The rows' change (4, N) along ``du`` (3, N), to first order."""
+        return np.einsum("ck,cmk->mk", np.einsum("ack,ak->ck", coef[1], du), self.data)
 
     def gradient_sums(self, coef: Coefficients, v: Array) -> Array:
-        """``sum_m v_km d(row_km)/du_a`` (3, N) for row weights ``v`` (N, 4)."""
-        return np.einsum("ack,ck->ak", coef[1], np.einsum("km,ckm->ck", v, self.data))
+        """``sum_m v_mk d(row_mk)/du_a`` (3, N) for row weights ``v`` (4, N)."""
+        return np.einsum("ack,ck->ak", coef[1], np.einsum("mk,cmk->ck", v, self.data))
 
     def blocks(self, coef: Coefficients, d: Array, lam: Array) -> Array:
         """``Phi`` (6, N, by :data:`PAIRS`): ``sum_m d g_a g_b + lam h_ab`` per sample for
-        weights ``d`` and multipliers ``lam`` (N, 4), ``g``, ``h`` the rows' gradient and
+        weights ``d`` and multipliers ``lam`` (4, N), ``g``, ``h`` the rows' gradient and
         Hessian in ``u``."""
-        sq = np.einsum("cdkm,km->cdk", self._square, d)
-        full = np.einsum("ack,bdk,cdk->abk", coef[1], coef[1], sq)
+        sq = np.einsum("cdmk,mk->cdk", self._square, d)
+        half = np.einsum("ack,cdk->adk", coef[1], sq)
+        full = np.einsum("adk,bdk->abk", half, coef[1])
         a, b = zip(*PAIRS, strict=True)
-        curv = np.einsum("pck,ck->pk", coef[2], np.einsum("km,ckm->ck", lam, self.data))
+        curv = np.einsum("pck,ck->pk", coef[2], np.einsum("mk,cmk->ck", lam, self.data))
         return full[list(a), list(b)] + curv
 
 
@@ -130,36 +136,38 @@ class SplineRows:
         dt = np.diff(times)
         steps = sparse.csr_matrix(design * dt[:, None])
         self.M = [sparse.csr_matrix(D @ steps) for D in TimeMap(times).D]
-        self.MT = [m.T.tocsr() for m in self.M]
         self.n, self.K = self.M[0].shape
+        self._stacked = sparse.vstack(self.M, format="csr")  # (3 N, K): one product for u
+        self._stacked_t = self._stacked.T.tocsr()
         self.cycle = dt @ design  # sum_k C_k dt_k = cycle @ w
-        self._lift = self._lifting()
+        self._lift_t = self._lifting_t()
 
     def u(self, w: Array) -> Array:
         """``(s1, s2, s3)`` (3, N) at the coefficients ``w``."""
-        return np.stack([m @ w for m in self.M])
+        return np.asarray(self._stacked @ w).reshape(3, self.n)
 
     def pull(self, v: Array) -> Array:
         """``sum_a M_a' v_a`` (K,) for per-sample derivatives ``v`` (3, N) in ``u``."""
-        return self.MT[0] @ v[0] + self.MT[1] @ v[1] + self.MT[2] @ v[2]
+        return np.asarray(self._stacked_t @ v.ravel())
 
     def lift(self, phi: Array) -> Array:
         """``sum_k M_k' Phi_k M_k`` (K, K) for the symmetric per-sample blocks ``phi``
         (6, N, by :data:`PAIRS`)."""
-        return np.asarray(self._lift @ phi.ravel()).reshape(self.K, self.K)
+        return np.asarray(self._lift_t.T @ phi.ravel()).reshape(self.K, self.K)
 
-    def _lifting(self) -> sparse.csr_matrix:
-        """The sparse (K^2, 6 N) map of :meth:`lift`: column ``(pair, k)`` holds
-        ``vec(M_a[k]' M_b[k] + M_b[k]' M_a[k])`` (one term for ``a = b``)."""
+    def _lifting_t(self) -> sparse.csr_matrix:
+        """The transpose (6 N, K^2) of the map of :meth:`lift`: row ``(pair, k)`` holds
+        ``vec(M_a[k]' M_b[k] + M_b[k]' M_a[k])`` (one term for ``a = b``), ``width^2``
+        entries per row (``width`` the band of a stencil's steps; padding is zero)."""
         n, K = self.n, self.K
-        union = (abs(self.M[0]) + abs(self.M[1]) + abs(self.M[2])).tocsr()  # a band per row
+        union = (abs(self.M[0]) + abs(self.M[1]) + abs(self.M[2])).tocsr()
         union.sort_indices()
         counts = np.diff(union.indptr)
         width = int(counts.max())
         rows = np.repeat(np.arange(n), counts)
         slot = np.arange(rows.size) - union.indptr[rows]
         key = rows * K + union.indices
-        idx = np.full((n, width), -1)
+        idx = np.zeros((n, width), dtype=np.int64)
         idx[rows, slot] = union.indices
         vals = []
         for m in self.M:
@@ -169,18 +177,11 @@ class SplineRows:
             v[rows[pos], slot[pos]] = c.data
             vals.append(v)
         p, q = (g.ravel() for g in np.meshgrid(np.arange(width), np.arange(width), indexing="ij"))
-        ip, iq = idx[:, p], idx[:, q]  # (n, width^2)
-        ok = (ip >= 0) & (iq >= 0)
-        k = np.broadcast_to(np.arange(n)[:, None], ip.shape)
-        r_all, c_all, v_all = [], [], []
+        cols = np.tile((idx[:, p] * K + idx[:, q]).ravel(), len(PAIRS))
+        data = np.empty((len(PAIRS), n, width * width))
         for i, (a, b) in enumerate(PAIRS):
-            va = vals[a][:, p] * vals[b][:, q]
+            data[i] = vals[a][:, p] * vals[b][:, q]
             if a != b:
-                va = va + vals[b][:, p] * vals[a][:, q]
-            r_all.append((ip * K + iq)[ok])
-            c_all.append((i * n + k)[ok])
-            v_all.append(va[ok])
-        return sparse.csr_matrix(
-            (np.concatenate(v_all), (np.concatenate(r_all), np.concatenate(c_all))),
-            shape=(K * K, len(PAIRS) * n),
-        )
+                data[i] += vals[b][:, p] * vals[a][:, q]
+        indptr = np.arange(0, len(PAIRS) * n * width * width + 1, width * width)
+        return sparse.csr_matrix((data.ravel(), cols, indptr), shape=(len(PAIRS) * n, K * K))

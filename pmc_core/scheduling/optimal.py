@@ -60,6 +60,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
+from scipy.linalg import cho_factor, cho_solve
 
 from ..defaults import CT_MIN, DEFAULT_MAX_ITERATIONS, MAX_ITERATIONS_LIMIT, OPTIMAL_KNOTS
 from ..errors import SchedulingError
@@ -292,7 +293,9 @@ def _solve_spline(
     "ipm", the form's fields of OptimizerInfo)``."""
     dt = np.diff(t)
     Bm = spline_basis(t[:-1] - t[0], T, knots)
-    w0 = np.clip(np.linalg.lstsq(Bm, auto_ct, rcond=None)[0], lo, hi)
+    # the least-squares fit by its normal equations: the design is banded and full rank
+    w0 = cho_solve(cho_factor(Bm.T @ Bm, check_finite=False), Bm.T @ auto_ct, check_finite=False)
+    w0 = np.clip(w0, lo, hi)
     w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
     torque = RowFamily(np.stack(abcf) / ref, torque_coefficients)
     jerk = None

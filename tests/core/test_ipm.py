@@ -47,13 +47,13 @@ def _point(p: IpmProblem, seed: int = 0) -> np.ndarray:
 @pytest.mark.parametrize("coefficients", [torque_coefficients, jerk_coefficients])
 def test_row_coefficients_are_the_derivatives_of_the_values(problem, coefficients):
     u = problem.rows.u(_point(problem)[: problem.rows.K])
-    value, grad, hess = coefficients((u[0], u[1], u[2]))
+    value, grad, hess = coefficients(u)
     for a in range(3):
         h = 1e-6 * np.abs(u[a]).mean()
         up, um = u.copy(), u.copy()
         up[a] += h
         um[a] -= h
-        cp, cm = coefficients((up[0], up[1], up[2])), coefficients((um[0], um[1], um[2]))
+        cp, cm = coefficients(up), coefficients(um)
         fd = (cp[0] - cm[0]) / (2 * h)
         np.testing.assert_allclose(grad[a], fd, rtol=1e-6, atol=1e-8 * np.abs(fd).max())
         for b in range(3):
@@ -64,9 +64,9 @@ def test_row_coefficients_are_the_derivatives_of_the_values(problem, coefficient
 
 def test_torque_rows_are_the_closed_form_torque(problem):
     u = problem.rows.u(_point(problem)[: problem.rows.K])
-    y = problem.torque.value(torque_coefficients((u[0], u[1], u[2])))
-    a, b, c, f = problem.torque.data
-    s1, s2 = u[0][:, None], u[1][:, None]
+    y = problem.torque.value(torque_coefficients(u))
+    a, b, c, f = problem.torque.data  # motor-major (4, N) each
+    s1, s2 = u[0], u[1]
     np.testing.assert_allclose(y, a * (-s2 / s1**3) + b / s1**2 + c + f / s1, rtol=1e-12)
 
 
