@@ -301,7 +301,14 @@ def _solve_spline(
     jerk = None
     if cap is not None:
         jerk = RowFamily(np.stack((J.psi_dot, J.psi_ddot, J.psi_dddot)) / jerk0, jerk_coefficients)
-    problem = IpmProblem(SplineRows(t, Bm), torque, jerk, cap, S1_MIN_FRACTION * lo, lo, hi, T)
+    rows = SplineRows(t, Bm)
+    if jerk is not None and cap is not None and cap >= 1.0:
+        # a start far above the cap leaves the elastic V large and the solve stalls (from
+        # the TOPP-RA bound's time map, jerk ~250 x: 300 steps); the unscheduled timing
+        # (w = 1) has a jerk ratio of exactly 1
+        if float(np.abs(jerk.value(jerk.coefficients(rows.u(w0), False))).max()) > cap:
+            w0 = np.ones(knots)
+    problem = IpmProblem(rows, torque, jerk, cap, S1_MIN_FRACTION * lo, lo, hi, T)
     res = solve_ipm(problem, w0, max_iterations)
     fields = {"coefficients": res.w.tolist(),
               "knots": np.linspace(0.0, 1.0, knots - SPLINE_DEGREE + 1).tolist(),

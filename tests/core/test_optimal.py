@@ -129,6 +129,17 @@ def test_jerk_cap_holds_on_the_rebuilt_trajectory_at_4_hz():
     assert peak < float(np.abs(schedule(tr).torque_scheduled).max())
 
 
+def test_a_cap_the_automatic_schedule_breaks_is_met(cycle):
+    # the automatic C_t raises the peak jerk 3 % at 1 Hz: above a cap of 1, so the solve
+    # starts from the unscheduled timing (jerk ratio 1) instead of a start that breaks it
+    res = optimal_schedule(cycle, max_jerk_ratio=1.0)
+    assert res.optimizer.auto_jerk_ratio > 1.0
+    assert res.status == "optimal", res.message
+    _, jerk = independent(res, cycle.poses)
+    assert jerk <= float(np.abs(cycle.joints.psi_dddot).max()) * (1.0 + INDEPENDENT_RTOL)
+    assert res.peaks["torque"].scheduled.max() < schedule(cycle).peaks["torque"].scheduled.max()
+
+
 def test_the_jerk_cap_costs_peak_torque(free, capped):
     assert capped.peaks["torque"].scheduled.max() >= free.peaks["torque"].scheduled.max()
 
