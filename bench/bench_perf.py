@@ -138,8 +138,8 @@ def optimal_rows() -> list[Row]:
         tr = adept_cycle(f)
         bound = compare_toppra(tr).methods["min_peak_bound"].value
         t_auto, _ = best(lambda tr=tr: schedule(tr), 5)
-        for cap, target in ((None, "<= 1.01 in <= 200 ms"), (2.0, "<= 1.04 in <= 400 ms")):
-            t, res = best(lambda tr=tr, cap=cap: optimal_schedule(tr, max_jerk_ratio=cap), 1)
+        for cap, target in ((None, "<= 1.01, <= 100x"), (2.0, "<= 1.04, <= 100x")):
+            t, res = best(lambda tr=tr, cap=cap: optimal_schedule(tr, max_jerk_ratio=cap), 3)
             pk = float(np.abs(motor_torques(PoseTrajectory(res.times, tr.poses))).max())
             rows.append(
                 Row(f"optimal C_t {f:g} Hz, {'free' if cap is None else 'jerk 2'}", 1e3 * t,
