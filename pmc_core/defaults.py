@@ -18,6 +18,7 @@ __all__ = [
     "MAX_ITERATIONS_LIMIT",
     "DEFAULT_KNOTS",
     "OPTIMAL_KNOTS",
+    "OPTIMAL_SAMPLES_PER_SPAN",
     "CT_MIN",
     "CYCLE_TIME_MAX_ITERATIONS",
     "DEFAULT_GRIDPOINTS",
@@ -74,6 +75,9 @@ MAX_ITERATIONS_LIMIT = 3000
 #: jerk of the chain rule (the cap's model) and that of the rebuilt trajectory part by more
 #: than 0.1 % at a jerk cap of 2 (1.6 % at 120): the C_t varies too fast for the grid.
 OPTIMAL_KNOTS = 100
+#: Steps per knot span of the optimal C_t's default spline at least (100 knots: 10.3 steps
+#: per span at 1001 samples; fewer knots on coarser grids, see the note above).
+OPTIMAL_SAMPLES_PER_SPAN = 10
 #: Coefficients of the spline form of the minimum cycle time (``ct_optimal``, uniform knots).
 DEFAULT_KNOTS = 40
 #: Default lower bound on C_t: the scheduled steps stay positive (``C_t > 0``).

@@ -26,7 +26,8 @@ Two forms of ``C``:
 
 ``form="spline"`` (default)
     ``C = sum_j w_j B_j(t)``, a clamped cubic B-spline with ``knots`` coefficients on uniform
-    knots over ``[0, T]`` (:data:`~pmc_core.defaults.OPTIMAL_KNOTS` by default). ``B_j >= 0``
+    knots over ``[0, T]`` (by default :data:`~pmc_core.defaults.OPTIMAL_KNOTS`, at most one
+    knot span per :data:`~pmc_core.defaults.OPTIMAL_SAMPLES_PER_SPAN` steps). ``B_j >= 0``
     and ``sum_j B_j = 1``, so ``ct_min <= w_j <= ct_max`` bounds ``C`` everywhere (the
     convex-hull property) with simple bounds, and the cycle time is one linear equality.
     Solved by a primal-dual interior-point method on every sample and motor at once
@@ -60,9 +61,15 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
-from scipy.linalg import cho_factor, cho_solve
+from scipy.linalg import LinAlgError, cho_factor, cho_solve
 
-from ..defaults import CT_MIN, DEFAULT_MAX_ITERATIONS, MAX_ITERATIONS_LIMIT, OPTIMAL_KNOTS
+from ..defaults import (
+    CT_MIN,
+    DEFAULT_MAX_ITERATIONS,
+    MAX_ITERATIONS_LIMIT,
+    OPTIMAL_KNOTS,
+    OPTIMAL_SAMPLES_PER_SPAN,
+)
 from ..errors import SchedulingError
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
@@ -85,7 +92,7 @@ from .timemap import TimeMap
 
 Array = NDArray[np.float64]
 
-__all__ = ["IMPROVEMENT_RTOL", "JERK_RTOL", "optimal_schedule"]
+__all__ = ["IMPROVEMENT_RTOL", "JERK_RTOL", "default_knots", "optimal_schedule"]
 
 
 Form = Literal["spline", "eq2"]
@@ -106,7 +113,7 @@ _EQ2_BOUNDS = ((0.0, 1.0), (-0.95, 20.0), (0.01, 2.0))
 
 def _check_options(
     form: str,
-    knots: int,
+    knots: int | None,
     bumps: int | None,
     max_jerk_ratio: float | None,
     ct_bounds: tuple[float | None, float | None],
@@ -114,7 +121,9 @@ def _check_options(
 ) -> tuple[float, float]:
     if form not in ("spline", "eq2"):
         raise SchedulingError(f"form: expected 'spline' or 'eq2', got {form!r}", field="form")
-    if isinstance(knots, bool) or int(knots) != knots or not 4 <= knots <= 400:
+    if knots is not None and (
+        isinstance(knots, bool) or int(knots) != knots or not 4 <= knots <= 400
+    ):
         raise SchedulingError(f"knots: expected an integer in [4, 400], got {knots}", field="knots")
     if bumps is not None and (
         isinstance(bumps, bool) or int(bumps) != bumps or not 1 <= bumps <= 20
@@ -148,6 +157,14 @@ def _check_options(
     return lo, hi
 
 
+def default_knots(samples: int) -> int:
+    """Coefficients of the spline form on a grid of ``samples``: :data:`OPTIMAL_KNOTS`, fewer
+    where a knot span would hold under :data:`OPTIMAL_SAMPLES_PER_SPAN` steps (the C_t then
+    varies faster than the grid resolves), at least 4."""
+    spans = (samples - 1) // OPTIMAL_SAMPLES_PER_SPAN
+    return int(max(4, min(OPTIMAL_KNOTS, spans + SPLINE_DEGREE)))
+
+
 def _eq2_start(points: list[tuple[float, float, float]], bumps: int | None) -> Array:
     """Warm start of the eq. 2 form: the automatic points (largest A first), padded with flat
     bumps spread over the cycle when more are asked for."""
@@ -167,7 +184,7 @@ def optimal_schedule(
     wrench: ArrayLike | None = None,
     gain: float | None = None,
     form: Form = "spline",
-    knots: int = OPTIMAL_KNOTS,
+    knots: int | None = None,
     bumps: int | None = None,
     max_jerk_ratio: float | None = None,
     ct_bounds: tuple[float | None, float | None] = (None, None),
@@ -182,9 +199,9 @@ def optimal_schedule(
         torque, or motor acceleration) and ``gain`` that of the automatic warm start.
     form : {"spline", "eq2"}
         The family of ``C_t`` (module doc).
-    knots : int
-        Coefficients of the spline form, 4-400 (default
-        :data:`~pmc_core.defaults.OPTIMAL_KNOTS`).
+    knots : int, optional
+        Coefficients of the spline form, 4-400; default :func:`default_knots` of the grid
+        (:data:`~pmc_core.defaults.OPTIMAL_KNOTS` on 1001 samples).
     bumps : int, optional
         Critical points of the eq. 2 form; default: as many as the automatic rule finds.
     max_jerk_ratio : float, optional
@@ -227,7 +244,8 @@ def optimal_schedule(
     cap = max_jerk_ratio if max_jerk_ratio is not None and jerk0 > 0 else None
     abcf = retiming_coefficients(base, P, wrench, basis)
     if form == "spline":
-        solved = _solve_spline(t, T, knots, lo, hi, auto.ct, abcf, ref, J, jerk0, cap,
+        k = default_knots(t.size) if knots is None else int(knots)
+        solved = _solve_spline(t, T, k, lo, hi, auto.ct, abcf, ref, J, jerk0, cap,
                                int(max_iterations))  # fmt: skip
     else:
         solved = _solve_eq2(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, abcf, ref,
@@ -293,8 +311,10 @@ def _solve_spline(
     "ipm", the form's fields of OptimizerInfo)``."""
     dt = np.diff(t)
     Bm = spline_basis(t[:-1] - t[0], T, knots)
-    # the least-squares fit by its normal equations: the design is banded and full rank
-    w0 = cho_solve(cho_factor(Bm.T @ Bm, check_finite=False), Bm.T @ auto_ct, check_finite=False)
+    try:  # the least-squares fit by its normal equations: the design is banded
+        w0 = cho_solve(cho_factor(Bm.T @ Bm, check_finite=False), Bm.T @ auto_ct)
+    except LinAlgError:  # more coefficients than the steps resolve: the least-norm fit
+        w0 = np.linalg.lstsq(Bm, auto_ct, rcond=None)[0]
     w0 = np.clip(w0, lo, hi)
     w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
     torque = RowFamily(np.stack(abcf) / ref, torque_coefficients)

@@ -13,7 +13,7 @@ import pytest
 from pmc_core import PoseTrajectory, SchedulingError, adept_cycle, schedule
 from pmc_core.differentiation import GridDerivative
 from pmc_core.dynamics import motor_torques, path_coefficients
-from pmc_core.scheduling.optimal import optimal_schedule
+from pmc_core.scheduling.optimal import default_knots, optimal_schedule
 from pmc_core.scheduling.timemap import TimeMap
 from pmc_core.topp import compare_toppra
 from pmc_core.topp.cycle_time import minimum_cycle_time
@@ -138,6 +138,23 @@ def test_a_cap_the_automatic_schedule_breaks_is_met(cycle):
     _, jerk = independent(res, cycle.poses)
     assert jerk <= float(np.abs(cycle.joints.psi_dddot).max()) * (1.0 + INDEPENDENT_RTOL)
     assert res.peaks["torque"].scheduled.max() < schedule(cycle).peaks["torque"].scheduled.max()
+
+
+@pytest.mark.parametrize("samples, knots", [(21, None), (101, None), (41, 60)])
+def test_short_grids_get_the_knots_they_resolve(samples, knots):
+    # 100 coefficients on 20 steps made the start's normal equations singular (a 500 of the
+    # service, found by the fuzz test): the default follows the grid, and more coefficients
+    # than steps, asked for, fall back to the least-norm start
+    tr = adept_cycle(2.0, samples=samples)
+    res = optimal_schedule(tr, knots=knots)
+    assert res.status in ("optimal", "improved", "not_improved"), res.message
+    assert len(res.optimizer.coefficients) == (default_knots(samples) if knots is None else knots)
+    assert res.cycle_time_error < 1e-12
+    assert res.peaks["torque"].scheduled.max() <= schedule(tr).peaks["torque"].scheduled.max()
+
+
+def test_default_knots_keep_ten_steps_per_span():
+    assert [default_knots(n) for n in (5, 101, 301, 1001, 4001)] == [4, 13, 33, 100, 100]
 
 
 def test_the_jerk_cap_costs_peak_torque(free, capped):
