@@ -6,7 +6,8 @@ section 6), and the shortest cycle time that keeps the motor limits.
 - :mod:`.result`: :class:`ScheduleResult` with its peaks, RMS and limit checks;
 - :mod:`.eq2`: scheduling with eq. 2's points; :mod:`.schedule`: :func:`schedule`;
 - :mod:`.optimal`: the C_t that minimises the peak (a spline by the interior point of
-  :mod:`.ipm` on the rows of :mod:`.lifted`, or eq. 2 by casadi/IPOPT; loaded on first use);
+  :mod:`.ipm` on the rows of :mod:`.lifted`, loaded on first use; eq. 2 by casadi/IPOPT in
+  :mod:`.eq2_form`, which alone loads casadi);
 - :mod:`.cycle_time`: the C_t methods of the minimum cycle time;
 - :mod:`.setpoints`: :func:`resample`, fixed-period motor setpoints of a motion (loads
   scipy.interpolate on first use); :mod:`.axis_limits`: :func:`check_axis_limits`, per-axis
@@ -22,7 +23,8 @@ from .eq2 import schedule_ct
 from .result import BASES, Basis, ScheduleResult, assemble_result, retime_profiles
 from .schedule import schedule
 
-# casadi (IPOPT) or scipy.interpolate load with these, on first access
+# the optimiser (and casadi for its eq. 2 form) or scipy.interpolate load with these, on first
+# access
 _LAZY = {
     "optimal_schedule": "optimal",
     "Setpoints": "setpoints",

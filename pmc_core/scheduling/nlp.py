@@ -1,4 +1,5 @@
-"""casadi expressions shared by the optimal C_t and the minimum cycle time.
+"""casadi expressions shared by the optimal C_t's eq. 2 form and the minimum cycle time
+(with the casadi-free helpers of :mod:`.splines`, re-exported).
 
 Take the path parameter ``s`` to be the *original* time ``t``. A re-timing ``t'(t)`` with
 ``s1 = dt'/dt``, ``s2 = d^2t'/dt^2`` at each sample has ``s_dot = 1/s1`` and
@@ -17,14 +18,17 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 from scipy import sparse
-from scipy.interpolate import BSpline
 
-from ..dynamics import path_coefficients
-from ..params import PMCParameters
-from ..trajectory import PoseTrajectory
-from .result import Basis
+from .splines import (
+    IPOPT_BUDGET,
+    IPOPT_SUCCESS,
+    SPLINE_DEGREE,
+    ipopt_outcome,
+    retiming_coefficients,
+    spline_basis,
+)
 
 Array = NDArray[np.float64]
 
@@ -41,52 +45,11 @@ __all__ = [
 ]
 
 
-#: Degree of the spline form (cubic: C_t is C^2, the motor jerk stays continuous).
-SPLINE_DEGREE = 3
-IPOPT_SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
-#: IPOPT's return status when its iteration budget (``max_iter``) ran out.
-IPOPT_BUDGET = "Maximum_Iterations_Exceeded"
-
-
-def ipopt_outcome(ret: str, iterations: int, max_iterations: int, solver: str = "IPOPT") -> str:
-    """``"<solver> <status> after <n> iterations"`` (IPOPT's status strings, which the
-    interior point of :mod:`pmc_core.scheduling.ipm` shares), naming the budget when it ran
-    out."""
-    msg = f"{solver} {ret} after {iterations} iterations"
-    if ret == IPOPT_BUDGET:
-        msg += f" (the iteration budget max_iterations={max_iterations} ran out)"
-    return msg
-
-
 def casadi_sparse(m: sparse.spmatrix) -> ca.DM:
     c = sparse.csc_matrix(m)
     c.sort_indices()
     sp = ca.Sparsity(c.shape[0], c.shape[1], c.indptr.tolist(), c.indices.tolist())
     return ca.DM(sp, c.data)
-
-
-def spline_basis(t: Array, T: float, knots: int, breaks: Array | None = None) -> Array:
-    """Clamped B-spline design matrix (len(t), knots) of degree :data:`SPLINE_DEGREE`, on the
-    breakpoints ``breaks`` (``knots - SPLINE_DEGREE + 1`` increasing values from 0 to ``T``;
-    default uniform)."""
-    d = SPLINE_DEGREE
-    inner = np.linspace(0.0, T, knots - d + 1) if breaks is None else np.asarray(breaks)
-    kv = np.r_[np.zeros(d), inner, np.full(d, T)]
-    return BSpline.design_matrix(np.clip(t, 0.0, T), kv, d).toarray()
-
-
-def retiming_coefficients(
-    base: PoseTrajectory, P: PMCParameters, wrench: ArrayLike | None, basis: Basis
-) -> tuple[Array, Array, Array, Array]:
-    """``(a, b, c, f)`` (N, 4) with ``y = a (-s2/s1^3) + b/s1^2 + c + f/s1`` (module doc)."""
-    J = base.joints
-    if basis == "acceleration":  # psi_ddot' = v (-s2/s1^3) + psi_ddot / s1^2
-        z = np.zeros_like(J.psi_dot)
-        return J.psi_dot, J.psi_ddot, z, z
-    a, b, c = path_coefficients(
-        base.poses, base.velocities, base.accelerations, P, wrench, check=False
-    )
-    return a, b, c, P.b_motor * J.psi_dot
 
 
 def motor_torque_expr(

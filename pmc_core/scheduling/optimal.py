@@ -57,10 +57,8 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any, Literal
 
-import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import sparse
 from scipy.linalg import LinAlgError, cho_factor, cho_solve
 
 from ..defaults import (
@@ -78,17 +76,16 @@ from .eq2 import schedule_ct
 from .ipm import IpmProblem, solve_ipm
 from .lifted import RowFamily, SplineRows, jerk_coefficients, torque_coefficients
 from .measures import OptimizerInfo, ScheduleStatus
-from .minimax import Model, Problem, solve_active
-from .nlp import (
+from .result import Basis, ScheduleResult
+from .retime import retimed_uniformly, schedule_from_factors
+from .splines import (
     IPOPT_SUCCESS,
     SPLINE_DEGREE,
+    Solved,
     ipopt_outcome,
     retiming_coefficients,
     spline_basis,
 )
-from .result import Basis, ScheduleResult
-from .retime import retimed_uniformly, schedule_from_factors
-from .timemap import TimeMap
 
 Array = NDArray[np.float64]
 
@@ -105,10 +102,6 @@ JERK_RTOL = 1e-4
 #: ``s1 = dt'/dt >= S1_MIN_FRACTION * ct_min`` at every constrained sample: without it the
 #: one-sided stencil at an end could fold (``s1 <= 0``), and such a C_t cannot be applied.
 S1_MIN_FRACTION = 0.5
-#: Bounds of the eq. 2 parameters in the optimiser: t/T, A, B/T. The lower bound of A is
-#: divided by the number of bumps, so ``1 + sum A_i exp(..) >= 0.05``: C_t > 0 without a
-#: constraint per sample (those are added only for explicit ``ct_bounds``).
-_EQ2_BOUNDS = ((0.0, 1.0), (-0.95, 20.0), (0.01, 2.0))
 
 
 def _check_options(
@@ -163,16 +156,6 @@ def default_knots(samples: int) -> int:
     varies faster than the grid resolves), at least 4."""
     spans = (samples - 1) // OPTIMAL_SAMPLES_PER_SPAN
     return int(max(4, min(OPTIMAL_KNOTS, spans + SPLINE_DEGREE)))
-
-
-def _eq2_start(points: list[tuple[float, float, float]], bumps: int | None) -> Array:
-    """Warm start of the eq. 2 form: the automatic points (largest A first), padded with flat
-    bumps spread over the cycle when more are asked for."""
-    n = (len(points) or 4) if bumps is None else bumps
-    pts = sorted(points, key=lambda p: -p[1])[:n]
-    m = n - len(pts)
-    pts += [((k + 0.5) / m, 0.0, 0.1) for k in range(m)]
-    return np.array(sorted(pts), dtype=float).ravel()
 
 
 def optimal_schedule(
@@ -248,8 +231,10 @@ def optimal_schedule(
         solved = _solve_spline(t, T, k, lo, hi, auto.ct, abcf, ref, J, jerk0, cap,
                                int(max_iterations))  # fmt: skip
     else:
-        solved = _solve_eq2(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, abcf, ref,
-                            J, jerk0, cap, int(max_iterations))  # fmt: skip
+        from .eq2_form import solve_eq2  # casadi loads with it, for this form only
+
+        solved = solve_eq2(t, T, auto.critical_points, bumps, lo, hi, ct_bounds, abcf, ref,
+                           J, jerk0, cap, S1_MIN_FRACTION * lo, int(max_iterations))  # fmt: skip
     factor, points, ret, iterations, model_peak, solver, form_info = solved
     info = OptimizerInfo(
         form=form, solver=solver, return_status=ret, iterations=iterations,
@@ -285,8 +270,6 @@ def optimal_schedule(
         msg += f" (the automatic schedule's peak jerk is {jerk_auto:.4g} x, above the cap)"
     return replace(auto, status=ScheduleStatus.NOT_IMPROVED, message=msg, optimizer=info)
 
-
-Solved = tuple[Array, list[CriticalPoint], str, int, float, str, dict[str, Any]]
 
 #: The solvers' names in :class:`OptimizerInfo` and in the messages.
 SOLVER_NAMES = {"ipm": "interior point", "ipopt": "IPOPT"}
@@ -334,72 +317,6 @@ def _solve_spline(
               "knots": np.linspace(0.0, 1.0, knots - SPLINE_DEGREE + 1).tolist(),
               "degree": SPLINE_DEGREE}  # fmt: skip
     return Bm @ res.w, [], res.status, res.iterations, res.peak * ref, "ipm", fields
-
-
-def _solve_eq2(
-    t: Array,
-    T: float,
-    auto_points: list[CriticalPoint],
-    bumps: int | None,
-    lo: float,
-    hi: float,
-    ct_bounds: tuple[float | None, float | None],
-    abcf: tuple[Array, ...],
-    ref: float,
-    J: Any,
-    jerk0: float,
-    cap: float | None,
-    max_iterations: int,
-) -> Solved:
-    """The eq. 2 form by IPOPT on an active set of the rows, from the automatic points."""
-    problem = _eq2_problem(t, T, auto_points, bumps, lo, hi, ct_bounds, TimeMap(t))
-    model = Model(problem, abcf, ref, J, jerk0, cap, S1_MIN_FRACTION * lo)
-    xs, ret, iterations, _ = solve_active(model, problem.x0, max_iterations)
-    model_peak = float(np.sqrt(max(xs[-1], 0.0))) * ref
-    pts = xs[:-1].reshape(-1, 3)
-    points = [(float(p[0]), float(p[1]), float(p[2])) for p in pts]
-    tr = (t[:-1] - t[0]) / T
-    bumps_sum = np.zeros_like(tr)  # summed in the order sum() did, bit for bit
-    for ti, A, Bi in points:
-        bumps_sum += A * np.exp(-3.0 * ((tr - ti) / Bi) ** 2)
-    raw_np = 1.0 + bumps_sum
-    factor = raw_np * (T / float(raw_np @ np.diff(t)))
-    fields = {"critical_points": [list(p) for p in points]}
-    return factor, points, ret, iterations, model_peak, "ipopt", fields
-
-
-def _eq2_problem(
-    t: Array,
-    T: float,
-    auto_points: list[CriticalPoint],
-    bumps: int | None,
-    lo: float,
-    hi: float,
-    ct_bounds: tuple[float | None, float | None],
-    tmap: TimeMap,
-) -> Problem:
-    """Eq. 2 with ``bumps`` critical points, normalised on the grid, warm-started by the
-    automatic points; C_t bounds per sample only when ``ct_bounds`` are explicit."""
-    n = t.shape[0]
-    dt = np.diff(t)
-    p0 = _eq2_start(auto_points, bumps)
-    nb = p0.size // 3
-    x = ca.MX.sym("p", 3 * nb)
-    tau = ca.DM((t[:-1] - t[0]) / T)
-    raw: Any = 1.0
-    for i in range(nb):
-        ti, Ai, Bi = x[3 * i], x[3 * i + 1], x[3 * i + 2]
-        raw = raw + Ai * ca.exp(-3.0 * ((tau - ti) / Bi) ** 2)
-    fac = raw * (T / ca.dot(raw, ca.DM(dt)))
-    h: Any = fac * ca.DM(dt)
-    explicit = ct_bounds != (None, None)
-    g = [fac] if explicit else []
-    g_lb, g_ub = ([lo] * (n - 1), [hi] * (n - 1)) if explicit else ([], [])
-    bounds = (_EQ2_BOUNDS[0], (_EQ2_BOUNDS[1][0] / nb, _EQ2_BOUNDS[1][1]), _EQ2_BOUNDS[2])
-    bl = np.array([b_[0] for b_ in bounds] * nb)
-    bu = np.array([b_[1] for b_ in bounds] * nb)
-    maps = [sparse.csr_matrix(D) for D in tmap.D]
-    return Problem("eq2", x, h, maps, g, g_lb, g_ub, np.clip(p0, bl, bu), bl, bu)
 
 
 def _candidate(

@@ -80,7 +80,7 @@ def schedule(
             f"basis: expected 'torque' or 'acceleration', got {basis!r}", field="basis"
         )
     if isinstance(critical_points, str) and critical_points == "optimal":
-        from .optimal import optimal_schedule  # defers casadi (eq. 2 form) to the first use
+        from .optimal import optimal_schedule  # defers the optimiser to the first use
 
         return optimal_schedule(
             trajectory, basis=basis, params=params, cycle_time=cycle_time, wrench=wrench,
