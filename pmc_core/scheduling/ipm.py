@@ -28,11 +28,10 @@ IPOPT's ``max_iter``), never on the clock; the status strings are IPOPT's.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import LinAlgError, cho_factor, cho_solve
+from scipy.linalg import LinAlgError, cho_solve_banded, cholesky_banded
 
 from .lifted import Coefficients, RowFamily, SplineRows
 
@@ -45,6 +44,7 @@ __all__ = [
     "STUCK",
     "SUCCESS",
     "IpmProblem",
+    "BorderedFactor",
     "IpmResult",
     "Rows",
     "solve_ipm",
@@ -232,27 +232,54 @@ def _max_step(v: Array, dv: Array, tau: float) -> float:
     return float(min(1.0, tau * np.min(-v[neg] / dv[neg])))
 
 
-def _factor(Q: Array, K: int, delta: float) -> tuple[Any, float]:
-    """Cholesky of ``Q + delta_w I_w`` with ``delta_w`` the first of IPOPT's trial
+class BorderedFactor:
+    """The factor of the Newton matrix ``Q = [[A, B], [B', C]]``: ``A`` (K, K) over ``w`` is
+    banded (``bandwidth`` above the diagonal: one stencil's steps times the spline's support),
+    ``B`` (K, n_b) and ``C`` (n_b, n_b) couple ``Z`` (and ``V``). A banded Cholesky of ``A``
+    and the Schur complement ``C - B' A^-1 B``: O(K bandwidth^2), and no multithreaded BLAS
+    (a dense Cholesky of ``Q`` let OpenBLAS start threads that cost 60 % of the wall time on
+    a loaded 2-core machine). Raises LinAlgError when ``Q`` is not positive definite."""
+
+    def __init__(self, Q: Array, K: int, bandwidth: int, delta_w: float):
+        u = min(bandwidth, K - 1)
+        band = np.zeros((u + 1, K))
+        for d in range(u + 1):  # upper form: band[u - d, j] = A[j - d, j]
+            band[u - d, d:] = np.diagonal(Q, d)[: K - d]
+        band[u] += delta_w
+        self.u, self.K = u, K
+        self.chol = cholesky_banded(band, check_finite=False)
+        B = Q[:K, K:]
+        self.AinvB = cho_solve_banded((self.chol, False), B, check_finite=False)
+        S = Q[K:, K:] - B.T @ self.AinvB
+        self.S = np.linalg.cholesky(S)  # 1 x 1 or 2 x 2
+
+    def solve(self, r: Array) -> Array:
+        """``Q^-1 r``."""
+        K = self.K
+        y = cho_solve_banded((self.chol, False), r[:K], check_finite=False)
+        rz = r[K:] - self.AinvB.T @ r[:K]
+        dz = np.linalg.solve(self.S.T, np.linalg.solve(self.S, rz))
+        return np.r_[y - self.AinvB @ dz, dz]
+
+
+def _factor(Q: Array, K: int, bandwidth: int, delta: float) -> tuple[BorderedFactor, float]:
+    """The factor of ``Q + delta_w I_w`` with ``delta_w`` the first of IPOPT's trial
     regularisations (from ``delta``, the last one) that makes it positive definite."""
     trial = 0.0
     first = max(delta / 3.0, 1e-20) if delta > 0 else 1e-4
     while True:
-        A = Q.copy()
-        A[np.arange(K), np.arange(K)] += trial
         try:
-            return cho_factor(A, check_finite=False), trial
+            return BorderedFactor(Q, K, bandwidth, trial), trial
         except LinAlgError:
             trial = first if trial == 0.0 else trial * (8.0 if delta > 0 else 100.0)
             if trial > 1e40:
                 raise
 
 
-def _solve(factor: Any, e: Array, rhs: Array, r_e: float) -> tuple[Array, float]:
+def _solve(factor: BorderedFactor, e: Array, rhs: Array, r_e: float) -> tuple[Array, float]:
     """``(dx, d_eta)`` of ``[[Q, e], [e', 0]] (dx, d_eta) = (rhs, -r_e)`` by the factor of
     ``Q`` and the Schur complement of the one bordering row."""
-    qr = cho_solve(factor, rhs, check_finite=False)
-    qe = cho_solve(factor, e, check_finite=False)
+    qr, qe = factor.solve(rhs), factor.solve(e)
     d_eta = (e @ qr + r_e) / (e @ qe)
     return qr - d_eta * qe, float(d_eta)
 
@@ -318,7 +345,7 @@ def solve_ipm(p: IpmProblem, w0: Array, max_iterations: int, tol: float = IPM_TO
             break
         it += 1
         D = lam / s
-        factor, delta = _factor(R.normal_matrix(D, lam, d), K, delta)
+        factor, delta = _factor(R.normal_matrix(D, lam, d), K, p.rows.bandwidth, delta)
         jmu = R.jac_t(mu / s, d)  # the barrier's gradient, less grad
         dx, d_eta = _solve(factor, e, -grad - eta * e - jmu, r_e)
         ds = -R.jac(dx, d)  # the rows' slacks -c, linearised

@@ -140,6 +140,7 @@ class SplineRows:
         self._stacked = sparse.vstack(self.M, format="csr")  # (3 N, K): one product for u
         self._stacked_t = self._stacked.T.tocsr()
         self.cycle = dt @ design  # sum_k C_k dt_k = cycle @ w
+        self.bandwidth = 0
         self._lift_t = self._lifting_t()
 
     def u(self, w: Array) -> Array:
@@ -158,12 +159,16 @@ class SplineRows:
     def _lifting_t(self) -> sparse.csr_matrix:
         """The transpose (6 N, K^2) of the map of :meth:`lift`: row ``(pair, k)`` holds
         ``vec(M_a[k]' M_b[k] + M_b[k]' M_a[k])`` (one term for ``a = b``), ``width^2``
-        entries per row (``width`` the band of a stencil's steps; padding is zero)."""
+        entries per row (``width`` the band of a stencil's steps; padding is zero). Sets
+        :attr:`bandwidth`, the farthest two coefficients one sample couples: the lift of any
+        blocks is a banded matrix."""
         n, K = self.n, self.K
         union = (abs(self.M[0]) + abs(self.M[1]) + abs(self.M[2])).tocsr()
         union.sort_indices()
         counts = np.diff(union.indptr)
         width = int(counts.max())
+        first, last = union.indices[union.indptr[:-1]], union.indices[union.indptr[1:] - 1]
+        self.bandwidth = int((last - first).max())  # the lift is banded: this far at most
         rows = np.repeat(np.arange(n), counts)
         slot = np.arange(rows.size) - union.indptr[rows]
         key = rows * K + union.indices

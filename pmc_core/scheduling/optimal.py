@@ -59,7 +59,6 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.linalg import LinAlgError, cho_factor, cho_solve
 
 from ..defaults import (
     CT_MIN,
@@ -85,6 +84,7 @@ from .splines import (
     ipopt_outcome,
     retiming_coefficients,
     spline_basis,
+    spline_fit,
 )
 
 Array = NDArray[np.float64]
@@ -294,11 +294,7 @@ def _solve_spline(
     "ipm", the form's fields of OptimizerInfo)``."""
     dt = np.diff(t)
     Bm = spline_basis(t[:-1] - t[0], T, knots)
-    try:  # the least-squares fit by its normal equations: the design is banded
-        w0 = cho_solve(cho_factor(Bm.T @ Bm, check_finite=False), Bm.T @ auto_ct)
-    except LinAlgError:  # more coefficients than the steps resolve: the least-norm fit
-        w0 = np.linalg.lstsq(Bm, auto_ct, rcond=None)[0]
-    w0 = np.clip(w0, lo, hi)
+    w0 = np.clip(spline_fit(Bm, auto_ct), lo, hi)
     w0 = np.clip(w0 * (T / float(dt @ Bm @ w0)), lo, hi)
     torque = RowFamily(np.stack(abcf) / ref, torque_coefficients)
     jerk = None

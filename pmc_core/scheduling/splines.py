@@ -18,7 +18,9 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy import sparse
 from scipy.interpolate import BSpline
+from scipy.linalg import LinAlgError, solveh_banded
 
 from ..dynamics import path_coefficients
 from ..params import PMCParameters
@@ -36,6 +38,7 @@ __all__ = [
     "ipopt_outcome",
     "retiming_coefficients",
     "spline_basis",
+    "spline_fit",
 ]
 
 #: A form's solve: ``(factor per step, critical points, status, iterations, model peak,
@@ -81,3 +84,21 @@ def retiming_coefficients(
         base.poses, base.velocities, base.accelerations, P, wrench, check=False
     )
     return a, b, c, P.b_motor * J.psi_dot
+
+
+def spline_fit(design: Array, values: Array) -> Array:
+    """Least-squares coefficients of a spline ``design @ w ~ values``: the banded normal
+    equations (the design has :data:`SPLINE_DEGREE` + 1 basis functions per row), numpy's
+    least-norm fit when they are singular (more coefficients than the rows resolve).
+
+    ``design.T @ design`` as a dense product let OpenBLAS start threads, which then spin on
+    the other core through the solve that follows (a loaded 2-core machine: +60 % wall)."""
+    Bs = sparse.csr_matrix(design)
+    gram = (Bs.T @ Bs).toarray()
+    band = np.zeros((SPLINE_DEGREE + 1, gram.shape[0]))
+    for d in range(SPLINE_DEGREE + 1):  # upper form: band[deg - d, j] = gram[j - d, j]
+        band[SPLINE_DEGREE - d, d:] = np.diagonal(gram, d)
+    try:
+        return np.asarray(solveh_banded(band, Bs.T @ values, check_finite=False))
+    except LinAlgError:
+        return np.asarray(np.linalg.lstsq(design, values, rcond=None)[0])
