@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from pmc_core import adept_cycle
-from pmc_core.scheduling.ipm import SUCCESS, IpmProblem, Rows, solve_ipm
+from pmc_core.scheduling.ipm import SUCCESS, BorderedFactor, IpmProblem, Rows, solve_ipm
 from pmc_core.scheduling.lifted import (
     PAIRS,
     RowFamily,
@@ -104,6 +104,23 @@ def test_the_newton_system_is_that_of_the_rows(problem):
         cols.append(hess + R.jac_t(D * R.jac(e / h, coefs), coefs))
     ref = np.array(cols).T
     np.testing.assert_allclose(Q, ref, rtol=1e-5, atol=1e-6 * np.abs(ref).max())
+
+
+def test_the_bordered_banded_factor_solves_the_dense_system(problem):
+    R = Rows(problem)
+    rng = np.random.default_rng(3)
+    x = _point(problem)
+    lam = rng.random(R.m) * 1e-2
+    Q = R.normal_matrix(lam / (1.0 + rng.random(R.m)), lam, R.coefficients(x))
+    Q[np.arange(R.K), np.arange(R.K)] += 1e-3  # positive definite
+    i, j = np.nonzero(Q[: R.K, : R.K])
+    assert np.abs(i - j).max() <= problem.rows.bandwidth  # the w block is banded
+    r = rng.standard_normal(R.n_x)
+    got = BorderedFactor(Q, R.K, problem.rows.bandwidth, 0.0).solve(r)
+    np.testing.assert_allclose(got, np.linalg.solve(Q, r), rtol=1e-8, atol=1e-10)
+    Q[R.K, R.K] = -1.0  # indefinite in Z: no factor
+    with pytest.raises(np.linalg.LinAlgError):
+        BorderedFactor(Q, R.K, problem.rows.bandwidth, 0.0)
 
 
 def test_the_solve_meets_what_it_claims(problem):
