@@ -53,6 +53,19 @@ def timed(fn, repeats: int) -> tuple[float, object]:
     return statistics.median(times), out
 
 
+def timed_cpu(fn, repeats: int) -> tuple[float, float, object]:
+    """Median wall and process-CPU seconds of ``repeats`` calls, and the last result. On a
+    shared machine a long call is preempted more than a short one: the CPU ratio is the
+    load-robust figure, the wall ratio the one a caller waits for."""
+    out, walls, cpus = None, [], []
+    for _ in range(repeats):
+        t0, c0 = time.perf_counter(), time.process_time()
+        out = fn()
+        walls.append(time.perf_counter() - t0)
+        cpus.append(time.process_time() - c0)
+    return statistics.median(walls), statistics.median(cpus), out
+
+
 def peak(res, poses) -> float:
     return float(np.abs(motor_torques(PoseTrajectory(res.times, poses))).max())
 
@@ -96,17 +109,19 @@ def main() -> None:
 
 
 def ratio_table(bounds: dict[str, float], repeats: int = 3) -> dict[str, list[object]]:
-    """``{"f-cap": [peak / bound, median s, iterations, status, auto median s]}``; only APIs
-    every tree has. The automatic schedule is timed next to each optimal one (median of
-    ``3 * repeats``), so the ratio sees the same machine load."""
+    """``{"f-cap": [peak / bound, median s, iterations, status, auto median s, median CPU s,
+    auto median CPU s]}``; only APIs every tree has. The automatic schedule is timed next to
+    each optimal one (median of ``3 * repeats``), so the ratio sees the same machine load."""
     out: dict[str, list[object]] = {}
     for f in FREQUENCIES:
         tr = adept_cycle(f)
         for cap in (None, 2.0):
-            t_auto, _ = timed(lambda: schedule(tr), 3 * repeats)
-            t, res = timed(lambda: optimal_schedule(tr, max_jerk_ratio=cap), repeats)
+            optimal_schedule(tr, max_jerk_ratio=cap)  # first call: imports, caches
+            t_auto, c_auto, _ = timed_cpu(lambda: schedule(tr), 3 * repeats)
+            t, c, res = timed_cpu(lambda: optimal_schedule(tr, max_jerk_ratio=cap), repeats)
             out[f"{f:g}-{cap}"] = [peak(res, tr.poses) / bounds[f"{f:g}"], t,
-                                   res.optimizer.iterations, str(res.status), t_auto]  # fmt: skip
+                                   res.optimizer.iterations, str(res.status), t_auto, c,
+                                   c_auto]  # fmt: skip
     return out
 
 
@@ -122,18 +137,21 @@ def print_ratio_tables(base: str | None) -> None:
             env=env, cwd=os.path.abspath(base), capture_output=True, text=True, check=True,
         )  # fmt: skip
         tables = {f"base {base}": json.loads(done.stdout.splitlines()[-1]), **tables}
-    print("\noptimal C_t: peak / min_peak_bound (re-evaluated on the rebuilt trajectory) and "
-          "solve time / automatic schedule's, medians of 3 and 9 in the same process\n"
-          "(targets: free <= 1.01, jerk ratio 2 <= 1.04, <= 100 x auto)")  # fmt: skip
-    print(f"{'tree':<26}{'Hz':>3} {'cap':<7}{'peak/bound':>11}{'solve ms':>10}{'auto ms':>9}"
-          f"{'x auto':>8}{'iter':>6}  status")  # fmt: skip
+    print(
+        "\noptimal C_t: peak / min_peak_bound (re-evaluated on the rebuilt trajectory) and "
+        "solve time / automatic schedule's, medians of 3 and 9 in the same process, wall\n"
+        "and process CPU (targets: free <= 1.01, jerk ratio 2 <= 1.04, <= 100 x auto)"
+    )
+    print(f"{'tree':<20}{'Hz':>3} {'cap':<7}{'peak/bound':>11}{'solve ms':>10}{'auto ms':>9}"
+          f"{'x auto':>8}{'cpu x':>7}{'iter':>6}  status")  # fmt: skip
     for name, tab in tables.items():
         for cap in (None, 2.0):
             for f in FREQUENCIES:
-                r, t, it, status, t_auto = tab[f"{f:g}-{cap}"]
-                print(f"{name[-26:]:<26}{f:>3g} {'free' if cap is None else 'jerk 2':<7}"
+                r, t, it, status, t_auto, *cpu = tab[f"{f:g}-{cap}"]
+                cpu_x = f"{cpu[0] / cpu[1]:>7.0f}" if cpu else f"{'-':>7}"
+                print(f"{name[-20:]:<20}{f:>3g} {'free' if cap is None else 'jerk 2':<7}"
                       f"{r:>11.4f}{1e3 * t:>10.1f}{1e3 * t_auto:>9.2f}{t / t_auto:>8.0f}"
-                      f"{it:>6}  {status}")  # fmt: skip
+                      f"{cpu_x}{it:>6}  {status}")  # fmt: skip
 
 
 if __name__ == "__main__":
