@@ -17,9 +17,10 @@ Waechter & Biegler, Math. Prog. 106, 2006). ``V`` makes a start that breaks the 
 ``V -> 0`` whenever the cap can be met.
 
 The rows depend on ``w`` through the per-sample ``u = (s1, s2, s3)`` only
-(:mod:`pmc_core.scheduling.lifted`), so the Newton system reduces to one dense symmetric
-system of the size of ``(w, Z, V)``, bordered by the cycle-time row: a step costs a few
-vectorised passes over the samples, and no row is ever left out.
+(:mod:`pmc_core.scheduling.lifted`), so the Newton system reduces to one symmetric system of
+the size of ``(w, Z, V)``, banded in ``w`` and bordered by ``Z``, ``V`` and the cycle-time
+row (:class:`BorderedFactor`): a step costs a few vectorised passes over the samples, and no
+row is ever left out.
 
 Deterministic: it stops on the KKT tolerance or on ``max_iterations`` (Newton steps, as
 IPOPT's ``max_iter``), never on the clock; the status strings are IPOPT's.
@@ -346,14 +347,14 @@ def solve_ipm(p: IpmProblem, w0: Array, max_iterations: int, tol: float = IPM_TO
         it += 1
         D = lam / s
         factor, delta = _factor(R.normal_matrix(D, lam, d), K, p.rows.bandwidth, delta)
-        jmu = R.jac_t(mu / s, d)  # the barrier's gradient, less grad
+        jmu = R.jac_t(mu / s, d)  # J' mu/s: the gradient of -mu sum log(-c)
         dx, d_eta = _solve(factor, e, -grad - eta * e - jmu, r_e)
         ds = -R.jac(dx, d)  # the rows' slacks -c, linearised
         dlam = (mu - s * lam) / s - D * ds
         tau = max(TAU_MIN, 1.0 - mu)
         alpha, a_d = _max_step(s, ds, tau), _max_step(lam, dlam, tau)
         phi0 = float(grad @ x) - mu * float(np.log(s).sum())
-        slope = float((grad - jmu) @ dx)
+        slope = float((grad + jmu) @ dx)  # of the merit Z + rho V - mu sum log(-c)
         for _ in range(MAX_BACKTRACKS):
             xt = x + alpha * dx
             ct, st_signals = R.values(xt)
