@@ -47,6 +47,7 @@ __all__ = [
     "IpmProblem",
     "BorderedFactor",
     "IpmResult",
+    "NewtonMatrix",
     "Rows",
     "solve_ipm",
 ]
@@ -190,25 +191,44 @@ class Rows:
             out[self.sl["hi"]] = dx[:K]
         return out
 
-    def normal_matrix(self, D: Array, lam: Array, coefs: list[Coefficients]) -> Array:
-        """``W + J' diag(D) J`` (n_x, n_x): the Lagrangian's Hessian (multipliers ``lam``)
-        and the barrier's, every row through its sample's 3 x 3 block."""
-        K = self.K
-        Q = np.zeros((self.n_x, self.n_x))
+    def normal_matrix(self, D: Array, lam: Array, coefs: list[Coefficients]) -> NewtonMatrix:
+        """``W + J' diag(D) J``: the Lagrangian's Hessian (multipliers ``lam``) and the
+        barrier's, every row through its sample's 3 x 3 block; banded in ``w``."""
+        K, nb = self.K, self.n_x - self.K
+        border, corner = np.zeros((K, nb)), np.zeros((nb, nb))
         phi = np.zeros((6, self.p.rows.n))
         for (fam, plus, minus, col), coef in zip(self.families, coefs, strict=True):
             dp, dm = self.part(D, plus), self.part(D, minus)
             phi += fam.blocks(coef, dp + dm, self.part(lam, plus) - self.part(lam, minus))
             # w with Z (torque) or V (jerk): d c / d(Z or V) = -1 on both signs
-            Q[:K, col] = Q[col, :K] = self.p.rows.pull(fam.gradient_sums(coef, dm - dp))
-            Q[col, col] = dp.sum() + dm.sum()
+            border[:, col - K] = self.p.rows.pull(fam.gradient_sums(coef, dm - dp))
+            corner[col - K, col - K] = dp.sum() + dm.sum()
         phi[0] += self.part(D, "f")
-        Q[:K, :K] = self.p.rows.lift(phi)
-        diag = self.part(D, "lo") + (self.part(D, "hi") if self.finite_hi else 0.0)
-        Q[np.arange(K), np.arange(K)] += diag
+        band = self.p.rows.lift(phi)
+        band[-1] += self.part(D, "lo") + (self.part(D, "hi") if self.finite_hi else 0.0)
         if self.capped:
-            Q[K + 1, K + 1] += D[self.sl["v"]].sum()
-        return Q
+            corner[1, 1] += D[self.sl["v"]].sum()
+        return NewtonMatrix(band, border, corner)
+
+
+@dataclass(frozen=True)
+class NewtonMatrix:
+    """The symmetric Newton matrix ``[[A, B], [B', C]]``: ``A`` over ``w`` in LAPACK's upper
+    band storage (``band[u + i - j, j] = A[i, j]``), the border ``B`` (K, n_b) to ``Z`` (and
+    ``V``) and the corner ``C`` (n_b, n_b)."""
+
+    band: Array
+    border: Array
+    corner: Array
+
+    def dense(self) -> Array:
+        """The full matrix (K + n_b, K + n_b)."""
+        u, K = self.band.shape[0] - 1, self.band.shape[1]
+        A = np.zeros((K, K))
+        for d in range(u + 1):
+            A[np.arange(K - d), np.arange(d, K)] = self.band[u - d, d:]
+        A = A + np.triu(A, 1).T
+        return np.block([[A, self.border], [self.border.T, self.corner]])
 
 
 def _start(p: IpmProblem, w0: Array) -> Array:
@@ -234,28 +254,23 @@ def _max_step(v: Array, dv: Array, tau: float) -> float:
 
 
 class BorderedFactor:
-    """The factor of the Newton matrix ``Q = [[A, B], [B', C]]``: ``A`` (K, K) over ``w`` is
-    banded (``bandwidth`` above the diagonal: one stencil's steps times the spline's support),
-    ``B`` (K, n_b) and ``C`` (n_b, n_b) couple ``Z`` (and ``V``). A banded Cholesky of ``A``
-    and the Schur complement ``C - B' A^-1 B``: O(K bandwidth^2), and no multithreaded BLAS
-    (a dense Cholesky of ``Q`` let OpenBLAS start threads that cost 60 % of the wall time on
-    a loaded 2-core machine). Raises LinAlgError when ``Q`` is not positive definite."""
+    """The factor of a :class:`NewtonMatrix` ``[[A, B], [B', C]]`` with ``delta_w`` added to
+    the diagonal of ``A``: a banded Cholesky of ``A`` and the Schur complement
+    ``C - B' A^-1 B`` (1 x 1 or 2 x 2). O(K bandwidth^2), and no multithreaded BLAS (a dense
+    Cholesky of the whole matrix let OpenBLAS start threads that cost 60 % of the wall time
+    on a loaded 2-core machine). Raises LinAlgError when the matrix is not positive
+    definite."""
 
-    def __init__(self, Q: Array, K: int, bandwidth: int, delta_w: float):
-        u = min(bandwidth, K - 1)
-        band = np.zeros((u + 1, K))
-        for d in range(u + 1):  # upper form: band[u - d, j] = A[j - d, j]
-            band[u - d, d:] = np.diagonal(Q, d)[: K - d]
-        band[u] += delta_w
-        self.u, self.K = u, K
+    def __init__(self, Q: NewtonMatrix, delta_w: float):
+        band = Q.band.copy()
+        band[-1] += delta_w
+        self.K = band.shape[1]
         self.chol = cholesky_banded(band, check_finite=False)
-        B = Q[:K, K:]
-        self.AinvB = cho_solve_banded((self.chol, False), B, check_finite=False)
-        S = Q[K:, K:] - B.T @ self.AinvB
-        self.S = np.linalg.cholesky(S)  # 1 x 1 or 2 x 2
+        self.AinvB = cho_solve_banded((self.chol, False), Q.border, check_finite=False)
+        self.S = np.linalg.cholesky(Q.corner - Q.border.T @ self.AinvB)
 
     def solve(self, r: Array) -> Array:
-        """``Q^-1 r``."""
+        """The matrix's inverse times ``r``."""
         K = self.K
         y = cho_solve_banded((self.chol, False), r[:K], check_finite=False)
         rz = r[K:] - self.AinvB.T @ r[:K]
@@ -263,14 +278,14 @@ class BorderedFactor:
         return np.r_[y - self.AinvB @ dz, dz]
 
 
-def _factor(Q: Array, K: int, bandwidth: int, delta: float) -> tuple[BorderedFactor, float]:
+def _factor(Q: NewtonMatrix, delta: float) -> tuple[BorderedFactor, float]:
     """The factor of ``Q + delta_w I_w`` with ``delta_w`` the first of IPOPT's trial
     regularisations (from ``delta``, the last one) that makes it positive definite."""
     trial = 0.0
     first = max(delta / 3.0, 1e-20) if delta > 0 else 1e-4
     while True:
         try:
-            return BorderedFactor(Q, K, bandwidth, trial), trial
+            return BorderedFactor(Q, trial), trial
         except LinAlgError:
             trial = first if trial == 0.0 else trial * (8.0 if delta > 0 else 100.0)
             if trial > 1e40:
@@ -346,7 +361,7 @@ def solve_ipm(p: IpmProblem, w0: Array, max_iterations: int, tol: float = IPM_TO
             break
         it += 1
         D = lam / s
-        factor, delta = _factor(R.normal_matrix(D, lam, d), K, p.rows.bandwidth, delta)
+        factor, delta = _factor(R.normal_matrix(D, lam, d), delta)
         jmu = R.jac_t(mu / s, d)  # J' mu/s: the gradient of -mu sum log(-c)
         dx, d_eta = _solve(factor, e, -grad - eta * e - jmu, r_e)
         ds = -R.jac(dx, d)  # the rows' slacks -c, linearised

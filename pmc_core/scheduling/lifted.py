@@ -152,27 +152,27 @@ class SplineRows:
         return np.asarray(self._stacked_t @ v.ravel())
 
     def lift(self, phi: Array) -> Array:
-        """``sum_k M_k' Phi_k M_k`` (K, K) for the symmetric per-sample blocks ``phi``
-        (6, N, by :data:`PAIRS`)."""
-        return np.asarray(self._lift_t.T @ phi.ravel()).reshape(self.K, self.K)
+        """``sum_k M_k' Phi_k M_k`` for the symmetric per-sample blocks ``phi`` (6, N, by
+        :data:`PAIRS`), a banded (K, K) matrix in LAPACK's upper band storage
+        (:attr:`bandwidth` + 1, K): ``band[u + i - j, j] = A[i, j]`` for ``i <= j``."""
+        return np.asarray(self._lift_t.T @ phi.ravel()).reshape(self.bandwidth + 1, self.K)
 
     def _lifting_t(self) -> sparse.csr_matrix:
-        """The transpose (6 N, K^2) of the map of :meth:`lift`: row ``(pair, k)`` holds
-        ``vec(M_a[k]' M_b[k] + M_b[k]' M_a[k])`` (one term for ``a = b``), ``width^2``
-        entries per row (``width`` the band of a stencil's steps; padding is zero). Sets
-        :attr:`bandwidth`, the farthest two coefficients one sample couples: the lift of any
-        blocks is a banded matrix."""
+        """The transpose (6 N, (u + 1) K) of the map of :meth:`lift`: row ``(pair, k)``
+        holds the upper band of ``M_a[k]' M_b[k] + M_b[k]' M_a[k]`` (one term for
+        ``a = b``). Sets :attr:`bandwidth` ``u``, the farthest two coefficients one sample
+        couples (a stencil's steps times the spline's support)."""
         n, K = self.n, self.K
         union = (abs(self.M[0]) + abs(self.M[1]) + abs(self.M[2])).tocsr()
         union.sort_indices()
         counts = np.diff(union.indptr)
         width = int(counts.max())
         first, last = union.indices[union.indptr[:-1]], union.indices[union.indptr[1:] - 1]
-        self.bandwidth = int((last - first).max())  # the lift is banded: this far at most
+        u = self.bandwidth = int((last - first).max())
         rows = np.repeat(np.arange(n), counts)
         slot = np.arange(rows.size) - union.indptr[rows]
         key = rows * K + union.indices
-        idx = np.zeros((n, width), dtype=np.int64)
+        idx = np.full((n, width), -1, dtype=np.int64)
         idx[rows, slot] = union.indices
         vals = []
         for m in self.M:
@@ -182,11 +182,18 @@ class SplineRows:
             v[rows[pos], slot[pos]] = c.data
             vals.append(v)
         p, q = (g.ravel() for g in np.meshgrid(np.arange(width), np.arange(width), indexing="ij"))
-        cols = np.tile((idx[:, p] * K + idx[:, q]).ravel(), len(PAIRS))
-        data = np.empty((len(PAIRS), n, width * width))
-        for i, (a, b) in enumerate(PAIRS):
-            data[i] = vals[a][:, p] * vals[b][:, q]
+        i, j = idx[:, p], idx[:, q]  # (n, width^2): entry (i, j) of sample k's block
+        keep = (i >= 0) & (i <= j)  # the upper half of each block, its padding left out
+        cols = ((u + i - j) * K + j)[keep]
+        per_row = keep.sum(axis=1)
+        data = []
+        for a, b in PAIRS:
+            va = vals[a][:, p] * vals[b][:, q]
             if a != b:
-                data[i] += vals[b][:, p] * vals[a][:, q]
-        indptr = np.arange(0, len(PAIRS) * n * width * width + 1, width * width)
-        return sparse.csr_matrix((data.ravel(), cols, indptr), shape=(len(PAIRS) * n, K * K))
+                va = va + vals[b][:, p] * vals[a][:, q]
+            data.append(va[keep])
+        indptr = np.r_[0, np.cumsum(np.tile(per_row, len(PAIRS)))]
+        return sparse.csr_matrix(
+            (np.concatenate(data), np.tile(cols, len(PAIRS)), indptr),
+            shape=(len(PAIRS) * n, (u + 1) * K),
+        )

@@ -78,7 +78,14 @@ def test_lift_is_the_sum_of_the_per_sample_blocks(problem):
     for i, (a, b) in enumerate(PAIRS):
         block = M[a].T @ (phi[i][:, None] * M[b])
         dense += block if a == b else block + block.T
-    np.testing.assert_allclose(rows.lift(phi), dense, rtol=0, atol=1e-12 * np.abs(dense).max())
+    band, u = rows.lift(phi), rows.bandwidth
+    i, j = np.nonzero(dense)
+    assert np.abs(i - j).max() <= u  # banded
+    got = np.zeros_like(dense)
+    for d in range(u + 1):
+        got[np.arange(rows.K - d), np.arange(d, rows.K)] = band[u - d, d:]
+    got = got + np.triu(got, 1).T
+    np.testing.assert_allclose(got, dense, rtol=0, atol=1e-12 * np.abs(dense).max())
 
 
 def test_the_newton_system_is_that_of_the_rows(problem):
@@ -95,7 +102,7 @@ def test_the_newton_system_is_that_of_the_rows(problem):
     assert R.jac_t(v, coefs) @ dx == pytest.approx(v @ jdx, rel=1e-10)  # the adjoint
     # W + J' D J: the Lagrangian's Hessian by differences of J' lam, plus J' D J column-wise
     lam, D = rng.random(R.m), rng.random(R.m)
-    Q = R.normal_matrix(D, lam, coefs)
+    Q = R.normal_matrix(D, lam, coefs).dense()
     cols = []
     for i in range(R.n_x):
         e = np.zeros(R.n_x)
@@ -112,15 +119,13 @@ def test_the_bordered_banded_factor_solves_the_dense_system(problem):
     x = _point(problem)
     lam = rng.random(R.m) * 1e-2
     Q = R.normal_matrix(lam / (1.0 + rng.random(R.m)), lam, R.coefficients(x))
-    Q[np.arange(R.K), np.arange(R.K)] += 1e-3  # positive definite
-    i, j = np.nonzero(Q[: R.K, : R.K])
-    assert np.abs(i - j).max() <= problem.rows.bandwidth  # the w block is banded
     r = rng.standard_normal(R.n_x)
-    got = BorderedFactor(Q, R.K, problem.rows.bandwidth, 0.0).solve(r)
-    np.testing.assert_allclose(got, np.linalg.solve(Q, r), rtol=1e-8, atol=1e-10)
-    Q[R.K, R.K] = -1.0  # indefinite in Z: no factor
+    got = BorderedFactor(Q, 1e-3).solve(r)  # 1e-3 on the w diagonal: positive definite
+    dense = Q.dense() + np.diag(np.r_[np.full(R.K, 1e-3), np.zeros(R.n_x - R.K)])
+    np.testing.assert_allclose(got, np.linalg.solve(dense, r), rtol=1e-8, atol=1e-10)
+    Q.corner[0, 0] = -1.0  # indefinite in Z: no factor
     with pytest.raises(np.linalg.LinAlgError):
-        BorderedFactor(Q, R.K, problem.rows.bandwidth, 0.0)
+        BorderedFactor(Q, 1e-3)
 
 
 def test_the_solve_meets_what_it_claims(problem):
