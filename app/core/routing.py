@@ -25,6 +25,7 @@ from fastapi import Request, Response
 from fastapi.routing import APIRoute
 from pydantic import BaseModel
 from starlette.concurrency import run_in_threadpool
+from starlette.requests import ClientDisconnect
 
 from pmc_core.io.csv import (
     MOTOR_CSV_HEADER,
@@ -38,8 +39,10 @@ from pmc_core.units import ANGLE_TO_RAD, LENGTH_TO_M, pose_scale
 
 from .arrays import parse_arrays
 from .errors import ApiError
+from .names import REF_PATTERN
 
 __all__ = [
+    "CLIENT_CLOSED",
     "CSV_BODY_FIELD",
     "CSV_DEFAULTS",
     "CSV_OPENAPI",
@@ -47,6 +50,7 @@ __all__ = [
     "CSV_OUTPUT",
     "CSV_OUTPUT_OPENAPI",
     "CSV_QUERY",
+    "CSV_STORE_OPENAPI",
     "CsvOrJSONRoute",
     "FastJSONRoute",
     "csv_body",
@@ -88,22 +92,43 @@ def _parsed_arrays(annotation: Any) -> Mapping[str, int | None] | None:
     return arrays if isinstance(arrays, Mapping) else None
 
 
+#: The status logged for a request whose client left before it was computed (nginx's
+#: "client closed request"); nothing is sent, there is nobody to send it to.
+CLIENT_CLOSED = 499
+
+
 class FastJSONRoute(APIRoute):
+    """JSON bodies parsed by orjson (the module docstring); a request whose client has gone
+    before its body could be read is answered :data:`CLIENT_CLOSED` (to nobody).
+
+    Before, FastAPI turned that ClientDisconnect into a 400 whose exception chain held the
+    partial body in reference cycles, which the raised young-generation threshold of the
+    workers (:data:`app.main.GC_YOUNG`) let pile up: 42 MB over 3000 disconnecting clients
+    (bench/fault_test.py --only disconnect), now 2.4 MB."""
+
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         handler = super().get_route_handler()
         annotation = self.body_field.field_info.annotation if self.body_field else None
         request_class = type(
             "_BodyRequest", (_FastJSONRequest,), {"arrays": _parsed_arrays(annotation)}
         )
+        has_body = self.body_field is not None
 
         async def fast_json_handler(request: Request) -> Response:
-            return await handler(request_class(request.scope, request.receive))
+            req = request_class(request.scope, request.receive)
+            if has_body:
+                try:  # read here (the handler gets it from the request's cache), so that a
+                    # client gone mid-upload is a 499 without FastAPI's 400 and exception chain
+                    await req.body()
+                except ClientDisconnect:
+                    return Response(status_code=CLIENT_CLOSED)
+            return await handler(req)
 
         return fast_json_handler
 
 
 #: Query parameters of a ``text/csv`` body (a JSON body has these fields in itself).
-CSV_OPTIONS = ("basis", "cycle_time", "gain", "payload")
+CSV_OPTIONS = ("basis", "cycle_time", "gain", "payload", "robot")
 #: Query parameters of a ``text/csv`` body that are the JSON body's ``output.<name>``
 #: (``/v1/schedule``: the fixed-period setpoints; routes without ``output`` ignore them).
 CSV_OUTPUT = ("period", "samples", "fields", "decimals", "offset", "limit")
@@ -113,6 +138,7 @@ CSV_BODY_FIELD: dict[str, tuple[str, ...]] = {
     "angle_unit": ("units", "angle"),
     **{name: (name,) for name in CSV_OPTIONS},
     **{name: ("output", name) for name in CSV_OUTPUT},
+    "label": ("label",),  # POST /v1/schedules only (the routes without one skip it)
 }
 #: Every query parameter of a ``text/csv`` body.
 CSV_QUERY = frozenset(CSV_BODY_FIELD)
@@ -174,6 +200,19 @@ CSV_OPENAPI: dict[str, Any] = {
             "schema": {"type": "string" if name == "basis" else "number"},
         }
         for name in CSV_OPTIONS
+        if name != "robot"
+    ]
+    + [
+        {
+            "name": "robot",
+            "in": "query",
+            "required": False,
+            "description": "text/csv bodies: the stored robot profile to compute for, by name "
+            "('cell-7': its latest revision) or pinned ('cell-7@3'); default the built-in "
+            "robot. " + _CSV_NOTE.format(field="'robot'"),
+            # no example: Swagger UI's Try it out would send it beside every JSON body
+            "schema": {"type": "string", "pattern": REF_PATTERN, "maxLength": 74},
+        }
     ],
 }
 
@@ -196,6 +235,23 @@ CSV_OUTPUT_OPENAPI: dict[str, Any] = {
             "schema": {"type": _OUTPUT_TYPES[name]},
         }
         for name in CSV_OUTPUT
+    ],
+}
+
+
+#: OpenAPI of ``POST /v1/schedules``' CSV body: that of ``/v1/schedule`` and the ``label``.
+CSV_STORE_OPENAPI: dict[str, Any] = {
+    **CSV_OUTPUT_OPENAPI,
+    "parameters": CSV_OUTPUT_OPENAPI["parameters"]
+    + [
+        {
+            "name": "label",
+            "in": "query",
+            "required": False,
+            "description": "text/csv bodies: as the JSON body's 'label' (1-64 characters). "
+            + _CSV_NOTE.format(field="'label'"),
+            "schema": {"type": "string", "minLength": 1, "maxLength": 64},
+        }
     ],
 }
 
@@ -244,15 +300,19 @@ def decode_csv(data: bytes) -> str:
 
 def _query_value(name: str, value: str) -> Any:
     """A query string as the JSON body would carry it (:func:`query_number`)."""
+    if name == "robot":  # a profile name: the body's own schema checks its pattern
+        return value
     if name in ("basis", "fields"):
         return [f.strip() for f in value.split(",")] if name == "fields" else value
     return query_number(value, float if name in ("period", *CSV_OPTIONS) else int)
 
 
-def csv_body(data: bytes, query: Mapping[str, str], *, output: bool = False) -> dict[str, Any]:
+def csv_body(
+    data: bytes, query: Mapping[str, str], *, output: bool = False, label: bool = False
+) -> dict[str, Any]:
     """The JSON body of a ``text/csv`` request: trajectory from the CSV (checked, errors with
     the line), units and options from the query (``output``: also ``output.<name>`` from
-    :data:`CSV_OUTPUT`); critical points 'auto'."""
+    :data:`CSV_OUTPUT`; ``label``: the stored schedule's ``label``); critical points 'auto'."""
     text = decode_csv(data)
     units = {
         "length": query.get("length_unit", CSV_DEFAULTS["length_unit"]),
@@ -271,6 +331,8 @@ def csv_body(data: bytes, query: Mapping[str, str], *, output: bool = False) -> 
             body[name] = _query_value(name, query[name])
     if output and any(name in query for name in CSV_OUTPUT):
         body["output"] = {n: _query_value(n, query[n]) for n in CSV_OUTPUT if n in query}
+    if label and "label" in query:
+        body["label"] = query["label"]
     return body
 
 
@@ -382,10 +444,12 @@ class CsvOrJSONRoute(FastJSONRoute):
 
     #: the body has ``output`` (``/v1/schedule``): the query may carry its fields too
     csv_output: bool = False
+    #: the body has ``label`` (``/v1/schedules``): so may the query
+    csv_label: bool = False
 
     def csv_document(self, data: bytes, query: Mapping[str, str]) -> dict[str, Any]:
         """The JSON body of a ``text/csv`` request (blocking: run in the thread pool)."""
-        return csv_body(data, query, output=self.csv_output)
+        return csv_body(data, query, output=self.csv_output, label=self.csv_label)
 
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         handler = super().get_route_handler()
@@ -396,6 +460,7 @@ class CsvOrJSONRoute(FastJSONRoute):
             else None
         )  # the body model: its defaults are what a query value must agree with
         self.csv_output = model is not None and "output" in model.model_fields
+        self.csv_label = model is not None and "label" in model.model_fields
         # the CSV query parameters this route's body has (no output.* beside a compare body)
         fields = {
             name: path

@@ -6,11 +6,13 @@ from __future__ import annotations
 from ..core.errors import ApiError
 
 __all__ = [
+    "RETRY_AFTER_S",
     "DatabaseUnavailable",
     "PreconditionFailed",
     "ReadOnlyRobot",
     "UnknownRevision",
     "UnknownRobot",
+    "UnknownSchedule",
 ]
 
 
@@ -64,13 +66,39 @@ class PreconditionFailed(ApiError):
         )
 
 
-class DatabaseUnavailable(ApiError):
-    """503 ``database_unavailable``: the database did not answer."""
+#: ``Retry-After`` of a 503 ``database_unavailable`` (s): about what a restart takes.
+RETRY_AFTER_S = 2
 
-    def __init__(self, reason: str):
+
+class DatabaseUnavailable(ApiError):
+    """503 ``database_unavailable`` with ``Retry-After``: the database did not answer.
+
+    ``retryable``: the connection was dropped under the statement (a restarted server), so
+    an idempotent read may be tried once more on a new connection.
+    """
+
+    def __init__(self, reason: str, *, retryable: bool = False):
         super().__init__(
             503,
             "database_unavailable",
-            f"the robot profile database is unavailable ({reason})",
-            {"reason": reason},
+            f"the database is unavailable ({reason}); retry after {RETRY_AFTER_S} s",
+            {"reason": reason, "retry_after_s": RETRY_AFTER_S},
+            headers={"Retry-After": str(RETRY_AFTER_S)},
+        )
+        self.retryable = retryable
+
+
+class UnknownSchedule(ApiError):
+    """404 ``unknown_schedule``: no stored schedule of that id (never stored, deleted, expired,
+    or no id at all). Only the form of an id (32 hex digits) is echoed back."""
+
+    def __init__(self, schedule_id: str):
+        wellformed = len(schedule_id) == 32 and set(schedule_id) <= set("0123456789abcdef")
+        what = repr(schedule_id) if wellformed else "of that id (an id is 32 hex digits)"
+        super().__init__(
+            404,
+            "unknown_schedule",
+            f"id: no stored schedule {what} (POST /v1/schedules stores one; GET /v1/schedules "
+            "lists them)",
+            {"field": "id", **({"id": schedule_id} if wellformed else {})},
         )

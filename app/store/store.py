@@ -14,6 +14,10 @@ is retried. So no revision is lost or stored twice, across threads, workers and 
 A revision never changes, so each worker keeps the revisions it has read
 (:meth:`RobotStore.resolve`, an LRU of ``cache_size`` entries); a request by name costs one
 indexed lookup of the latest revision number, a pinned ``name@rev`` none at all once cached.
+
+The database (:class:`app.store.database.Database`, shared with the stored schedules) says how
+faults are met: a restarted PostgreSQL fails no request, a database that does not answer is
+503 ``database_unavailable`` with ``Retry-After``, never a 500.
 """
 
 from __future__ import annotations
@@ -27,18 +31,19 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import UTC, datetime
-from pathlib import Path
 from typing import Any
 
 import orjson
-from sqlalchemy import Connection, Engine, create_engine, event, insert, select, text, update
-from sqlalchemy.engine import make_url
+from sqlalchemy import Connection, Engine, insert, select, update
+from sqlalchemy.engine import URL
 from sqlalchemy.exc import DBAPIError, IntegrityError, SQLAlchemyError
 
 from pmc_core import PMCParameters
 
 from ..core.errors import ApiError
+from ..core.names import NAME_LENGTH, NAME_PATTERN, REF_PATTERN
 from .canonical import canonical_parameters, parameters_sha256
+from .database import Database, db_errors
 from .errors import (
     DatabaseUnavailable,
     PreconditionFailed,
@@ -46,7 +51,7 @@ from .errors import (
     UnknownRevision,
     UnknownRobot,
 )
-from .schema import NAME_LENGTH, metadata, revisions, robots
+from .schema import revisions, robots
 
 __all__ = [
     "DEFAULT_ROBOT",
@@ -60,17 +65,11 @@ __all__ = [
 
 #: The built-in profile (the library's defaults): read-only, never stored.
 DEFAULT_ROBOT = "default"
-#: A profile name: 1-64 characters of letters, digits, '.', '_' and '-'.
-NAME_PATTERN = rf"^[A-Za-z0-9._-]{{1,{NAME_LENGTH}}}$"
-#: A name as a request's ``robot`` gives it: ``cell-7`` (latest) or ``cell-7@3`` (pinned).
-REF_PATTERN = rf"^[A-Za-z0-9._-]{{1,{NAME_LENGTH}}}(@[1-9][0-9]{{0,8}})?$"
 _NAME = re.compile(NAME_PATTERN)
 #: Attempts of a PUT that lost a race (IntegrityError, serialization failure, deadlock).
 MAX_ATTEMPTS = 50
 #: PostgreSQL SQLSTATEs worth a retry: serialization failure, deadlock detected.
 _RETRY_SQLSTATES = frozenset({"40001", "40P01"})
-#: Seconds a SQLite writer waits for the write lock before giving up.
-SQLITE_BUSY_TIMEOUT = 30.0
 
 
 def etag(name: str, revision: int) -> str:
@@ -125,103 +124,49 @@ def _retryable(exc: DBAPIError) -> bool:
     return getattr(exc.orig, "sqlstate", None) in _RETRY_SQLSTATES
 
 
-@contextmanager
-def _db_errors() -> Iterator[None]:
-    """A database that does not answer is a 503, not a 500."""
-    try:
-        yield
-    except SQLAlchemyError as exc:
-        raise DatabaseUnavailable(type(exc).__name__) from exc
-
-
-def _sqlite_engine(url: str) -> Engine:
-    engine = create_engine(
-        url, connect_args={"check_same_thread": False, "timeout": SQLITE_BUSY_TIMEOUT}
-    )
-
-    @event.listens_for(engine, "connect")
-    def _connect(dbapi_conn: Any, _record: Any) -> None:
-        dbapi_conn.isolation_level = None  # SQLAlchemy's "begin" below emits BEGIN itself
-        cur = dbapi_conn.cursor()
-        cur.execute("PRAGMA journal_mode=WAL")  # readers never wait for the writer
-        cur.execute(f"PRAGMA busy_timeout={int(SQLITE_BUSY_TIMEOUT * 1000)}")
-        cur.execute("PRAGMA foreign_keys=ON")
-        cur.close()
-
-    @event.listens_for(engine, "begin")
-    def _begin(conn: Connection) -> None:
-        # a write takes SQLite's write lock at BEGIN: two PUTs never read the same latest
-        write = conn.get_execution_options().get("pmc_write", False)
-        conn.exec_driver_sql("BEGIN IMMEDIATE" if write else "BEGIN")
-
-    return engine
-
-
 class RobotStore:
     """Robot profiles in the database at ``url`` (SQLAlchemy URL). Thread-safe; blocking."""
 
-    def __init__(self, url: str, *, cache_size: int = 1024):
-        self.url = make_url(url)
-        self.is_sqlite = self.url.get_backend_name() == "sqlite"
-        if self.is_sqlite:
-            self.engine = _sqlite_engine(url)
-        else:
-            # no pre-ping (a round trip per checkout): a dead connection fails its statement,
-            # is invalidated, the request answers 503 and the next one reconnects
-            self.engine = create_engine(url, pool_recycle=3600, connect_args={"connect_timeout": 5})
+    def __init__(self, db: Database | str, *, cache_size: int = 1024):
+        self.db = db if isinstance(db, Database) else Database(db)
         # the hot lookup of latest_revision, in the driver's own parameter style
-        self._autocommit_reads = self.url.get_backend_name() == "postgresql"
-        self._named = self.engine.dialect.paramstyle in ("named", "pyformat")
-        marker = {"named": ":name", "pyformat": "%(name)s"}.get(self.engine.dialect.paramstyle, "?")
         self._latest_sql = (
-            f"SELECT latest_revision FROM {robots.name} WHERE name = {marker} AND NOT deleted"
+            f"SELECT latest_revision FROM {robots.name} WHERE name = {self.db.marker} "
+            "AND NOT deleted"
         )
         self._cache: OrderedDict[tuple[str, int], RobotProfile] = OrderedDict()
         self._cache_size = cache_size
         self._lock = threading.Lock()
-        self._schema_ready = False
+
+    @property
+    def url(self) -> URL:
+        """The database's URL."""
+        return self.db.url
+
+    @property
+    def engine(self) -> Engine:
+        """The database's engine."""
+        return self.db.engine
+
+    @property
+    def is_sqlite(self) -> bool:
+        return self.db.is_sqlite
 
     # -- lifecycle -----------------------------------------------------------------------
 
     def open(self) -> None:
-        """Create the SQLite file's directory and the schema (idempotent; replicas starting
-        together may race on ``CREATE TABLE``: the loser retries and finds the tables)."""
-        if self.is_sqlite and self.url.database not in (None, "", ":memory:"):
-            Path(self.url.database).parent.mkdir(parents=True, exist_ok=True)
-        for attempt in range(5):
-            try:
-                metadata.create_all(self.engine)
-                break
-            except SQLAlchemyError:
-                if attempt == 4:
-                    raise
-                time.sleep(0.1 * (attempt + 1))
-        self._schema_ready = True
+        """The database's schema (:meth:`Database.open`)."""
+        self.db.open()
 
     def check(self) -> str:
-        """``'ok'`` when the database answers (creating the schema if startup could not),
-        else why not; for ``/readyz``. Never raises."""
-        try:
-            if not self._schema_ready:
-                self.open()
-            with self.engine.connect() as conn:
-                conn.execute(text("SELECT 1"))
-            return "ok"
-        except Exception as exc:  # reported by /readyz, not raised
-            return f"unreachable: {type(exc).__name__}"
+        """``'ok'`` when the database answers, else why not (:meth:`Database.check`)."""
+        return self.db.check()
 
     def dispose(self) -> None:
         """Close the pooled connections."""
-        self.engine.dispose()
+        self.db.dispose()
 
     # -- writes --------------------------------------------------------------------------
-
-    @contextmanager
-    def _write(self) -> Iterator[Connection]:
-        with self.engine.connect() as conn:
-            conn.execution_options(pmc_write=True)
-            with conn.begin():
-                yield conn
 
     def put(
         self,
@@ -239,11 +184,12 @@ class RobotStore:
         :class:`ReadOnlyRobot`.
         """
         self._check_writable(name)
+        self.db.ensure_schema()
         canonical = canonical_parameters(parameters)
         sha = parameters_sha256(parameters)
         for attempt in range(MAX_ATTEMPTS):
             try:
-                with _db_errors_but_retryable(), self._write() as conn:
+                with _db_errors_but_retryable(), self.db.write() as conn:
                     row = conn.execute(
                         select(robots.c.latest_revision, robots.c.deleted)
                         .where(robots.c.name == name)
@@ -292,7 +238,8 @@ class RobotStore:
         """Delete the name: it answers :class:`UnknownRobot` from now on, but its revisions
         stay readable (:meth:`revision`). ``if_match`` as for :meth:`put`."""
         self._check_writable(name)
-        with _db_errors(), self._write() as conn:
+        self.db.ensure_schema()
+        with db_errors(), self.db.write() as conn:
             row = conn.execute(
                 select(robots.c.latest_revision, robots.c.deleted)
                 .where(robots.c.name == name)
@@ -312,30 +259,9 @@ class RobotStore:
 
     def latest_revision(self, name: str, field: str = "name") -> int:
         """The latest revision number of ``name``; :class:`UnknownRobot` if there is none
-        (never stored or deleted). One primary-key lookup, on the DBAPI connection itself:
-        it runs on every request by name, and SQLAlchemy's statement machinery costs ~5x
-        the query (0.2 ms against 0.04 ms on SQLite)."""
-        try:
-            raw = self.engine.raw_connection()
-        except Exception as exc:  # no connection: 503
-            raise DatabaseUnavailable(type(exc).__name__) from exc
-        try:
-            driver = raw.driver_connection
-            if self._autocommit_reads:  # one round trip: no BEGIN, no ROLLBACK on return
-                driver.autocommit = True  # type: ignore[union-attr]
-            cur = raw.cursor()
-            try:
-                cur.execute(self._latest_sql, {"name": name} if self._named else (name,))
-                row = cur.fetchone()
-            finally:
-                cur.close()
-            if self._autocommit_reads:
-                driver.autocommit = False  # type: ignore[union-attr]
-        except Exception as exc:  # a driver error: drop the connection, answer 503
-            raw.invalidate(exc)
-            raise DatabaseUnavailable(type(exc).__name__) from exc
-        finally:
-            raw.close()
+        (never stored or deleted). One primary-key lookup on the DBAPI connection
+        (:meth:`Database.fetch_one`): it runs on every request by name."""
+        row = self.db.fetch_one(self._latest_sql, name)
         if row is None:
             raise UnknownRobot(name, field)
         return int(row[0])
@@ -353,13 +279,17 @@ class RobotStore:
             if cached is not None:
                 self._cache.move_to_end(key)
                 return cached
-        with _db_errors(), self.engine.connect() as conn:
+
+        def read(conn: Connection) -> tuple[Any, bool]:
             row = conn.execute(
                 select(revisions).where(revisions.c.name == name, revisions.c.revision == revision)
             ).first()
             known = row is not None or (
                 conn.execute(select(robots.c.name).where(robots.c.name == name)).first() is not None
             )
+            return row, known
+
+        row, known = self.db.read(read)
         if row is None:
             if not known:
                 raise UnknownRobot(name, "name" if field == "revision" else field)
@@ -392,8 +322,7 @@ class RobotStore:
             .where(robots.c.deleted.is_(False))
             .order_by(revisions.c.name)
         )
-        with _db_errors(), self.engine.connect() as conn:
-            return [_profile(row) for row in conn.execute(query)]
+        return self.db.read(lambda conn: [_profile(row) for row in conn.execute(query)])
 
     # -- helpers -------------------------------------------------------------------------
 
