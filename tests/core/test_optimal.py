@@ -13,7 +13,7 @@ import pytest
 from pmc_core import PoseTrajectory, SchedulingError, adept_cycle, schedule
 from pmc_core.differentiation import GridDerivative
 from pmc_core.dynamics import motor_torques, path_coefficients
-from pmc_core.scheduling.optimal import optimal_schedule
+from pmc_core.scheduling.optimal import default_knots, optimal_schedule
 from pmc_core.scheduling.timemap import TimeMap
 from pmc_core.topp import compare_toppra
 from pmc_core.topp.cycle_time import minimum_cycle_time
@@ -22,6 +22,12 @@ from pmc_core.topp.cycle_time import minimum_cycle_time
 INDEPENDENT_RTOL = 1e-3
 #: TOPP-RA's bound is computed on its own grid: allow it this much above a true re-timing.
 BOUND_SLACK = 0.02
+#: The same, tighter, for the default grid (1000 points): the bound moves by less than 1e-3
+#: between 1000 and 8000 gridpoints on the Adept cycle, and a C_t is measured at its samples
+#: only (its peak between samples is not seen): no C_t may come below it by more.
+BOUND_GRID_RTOL = 2e-3
+#: The issue's target for the optimal C_t without a jerk cap: within 1 % of the bound.
+FREE_TARGET = 1.01
 
 
 @pytest.fixture(scope="module")
@@ -76,7 +82,7 @@ def test_closed_form_torque_is_the_inverse_dynamics_of_schedule(cycle):
 # --------------------------------------------------------------------------- optimal C_t
 
 
-@pytest.mark.parametrize("name, ratio, cap", [("free", 1.10, None), ("capped", 1.25, 2.0)])
+@pytest.mark.parametrize("name, ratio, cap", [("free", FREE_TARGET, None), ("capped", 1.06, 2.0)])
 def test_optimal_peak_against_the_bound_and_an_independent_evaluation(
     request, cycle, bound, name, ratio, cap
 ):
@@ -97,6 +103,58 @@ def test_optimal_peak_against_the_bound_and_an_independent_evaluation(
         assert jerk_ind <= cap * jerk0 * (1.0 + INDEPENDENT_RTOL)
     info = res.optimizer
     assert 0 < info.iterations <= info.max_iterations  # the budget bounds the solve
+
+
+@pytest.mark.parametrize("frequency", [1.0, 4.0])
+def test_free_optimum_is_at_the_bound_within_the_target(frequency):
+    # the bound is the convex program's lowest peak over every re-timing of the path
+    # (pmc_core.topp), a method independent of the C_t's: the optimum cannot beat it beyond
+    # the grids' tolerance, and it comes within FREE_TARGET of it
+    tr = adept_cycle(frequency)
+    bound = compare_toppra(tr).methods["min_peak_bound"].value
+    res = optimal_schedule(tr)
+    assert res.status == "optimal", res.message
+    peak, _ = independent(res, tr.poses)
+    assert (1.0 - BOUND_GRID_RTOL) * bound <= peak <= FREE_TARGET * bound
+
+
+def test_jerk_cap_holds_on_the_rebuilt_trajectory_at_4_hz():
+    tr = adept_cycle(4.0)
+    res = optimal_schedule(tr, max_jerk_ratio=2.0)
+    assert res.status == "optimal", res.message
+    peak, jerk = independent(res, tr.poses)
+    jerk0 = float(np.abs(tr.joints.psi_dddot).max())
+    assert jerk <= 2.0 * jerk0 * (1.0 + INDEPENDENT_RTOL)
+    assert res.optimizer.jerk_ratio <= 2.0 * (1.0 + 1e-4)  # the cap as the model measures it
+    assert peak < float(np.abs(schedule(tr).torque_scheduled).max())
+
+
+def test_a_cap_the_automatic_schedule_breaks_is_met(cycle):
+    # the automatic C_t raises the peak jerk 3 % at 1 Hz: above a cap of 1, so the solve
+    # starts from the unscheduled timing (jerk ratio 1) instead of a start that breaks it
+    res = optimal_schedule(cycle, max_jerk_ratio=1.0)
+    assert res.optimizer.auto_jerk_ratio > 1.0
+    assert res.status == "optimal", res.message
+    _, jerk = independent(res, cycle.poses)
+    assert jerk <= float(np.abs(cycle.joints.psi_dddot).max()) * (1.0 + INDEPENDENT_RTOL)
+    assert res.peaks["torque"].scheduled.max() < schedule(cycle).peaks["torque"].scheduled.max()
+
+
+@pytest.mark.parametrize("samples, knots", [(21, None), (101, None), (41, 60)])
+def test_short_grids_get_the_knots_they_resolve(samples, knots):
+    # 100 coefficients on 20 steps made the start's normal equations singular (a 500 of the
+    # service, found by the fuzz test): the default follows the grid, and more coefficients
+    # than steps, asked for, fall back to the least-norm start
+    tr = adept_cycle(2.0, samples=samples)
+    res = optimal_schedule(tr, knots=knots)
+    assert res.status in ("optimal", "improved", "not_improved"), res.message
+    assert len(res.optimizer.coefficients) == (default_knots(samples) if knots is None else knots)
+    assert res.cycle_time_error < 1e-12
+    assert res.peaks["torque"].scheduled.max() <= schedule(tr).peaks["torque"].scheduled.max()
+
+
+def test_default_knots_keep_ten_steps_per_span():
+    assert [default_knots(n) for n in (5, 101, 301, 1001, 4001)] == [4, 13, 33, 100, 100]
 
 
 def test_the_jerk_cap_costs_peak_torque(free, capped):
