@@ -15,7 +15,11 @@
 The tree measured is the one this file is in (``sys.path``, as bench/bench_perf.py does), or
 ``PMC_BENCH_TREE`` (how ``--base`` runs the other tree).
 
-Run: ``.venv/bin/python bench/bench_optimal.py [--base DIR] [--table-only]`` (section 4 only).
+5. ``--knots``: peak / bound against the spline's coefficient count (60-200) at 1 and 3 Hz, free
+   and at ``max_jerk_ratio`` 2: what limits the peak (the spline family, or the jerk cap).
+
+Run: ``.venv/bin/python bench/bench_optimal.py [--base DIR] [--table-only]`` (section 4 only),
+``--knots`` (section 5 only).
 """
 
 from __future__ import annotations
@@ -154,14 +158,34 @@ def print_ratio_tables(base: str | None) -> None:
                       f"{cpu_x}{it:>6}  {status}")  # fmt: skip
 
 
+def print_knots_sweep() -> None:
+    print("\noptimal C_t: peak / min_peak_bound against the spline's coefficients (knots)")
+    print(f"{'Hz':<4}{'cap':<8}" + "".join(f"{k:>9}" for k in KNOT_SWEEP))
+    for f in (1.0, 3.0):
+        tr = adept_cycle(f)
+        bound = compare_toppra(tr).methods["min_peak_bound"].value
+        for cap in (None, 2.0):
+            row = [peak(optimal_schedule(tr, knots=k, max_jerk_ratio=cap), tr.poses) / bound
+                   for k in KNOT_SWEEP]  # fmt: skip
+            print(
+                f"{f:<4g}{'free' if cap is None else 'jerk 2':<8}"
+                + "".join(f"{r:>9.4f}" for r in row)
+            )
+
+
+KNOT_SWEEP = (60, 100, 140, 200)
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--base", help="another tree to measure in the same run (before/after)")
     ap.add_argument("--table-only", action="store_true", help="section 4 only")
+    ap.add_argument("--knots", action="store_true", help="section 5 only")
     ap.add_argument("--json", metavar="BOUNDS_JSON", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.json:
         print(json.dumps(ratio_table(json.loads(args.json))))
+    elif args.knots:
+        print_knots_sweep()
     else:
         if not args.table_only:
             main()
