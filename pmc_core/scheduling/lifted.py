@@ -141,7 +141,7 @@ class SplineRows:
         self._stacked_t = self._stacked.T.tocsr()
         self.cycle = dt @ design  # sum_k C_k dt_k = cycle @ w
         self.bandwidth = 0
-        self._lift_t = self._lifting_t()
+        self._lift = self._lifting_t().T.tocsr()  # row-major: one CSR product per Newton step
 
     def u(self, w: Array) -> Array:
         """``(s1, s2, s3)`` (3, N) at the coefficients ``w``."""
@@ -155,7 +155,7 @@ class SplineRows:
         """``sum_k M_k' Phi_k M_k`` for the symmetric per-sample blocks ``phi`` (6, N, by
         :data:`PAIRS`), a banded (K, K) matrix in LAPACK's upper band storage
         (:attr:`bandwidth` + 1, K): ``band[u + i - j, j] = A[i, j]`` for ``i <= j``."""
-        return np.asarray(self._lift_t.T @ phi.ravel()).reshape(self.bandwidth + 1, self.K)
+        return np.asarray(self._lift @ phi.ravel()).reshape(self.bandwidth + 1, self.K)
 
     def _lifting_t(self) -> sparse.csr_matrix:
         """The transpose (6 N, (u + 1) K) of the map of :meth:`lift`: row ``(pair, k)``
