@@ -3,11 +3,13 @@
 A table of rows, each measured against its baseline in the same run (the machine is shared,
 so the ratio is the number to read):
 
-* ``schedule()`` of a new ``PoseTrajectory`` (N = 1001, torque basis, auto points) against one
-  ``motor_torques`` call on the same samples (target <= 2.5x, i.e. <= 0.5 ms). The baseline
-  is the full 11-body evaluation (``inverse_dynamics`` of the samples' pose states: limb
-  motion and NOC), as ``motor_torques`` was before a trajectory cached its limb motion;
-  ``motor_torques`` of a trajectory whose joints are already computed now skips the limbs;
+* ``schedule()`` of a new ``PoseTrajectory`` (N = 1001, torque basis, auto points) against
+  ``motor_torques`` of a new ``PoseTrajectory`` of the same samples (target <= 1.25x): both
+  build the trajectory as a request does, so the ratio is what scheduling adds to the
+  torques; the same for a reused trajectory (its derivatives, limbs and joints cached);
+* ``motor_torques(PoseTrajectory(times, poses))`` against one ``inverse_kinematics(poses)``
+  (target <= 3x): validation, grid derivatives, limb motion and the NOC against the
+  validation and the closed-form IK;
 * ``min_peak_bound`` at 200/1000/4000 gridpoints: the convex program against the bisection
   over TOPP-RA (time and relative difference; target <= 100 ms at 1000, within 0.2 %);
 * the optimal C_t at 1-4 Hz, free and at ``max_jerk_ratio`` 2, against the automatic
@@ -20,14 +22,24 @@ so the ratio is the number to read):
 * two workers under Debian's wrk (4 connections, 2 threads, on the same 2 cores), full
   answer: CPU-milliseconds per request (2 cores / rate) against the library call, the rate
   and wrk's p99 in the note (target >= 800 req/s, p99 <= 15 ms);
-* then pyinstrument's top entries for ``schedule()``.
+* then pyinstrument's top entries for ``schedule()`` and ``motor_torques()`` of a new
+  trajectory (``--profile``, or any full run without ``--no-profile``).
+
+``--base DIR`` measures the library rows (the first two) of another checkout too, e.g.
+``git worktree add --detach /tmp/base main``: this script runs in a subprocess with that
+tree's ``pmc_core`` first on the path, in rounds alternating with this tree's (the same
+load on both), and the table gets its rows as ``[base]`` beside this tree's (with its
+profile under ``--profile``).
 
 More rows go into :data:`ROWS` as functions returning :class:`Row`.
-Run: ``.venv/bin/python bench/bench_perf.py [--no-profile] [--schedule-only] [--http-only]``
+Run: ``.venv/bin/python bench/bench_perf.py [--schedule-only] [--http-only] [--profile |
+--no-profile] [--base DIR] [--rounds R]``
 """
 
 from __future__ import annotations
 
+import argparse
+import json
 import os
 import re
 import shutil
@@ -42,10 +54,12 @@ from pathlib import Path
 import numpy as np
 
 BENCH = Path(__file__).resolve().parent
-sys.path[:0] = [str(BENCH.parent), str(BENCH)]  # this tree's pmc_core and app; bench_service
+#: The tree whose pmc_core is measured: this one, or ``--tree DIR`` (the subprocess of --base).
+TREE = Path(sys.argv[sys.argv.index("--tree") + 1]) if "--tree" in sys.argv else BENCH.parent
+sys.path[:0] = [str(TREE), str(BENCH)]  # that tree's pmc_core and app; bench_service
 
 from pmc_core import PoseTrajectory, adept_cycle, motor_torques, schedule  # noqa: E402
-from pmc_core.dynamics import inverse_dynamics  # noqa: E402
+from pmc_core.kinematics import inverse_kinematics  # noqa: E402
 from pmc_core.params import limit_vector  # noqa: E402
 from pmc_core.topp.bound import min_peak_bound  # noqa: E402
 from pmc_core.topp.solve import Deadline, build_segments  # noqa: E402
@@ -74,26 +88,72 @@ def best(fn: Callable[[], object], repeat: int, min_time: float = 0.0) -> tuple[
     return min(times), out
 
 
-def schedule_rows() -> list[Row]:
+def interleaved(fns: dict[str, Callable[[], object]], repeat: int, min_time: float) -> dict:
+    """Smallest wall time (s) of each function, called in turn ``repeat`` times (at least
+    ``min_time`` s): a row and its baseline see the same load on the shared machine."""
+    out = {k: float("inf") for k in fns}
+    start, n = time.perf_counter(), 0
+    for fn in fns.values():
+        fn()  # warm
+    while n < repeat or time.perf_counter() - start < min_time:
+        for k, fn in fns.items():
+            t0 = time.perf_counter()
+            fn()
+            out[k] = min(out[k], time.perf_counter() - t0)
+        n += 1
+    return out
+
+
+def library_times(repeat: int = 100, min_time: float = 1.0) -> dict[str, float]:
+    """Best times (s) of the library calls of the first two rows, N = 1001."""
     tr = adept_cycle(1.0, N_SAMPLES)
     times, poses = tr.times.copy(), tr.poses.copy()
+    return interleaved(
+        {
+            "schedule_new": lambda: schedule(
+                PoseTrajectory(times, poses), critical_points="auto", basis="torque"
+            ),
+            "schedule_reused": lambda: schedule(tr, critical_points="auto", basis="torque"),
+            "torques_new": lambda: motor_torques(PoseTrajectory(times, poses)),
+            "ik": lambda: inverse_kinematics(poses),
+        },
+        repeat,
+        min_time,
+    )
 
-    def new() -> object:
-        return schedule(PoseTrajectory(times, poses), critical_points="auto", basis="torque")
 
-    def reused() -> object:
-        return schedule(tr, critical_points="auto", basis="torque")
-
-    x, v, a = tr.poses, tr.velocities, tr.accelerations
-    base, _ = best(lambda: inverse_dynamics(x, v, a, tr.params, check=False), 50, 0.3)
-    t_new, _ = best(new, 50, 0.5)
-    t_re, _ = best(reused, 50, 0.3)
+def _library_rows(t: dict[str, float], tag: str = "") -> list[Row]:
+    ms = {k: 1e3 * v for k, v in t.items()}
     return [
-        Row("schedule(new PoseTrajectory), N=1001", 1e3 * t_new, "motor_torques", 1e3 * base,
-            "<= 2.5x (0.5 ms)"),
-        Row("schedule(reused trajectory), N=1001", 1e3 * t_re, "motor_torques", 1e3 * base,
-            "-"),
+        Row(f"{tag}schedule(new PoseTrajectory), N=1001", ms["schedule_new"],
+            "motor_torques(new)", ms["torques_new"], "<= 1.25x"),
+        Row(f"{tag}schedule(reused trajectory), N=1001", ms["schedule_reused"],
+            "motor_torques(new)", ms["torques_new"], "-"),
+        Row(f"{tag}motor_torques(new PoseTrajectory)", ms["torques_new"],
+            "inverse_kinematics", ms["ik"], "<= 3x"),
     ]  # fmt: skip
+
+
+def _base_times(base: Path) -> dict[str, float]:
+    """:func:`library_times` of the tree ``base``, in a subprocess of this script."""
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--tree", str(base), "--times-json"]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True, cwd=base)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def schedule_rows(base: Path | None = None, rounds: int = 3) -> list[Row]:
+    """The library rows; with ``base``, that tree's too, measured in alternating rounds and
+    the best of each call over the rounds kept."""
+    mine: dict[str, float] = {}
+    theirs: dict[str, float] = {}
+    for _ in range(rounds if base is not None else 1):
+        if base is not None:
+            for k, v in _base_times(base).items():
+                theirs[k] = min(theirs.get(k, float("inf")), v)
+        for k, v in library_times().items():
+            mine[k] = min(mine.get(k, float("inf")), v)
+    rows = _library_rows(theirs, "[base] ") if base is not None else []
+    return rows + _library_rows(mine)
 
 
 def bound_rows() -> list[Row]:
@@ -235,36 +295,75 @@ def wrk_rows(seconds: float = 8.0) -> list[Row]:
 ROWS: list[Callable[[], list[Row]]] = [schedule_rows, bound_rows, optimal_rows, http_rows, wrk_rows]
 
 
-def profile_schedule(top: int = 10) -> str:
+def profile_calls(top: int = 10, repeat: int = 300) -> str:
+    """pyinstrument's top entries of ``schedule()`` and ``motor_torques()`` of a new
+    trajectory (N = 1001), ``repeat`` calls each."""
     from pyinstrument import Profiler
 
     tr = adept_cycle(1.0, N_SAMPLES)
     times, poses = tr.times.copy(), tr.poses.copy()
-    prof = Profiler(interval=5e-5)
-    prof.start()
-    for _ in range(300):
-        schedule(PoseTrajectory(times, poses), critical_points="auto", basis="torque")
-    prof.stop()
-    lines = prof.output_text(unicode=False, color=False).splitlines()
-    body = [ln for ln in lines if ln.strip().startswith(("|", "`")) or ln[:1].isdigit()]
-    return "\n".join(body[: top + 12])
+    calls = {
+        "schedule(new PoseTrajectory), torque, auto": lambda: schedule(
+            PoseTrajectory(times, poses), critical_points="auto", basis="torque"
+        ),
+        "motor_torques(new PoseTrajectory)": lambda: motor_torques(PoseTrajectory(times, poses)),
+    }
+    text = []
+    for name, fn in calls.items():
+        fn()
+        prof = Profiler(interval=5e-5)
+        prof.start()
+        for _ in range(repeat):
+            fn()
+        prof.stop()
+        lines = prof.output_text(unicode=False, color=False).splitlines()
+        body = [ln for ln in lines if ln.strip().startswith(("|", "`")) or ln[:1].isdigit()]
+        text.append(f"pyinstrument, {repeat} x {name}, N={N_SAMPLES} ({TREE}):")
+        text.append("\n".join(body[: top + 12]))
+    return "\n".join(text)
 
 
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--schedule-only", action="store_true", help="only the library rows")
+    ap.add_argument("--http-only", action="store_true", help="only the service rows")
+    ap.add_argument("--profile", action="store_true", help="print the profiles")
+    ap.add_argument("--no-profile", action="store_true", help="no profiles")
+    ap.add_argument("--base", type=Path, help="another checkout, measured in the same run")
+    ap.add_argument("--rounds", type=int, default=3, help="alternating rounds with --base")
+    ap.add_argument("--tree", type=Path, help=argparse.SUPPRESS)  # read at import
+    ap.add_argument("--times-json", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--profile-only", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args()
     schedule(adept_cycle(1.0, N_SAMPLES))  # warm imports
-    print(f"{'what':<40} {'ms':>9} {'baseline':<15} {'ms':>9} {'ratio':>7}  target / note")
-    rows = [schedule_rows] if "--schedule-only" in sys.argv else ROWS
-    if "--http-only" in sys.argv:
+    if args.times_json:  # the subprocess of --base
+        print(json.dumps(library_times()))
+        return
+    if args.profile_only:
+        print(profile_calls())
+        return
+    print(f"{'what':<44} {'ms':>9} {'baseline':<19} {'ms':>9} {'ratio':>7}  target / note")
+    rows: list[Callable[[], list[Row]]] = [lambda: schedule_rows(args.base, args.rounds), *ROWS[1:]]
+    if args.schedule_only:
+        rows = rows[:1]
+    if args.http_only:
         rows = [http_rows, wrk_rows]
     for make in rows:
         for r in make():
             print(
-                f"{r.what:<40} {r.value_ms:9.3f} {r.baseline:<15} {r.baseline_ms:9.3f} "
+                f"{r.what:<44} {r.value_ms:9.3f} {r.baseline:<19} {r.baseline_ms:9.3f} "
                 f"{r.value_ms / r.baseline_ms:6.2f}x  {r.target} {r.note}"
             )
-    if "--no-profile" not in sys.argv and "--http-only" not in sys.argv:
-        print("\npyinstrument, 300 x schedule(new PoseTrajectory), N=1001, torque, auto:")
-        print(profile_schedule())
+    full = not (args.schedule_only or args.http_only)
+    if (args.profile or full) and not args.no_profile and not args.http_only:
+        if args.base is not None:
+            cmd = [sys.executable, str(Path(__file__).resolve()), "--tree", str(args.base)]
+            out = subprocess.run(
+                [*cmd, "--profile-only"], capture_output=True, text=True, check=True,
+                cwd=args.base,
+            )  # fmt: skip
+            print("\n[base] " + out.stdout)
+        print("\n" + profile_calls())
 
 
 if __name__ == "__main__":
