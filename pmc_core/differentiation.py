@@ -25,22 +25,26 @@ STENCIL = 5
 #: Relative tolerance (of the duration) within which a grid is an affine map of another
 #: (:func:`affine_factor`): a grid rebuilt by a cumulative sum of N steps carries ~N eps.
 AFFINE_RTOL = 1e-12
+#: Per stencil node ``j``, the other four in order (5, 4): the differences of ``den_j``.
+_OTHERS = np.array([[i for i in range(STENCIL) if i != j] for j in range(STENCIL)])
 
 Array = NDArray[np.float64]
 #: Exact pose derivatives ``(velocities, accelerations, jerks)``, each (N, 4).
 Derivatives = tuple[Array, Array, Array]
 
 
-def _lagrange_weights(T: list[Array], te: Array) -> Array:
-    """Weights (3, 5, M) of the 1st-3rd derivative at ``te`` of the interpolant on nodes ``T``
-    (order, node, evaluation point: the sample axis innermost).
+def _lagrange_weights(Ts: Array, te: Array) -> Array:
+    """Weights (3, 5, M) of the 1st-3rd derivative at ``te`` of the interpolant on the nodes
+    ``Ts`` (5, M) (order, node, evaluation point: the sample axis innermost).
 
     ``L_j(te + e) = prod_{i!=j} (a_i + e) / prod_{i!=j} (T_j - T_i)`` with ``a_i = te - T_i``;
     its ``p``-th derivative at ``e = 0`` is ``p! e_{4-p}({a_i}_{i!=j}) / den_j``, with the
-    elementary symmetric polynomials ``e_m`` from Newton's identities.
+    elementary symmetric polynomials ``e_m`` from Newton's identities. Each ``den_j`` is the
+    product of its four differences in node order, one (5, M) factor at a time: no block over
+    (5, 5, M) or (5, 4, M), whose allocation (past glibc's mmap threshold) costs more than
+    the arithmetic.
     """
-    n = len(T)
-    Ts = np.stack(T)  # (5, M)
+    n = Ts.shape[0]
     a = te[None, :] - Ts
     s1 = a.sum(axis=0)
     sq = a * a
@@ -48,10 +52,10 @@ def _lagrange_weights(T: list[Array], te: Array) -> Array:
     p3 = (sq * a).sum(axis=0)
     e2 = 0.5 * (s1 * s1 - p2)
     e3 = (s1 * (s1 * s1 - 3.0 * p2) + 2.0 * p3) / 6.0
-    # den_j = prod_{i != j} (T_j - T_i): the (5, 5, M) differences, the diagonal set to 1
-    diff = Ts[:, None, :] - Ts[None, :, :]
-    diff[np.arange(n), np.arange(n)] = 1.0
-    inv = 1.0 / diff.prod(axis=1)  # (5, M)
+    den = Ts - Ts[_OTHERS[:, 0]]  # (5, M), in node order: the old (5, 5, M) product's
+    for i in range(1, STENCIL - 1):
+        den *= Ts - Ts[_OTHERS[:, i]]
+    inv = 1.0 / den
     e1j = s1 - a
     e2j = e2 - a * e1j
     e3j = e3 - a * e2j
@@ -76,16 +80,15 @@ class GridDerivative:
         n = t.shape[0]
         self.t = t
         m = n - STENCIL + 1
-        Ti = [t[j : j + m] for j in range(STENCIL)]
         self._m = m
+        Ts = t[np.arange(STENCIL)[:, None] + np.arange(m)]  # (5, M): the stencils' nodes
         # (3, 5, 1, M): one contiguous row per order and stencil term
-        self._weights = _lagrange_weights(Ti, Ti[2])[:, :, None, :]
+        self._weights = _lagrange_weights(Ts, Ts[2])[:, :, None, :]
         edge_rows = np.array([0, 1, n - 2, n - 1])
         edge_start = np.array([0, 0, n - STENCIL, n - STENCIL])
         self._edge_rows = edge_rows
         self._edge_index = edge_start[:, None] + np.arange(STENCIL)
-        Te = t[self._edge_index]
-        edge = _lagrange_weights([Te[:, j] for j in range(STENCIL)], t[edge_rows])
+        edge = _lagrange_weights(t[self._edge_index].T, t[edge_rows])
         self._edge = np.ascontiguousarray(edge.transpose(0, 2, 1))  # (3, 4, 5)
 
     def __call__(self, f: Array, orders: tuple[int, ...] = (1, 2, 3)) -> list[Array]:
