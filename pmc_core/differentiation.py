@@ -81,15 +81,19 @@ class GridDerivative:
         self.t = t
         m = n - STENCIL + 1
         self._m = m
-        Ts = t[np.arange(STENCIL)[:, None] + np.arange(m)]  # (5, M): the stencils' nodes
-        # (3, 5, 1, M): one contiguous row per order and stencil term
-        self._weights = _lagrange_weights(Ts, Ts[2])[:, :, None, :]
         edge_rows = np.array([0, 1, n - 2, n - 1])
         edge_start = np.array([0, 0, n - STENCIL, n - STENCIL])
         self._edge_rows = edge_rows
         self._edge_index = edge_start[:, None] + np.arange(STENCIL)
-        edge = _lagrange_weights(t[self._edge_index].T, t[edge_rows])
-        self._edge = np.ascontiguousarray(edge.transpose(0, 2, 1))  # (3, 4, 5)
+        # one evaluation for the M centred stencils and the 4 edge rows (their stencils
+        # shifted inward): the nodes (5, M + 4), the points their middle nodes then the edges'
+        starts = np.concatenate((np.arange(m), edge_start))
+        Ts = t[np.arange(STENCIL)[:, None] + starts]
+        te = np.concatenate((Ts[2, :m], t[edge_rows]))
+        W = _lagrange_weights(Ts, te)
+        # (3, 5, 1, M): one row per order and stencil term (of W's, no copy)
+        self._weights = W[:, :, None, :m]
+        self._edge = np.ascontiguousarray(W[:, :, m:].transpose(0, 2, 1))  # (3, 4, 5)
 
     def __call__(self, f: Array, orders: tuple[int, ...] = (1, 2, 3)) -> list[Array]:
         """Derivatives of ``f`` (shape (N,) or (N, k)) of the given orders (1 to 3).
