@@ -28,6 +28,8 @@ from .kinematics import (
     motor_profiles,
     validate_poses,
 )
+from .kinematics.motion import limb_states_from, with_angle_and_jerk
+from .kinematics.workspace import checked_elbows
 from .params import DEFAULT_PARAMETERS, PMCParameters
 
 __all__ = ["MIN_SAMPLES", "PoseTrajectory", "JointProfiles", "adept_cycle", "adept_pose"]
@@ -134,10 +136,13 @@ class PoseTrajectory:
         if x.ndim != 2 or x.shape[1] != 4 or x.shape[0] != t.shape[0]:
             raise DimensionError("poses", f"({t.shape[0]}, 4)", x.shape)
         self.params = DEFAULT_PARAMETERS if params is None else params
+        # the elbows' cos g, sin g (2, N) of the check, for the limb motion of these poses
+        self._elbows: tuple[Array, Array] | None = None
         if check_workspace:
-            validate_poses(
+            _, c, s = checked_elbows(
                 x, self.params, cos_beta_max=cos_beta_max, forearm_sin_min=forearm_sin_min
             )
+            self._elbows = (c, s)
         elif not np.isfinite(x).all():
             i = int(np.argmin(np.isfinite(x).all(axis=1)))
             raise TrajectoryError(f"poses[{i}]: NaN or inf", field="poses", index=i)
@@ -257,16 +262,21 @@ class PoseTrajectory:
 
     @cached_property
     def limbs(self) -> LimbMotion:
-        """Elbow angles, their rates to the jerk and the closure geometry of both limbs, (2, N)
-        (:func:`pmc_core.kinematics.limb_states`): shared by :attr:`joints` and the torques."""
-        v, a, j = self._pose_derivatives
-        return limb_states(self.poses, v, a, j, self.params)
+        """The elbows' rates to the second and the closure geometry of both limbs, (2, N)
+        (:func:`pmc_core.kinematics.limb_states` without the angle and the jerk, which only
+        :attr:`joints` needs): shared by the joints and the torques. The elbows' ``cos g,
+        sin g`` are those of the workspace check, when the constructor made it."""
+        v, a, _ = self._pose_derivatives
+        if self._elbows is not None:
+            return limb_states_from(self.poses, v, a, *self._elbows, self.params)
+        return limb_states(self.poses, v, a, None, self.params, angle=False)
 
     @cached_property
     def joints(self) -> JointProfiles:
         """Motor profiles ``psi, psi_dot, psi_ddot, psi_dddot`` (N, 4), by the chain rule."""
         v, a, j = self._pose_derivatives
-        psi, pd, pdd, pddd = motor_profiles(self.poses, v, a, j, self.limbs, self.params)
+        L = with_angle_and_jerk(self.poses, j, self.limbs, self.params)
+        psi, pd, pdd, pddd = motor_profiles(self.poses, v, a, j, L, self.params)
         assert pddd is not None
         return JointProfiles(psi, pd, pdd, pddd)
 
@@ -292,6 +302,7 @@ class PoseTrajectory:
         out.times = t
         out.times.setflags(write=False)
         out.poses = self.poses
+        out._elbows = self._elbows if out.params is self.params else None
         out._source = self._source
         out._exact = None
         if self._source is not None:

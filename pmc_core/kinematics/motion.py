@@ -4,14 +4,14 @@ motor profiles they give by the chain rule, vectorised over samples (both limbs 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import DimensionError
 from ..params import PMCParameters, or_default
-from .geometry import TWO_PI, Array, as_samples, drive_matrix, elbow_trig
+from .geometry import TWO_PI, Array, as_samples, drive_matrix, elbow_trig, limb_geometry
 from .workspace import validate_poses
 
 __all__ = ["LimbMotion", "limb_motion", "limb_states", "motor_profiles", "joint_derivatives"]
@@ -61,8 +61,30 @@ def limb_motion(
     ``g'' = (D.P'' + r g'^2 D.e + |D'|^2) / (r D.n)``,
     ``g''' = (D.P''' + 3 r g' g'' D.e + r g'^3 D.n + 3 D'.D'') / (r D.n)``.
     """
-    r = P.r
     g, c, s = elbow_trig(w, h, P, angle)
+    L = closure_rates(w, h, w_d, h_d, w_dd, h_dd, c, s, P, g=g)
+    if w_ddd is not None and h_ddd is not None:
+        L = replace(L, g_ddd=elbow_jerk(L, w_ddd, h_ddd, P))
+    return L
+
+
+def closure_rates(
+    w: Array,
+    h: Array,
+    w_d: Array,
+    h_d: Array,
+    w_dd: Array,
+    h_dd: Array,
+    c: Array,
+    s: Array,
+    P: PMCParameters,
+    *,
+    g: Array | None = None,
+) -> LimbMotion:
+    """:func:`limb_motion` to the second rates, from the elbow's ``cos g, sin g`` (``c, s``,
+    as :func:`elbow_trig` of these ``w, h`` gives them: the workspace check has them); ``g``
+    is passed through, the jerk left out (:func:`elbow_jerk`)."""
+    r = P.r
     Dw, Dh = w - r * c, h - r * s
     Dn = -Dw * s + Dh * c
     De = Dw * c + Dh * s
@@ -73,16 +95,23 @@ def limb_motion(
     # E'' = r g'' n - r g'^2 e
     Dw_dd = w_dd + r * g_dd * s + r * g_d**2 * c
     Dh_dd = h_dd - r * g_dd * c + r * g_d**2 * s
-    g_ddd = None
-    if w_ddd is not None and h_ddd is not None:
-        g_ddd = (
-            Dw * w_ddd
-            + Dh * h_ddd
-            + 3 * r * g_d * g_dd * De
-            + r * g_d**3 * Dn
-            + 3 * (Dw_d * Dw_dd + Dh_d * Dh_dd)
-        ) / rDn
-    return LimbMotion(g, c, s, g_d, g_dd, g_ddd, Dw, Dh, Dw_d, Dh_d, Dw_dd, Dh_dd)
+    return LimbMotion(g, c, s, g_d, g_dd, None, Dw, Dh, Dw_d, Dh_d, Dw_dd, Dh_dd)
+
+
+def elbow_jerk(L: LimbMotion, w_ddd: Array, h_ddd: Array, P: PMCParameters) -> Array:
+    """The elbow's jerk ``g'''`` of :func:`limb_motion` from the rest of its motion ``L``."""
+    r = P.r
+    c, s, Dw, Dh, g_d, g_dd = L.c, L.s, L.Dw, L.Dh, L.g_d, L.g_dd
+    Dn = -Dw * s + Dh * c
+    De = Dw * c + Dh * s
+    rDn = r * Dn
+    return (
+        Dw * w_ddd
+        + Dh * h_ddd
+        + 3 * r * g_d * g_dd * De
+        + r * g_d**3 * Dn
+        + 3 * (L.Dw_d * L.Dw_dd + L.Dh_d * L.Dh_dd)
+    ) / rDn
 
 
 def limb_states(
@@ -95,19 +124,41 @@ def limb_states(
     kinematics (:func:`motor_profiles`) and the dynamics
     (:func:`pmc_core.dynamics.inverse_dynamics`, ``limbs=``) of one state share it.
     """
-    kk = np.array([[-P.q / TWO_PI], [P.q / TWO_PI]])
-
-    def wh(a: Array) -> tuple[Array, Array]:
-        A = a.T
-        return A[1::-1], A[2] + kk * A[3]
-
-    w, h = wh(x)
-    wd, hd = wh(xd)
-    wdd, hdd = wh(xdd)
+    w, h = limb_coordinates(x, P)
+    wd, hd = limb_coordinates(xd, P)
+    wdd, hdd = limb_coordinates(xdd, P)
     wddd = hddd = None
     if xddd is not None:
-        wddd, hddd = wh(xddd)
+        wddd, hddd = limb_coordinates(xddd, P)
     return limb_motion(w, h, wd, hd, wdd, hdd, wddd, hddd, P, angle=angle)
+
+
+def limb_coordinates(a: Array, P: PMCParameters) -> tuple[Array, Array]:
+    """The nut coordinates ``(w, h)`` (2, N) of pose-space rows ``a`` (N, 4) (or their rates),
+    as :func:`limb_states` stacks the limbs: ``w = (yc, xc)``, ``h = zc -+ q phi / 2 pi``."""
+    A = a.T
+    return A[1::-1], A[2] + np.array([[-P.q / TWO_PI], [P.q / TWO_PI]]) * A[3]
+
+
+def limb_states_from(
+    x: Array, xd: Array, xdd: Array, c: Array, s: Array, P: PMCParameters
+) -> LimbMotion:
+    """:func:`limb_states` without the angle and the jerk, from the elbows' ``cos g, sin g``
+    (2, N) of these poses (:func:`pmc_core.kinematics.workspace.checked_elbows`): the same
+    values, without evaluating the elbow geometry again."""
+    w, h = limb_coordinates(x, P)
+    wd, hd = limb_coordinates(xd, P)
+    wdd, hdd = limb_coordinates(xdd, P)
+    return closure_rates(w, h, wd, hd, wdd, hdd, c, s, P)
+
+
+def with_angle_and_jerk(x: Array, xddd: Array, L: LimbMotion, P: PMCParameters) -> LimbMotion:
+    """``L`` (of the poses ``x``, without angle or jerk) with the elbow angle ``g`` and its
+    jerk (from the pose jerks ``xddd``), as :func:`limb_states` with both gives them."""
+    w, h = limb_coordinates(x, P)
+    g, _, _ = limb_geometry(w, h, P)
+    w_ddd, h_ddd = limb_coordinates(xddd, P)
+    return replace(L, g=g, g_ddd=elbow_jerk(L, w_ddd, h_ddd, P))
 
 
 def motor_profiles(

@@ -10,9 +10,9 @@ from numpy.typing import ArrayLike, NDArray
 from ..defaults import COS_BETA_MAX, FOREARM_SIN_MIN
 from ..errors import ParameterError, UnreachablePoseError
 from ..params import PMCParameters, or_default
-from .geometry import Array, as_samples, elbow_trig, nut_heights
+from .geometry import TWO_PI, Array, as_samples, elbow_trig, nut_heights
 
-__all__ = ["check_margins", "forearm_inclination", "validate_poses"]
+__all__ = ["check_margins", "checked_elbows", "forearm_inclination", "validate_poses"]
 
 
 def check_margins(cos_beta_max: float, forearm_sin_min: float) -> None:
@@ -47,13 +47,14 @@ def forearm_inclination(poses: ArrayLike, params: PMCParameters | None = None) -
 
 def _forearm_findings(
     limb: int, w: Array, h: Array, ok: NDArray[np.bool_], P: PMCParameters, forearm_sin_min: float
-) -> list[tuple[int, int, str, str]]:
-    """The assembly-mode and parallel-singularity checks of one limb (docs/model.md 2.4).
+) -> tuple[list[tuple[int, int, str, str]], Array, Array]:
+    """The assembly-mode and parallel-singularity checks of one limb (docs/model.md 2.4), and
+    the elbow's ``cos g, sin g`` they use.
 
     ``-D_h / l`` is the sine of the forearm's inclination below the horizontal, with the elbow
     of the IK branch; ``ok`` masks the samples the reach and serial checks already passed.
     """
-    _, _, sg = elbow_trig(w, h, P, angle=False)
+    _, cg, sg = elbow_trig(w, h, P, angle=False)
     incl = -(h - P.r * sg) / P.l
     found = []
     above = (incl < 0.0) & ok
@@ -80,7 +81,7 @@ def _forearm_findings(
                 "horizontal, the parallel singularity)",
             )
         )
-    return found
+    return found, cg, sg
 
 
 def validate_poses(
@@ -120,6 +121,24 @@ def validate_poses(
     ParameterError
         For a margin out of its range (``field`` names it).
     """
+    x, _, _ = checked_elbows(
+        poses, params, cos_beta_max=cos_beta_max, forearm_sin_min=forearm_sin_min, field=field
+    )
+    return x
+
+
+def checked_elbows(
+    poses: ArrayLike,
+    params: PMCParameters | None = None,
+    *,
+    cos_beta_max: float = COS_BETA_MAX,
+    forearm_sin_min: float = FOREARM_SIN_MIN,
+    field: str = "poses",
+) -> tuple[Array, Array, Array]:
+    """:func:`validate_poses`, and the elbows' ``cos g, sin g`` (2, N) its checks computed,
+    limb 1 then limb 2: those of :func:`pmc_core.kinematics.limb_states` of these poses (the
+    nut coordinates of :func:`pmc_core.kinematics.motion.limb_coordinates`), which a
+    trajectory reuses for its limb motion."""
     P = or_default(params)
     check_margins(cos_beta_max, forearm_sin_min)
     x, _ = as_samples(poses, field)
@@ -140,9 +159,11 @@ def validate_poses(
                 f"{name} = {x[i, col]:.6g} m must be > 0 (workspace xc > 0, yc > 0)",
                 field,
             )
-    h1, h2 = nut_heights(x, P.q)
+    # the nut heights as limb_coordinates stacks them: z -+ (q / 2 pi) phi
+    h1, h2 = x[:, 2] + np.array([[-P.q / TWO_PI], [P.q / TWO_PI]]) * x[:, 3]
     lo, hi = abs(P.r - P.l), P.r + P.l
     bad_index: list[tuple[int, int, str, str]] = []
+    trig = np.empty((2, 2, x.shape[0]))
     for limb, w, h in ((1, x[:, 1], h1), (2, x[:, 0], h2)):
         k = np.hypot(w, h)
         out = (k <= lo) | (k >= hi)
@@ -169,8 +190,11 @@ def validate_poses(
                     "(too close to a singularity)",
                 )
             )
-        bad_index += _forearm_findings(limb, w, h, ~out & ~sing, P, forearm_sin_min)
+        found, trig[0, limb - 1], trig[1, limb - 1] = _forearm_findings(
+            limb, w, h, ~out & ~sing, P, forearm_sin_min
+        )
+        bad_index += found
     if bad_index:
         i, limb, reason, msg = min(bad_index)
         raise UnreachablePoseError(i, limb, reason, msg, field)
-    return x
+    return x, trig[0], trig[1]
