@@ -79,9 +79,18 @@ def check_points(points: Any, field: str = "critical_points") -> list[CriticalPo
 def _bumps(t: Array, cycle_time: float, points: Sequence[CriticalPoint]) -> Array:
     """``sum_i A_i exp(-3 (t - t_i)^2 / B_i^2)`` with t_i, B_i scaled by T (eq. 1)."""
     out = np.zeros_like(t)
-    for tr, A, Br in points:
-        ti, Bi = tr * cycle_time, Br * cycle_time
-        out += A * np.exp(-3.0 * ((t - ti) / Bi) ** 2)
+    if not points:
+        return out
+    # every bump's exponential in one (k, ...) pass, summed in the points' order
+    ti = np.array([tr * cycle_time for tr, _, _ in points]).reshape((-1,) + (1,) * t.ndim)
+    Bi = np.array([Br * cycle_time for _, _, Br in points]).reshape(ti.shape)
+    e = t - ti
+    e /= Bi
+    np.square(e, out=e)
+    e *= -3.0
+    np.exp(e, out=e)
+    for (_, A, _), ei in zip(points, e, strict=True):
+        out += A * ei
     return out
 
 
