@@ -42,7 +42,11 @@ def retime_poses(base: PoseTrajectory, new_times: Array) -> tuple[Array, Array]:
 
 
 def _retimed_poses(base: PoseTrajectory, i1: Array, q2: Array) -> tuple[Array, Array]:
-    return base.velocities * i1, (base.accelerations - base.velocities * q2) * (i1 * i1)
+    v = base.velocities
+    xa = v * q2  # (a - v q2) / s1^2, in place: the same operations, one (N, 4) temporary less
+    np.subtract(base.accelerations, xa, out=xa)
+    xa *= i1 * i1
+    return v * i1, xa
 
 
 def _retimed_limbs(L: LimbMotion, i1: Array, q2: Array) -> LimbMotion:
@@ -89,8 +93,16 @@ def retime_motion(base: PoseTrajectory, new_times: Array, *, poses: bool = True)
     J = base.joints
     v, a, j = J.psi_dot, J.psi_ddot, J.psi_dddot
     pd = v * i1
-    pdd = (a - v * q2) * i2
-    pddd = (j - 3.0 * a * q2 - v * (q3 - 3.0 * q2 * q2)) * (i2 * i1)
+    # pdd = (a - v q2) i2 and pddd = (j - 3 a q2 - v (q3 - 3 q2^2)) i2 i1, in place: the
+    # same operations, two (N, 4) buffers instead of seven temporaries
+    pdd = v * q2
+    np.subtract(a, pdd, out=pdd)
+    pdd *= i2
+    pddd = 3.0 * a
+    pddd *= q2
+    np.subtract(j, pddd, out=pddd)
+    pddd -= v * (q3 - 3.0 * q2 * q2)
+    pddd *= i2 * i1
     xv = xa = limbs = None
     if poses:
         xv, xa = _retimed_poses(base, i1, q2)
