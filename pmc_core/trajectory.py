@@ -68,7 +68,7 @@ def _check_times(times: ArrayLike, field: str = "times") -> Array:
     if not finite.all():
         i = int(np.argmin(finite))
         raise TrajectoryError(f"{field}[{i}]: time is NaN or inf", field=field, index=i)
-    step = np.diff(t)
+    step = t[1:] - t[:-1]  # np.diff, without its call overhead
     if not (step > 0).all():
         i = int(np.argmax(~(step > 0))) + 1
         raise TrajectoryError(

@@ -47,7 +47,7 @@ MERGE_GAP = 0.5
 def _regions(times: Array, e: Array, level: float) -> list[tuple[int, int]]:
     """Maximal index ranges ``[s, f)`` where ``e > level``, close ones merged (rule step 2)."""
     above = e > level
-    edges = np.flatnonzero(np.diff(above.astype(np.int8)))
+    edges = np.flatnonzero(above[1:] != above[:-1])  # np.diff's indices, without its overhead
     starts = [int(i) + 1 for i in edges if not above[i]]
     ends = [int(i) + 1 for i in edges if above[i]]
     if above[0]:

@@ -155,7 +155,7 @@ def scale_steps(
     with ``ct`` of shape (N-1,): ``dt'_k / dt_k``.
     """
     t0 = times[0]
-    dt = np.diff(times)
+    dt = times[1:] - times[:-1]  # np.diff, without its call overhead
     raw = 1.0 + _bumps(times[:-1] - t0, cycle_time, points)
     if not (raw > 0).all():
         k = int(np.argmin(raw > 0))
@@ -167,7 +167,7 @@ def scale_steps(
     c = 1.0 / float(np.dot(raw, dt / cycle_time))  # scale-free: no overflow at T ~ 1e308
     factor = c * raw
     out = grid_from_steps(t0, factor * dt, cycle_time)
-    steps = np.diff(out)
+    steps = out[1:] - out[:-1]
     if not (c > 0.0 and (steps > 0.0).all()):
         # A bump so tall (or narrow) that the normalisation squeezes the other steps below the
         # float resolution of t: the grid collapses. The critical points did it, not the times.

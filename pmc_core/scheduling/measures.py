@@ -153,7 +153,7 @@ def _rms(times: Array, y: Array) -> Array:
     generic broadcasting cost more than the sum itself)."""
     T = float(times[-1] - times[0])
     y2 = y * y
-    return np.sqrt(0.5 * (np.diff(times) @ (y2[1:] + y2[:-1])) / T)
+    return np.sqrt(0.5 * ((times[1:] - times[:-1]) @ (y2[1:] + y2[:-1])) / T)
 
 
 def rms_stats(times: Array, original: Array, new_times: Array, scheduled: Array) -> RmsStats:
