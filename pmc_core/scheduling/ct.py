@@ -79,9 +79,18 @@ def check_points(points: Any, field: str = "critical_points") -> list[CriticalPo
 def _bumps(t: Array, cycle_time: float, points: Sequence[CriticalPoint]) -> Array:
     """``sum_i A_i exp(-3 (t - t_i)^2 / B_i^2)`` with t_i, B_i scaled by T (eq. 1)."""
     out = np.zeros_like(t)
-    for tr, A, Br in points:
-        ti, Bi = tr * cycle_time, Br * cycle_time
-        out += A * np.exp(-3.0 * ((t - ti) / Bi) ** 2)
+    if not points:
+        return out
+    # every bump's exponential in one (k, ...) pass, summed in the points' order
+    ti = np.array([tr * cycle_time for tr, _, _ in points]).reshape((-1,) + (1,) * t.ndim)
+    Bi = np.array([Br * cycle_time for _, _, Br in points]).reshape(ti.shape)
+    e = t - ti
+    e /= Bi
+    np.square(e, out=e)
+    e *= -3.0
+    np.exp(e, out=e)
+    for (_, A, _), ei in zip(points, e, strict=True):
+        out += A * ei
     return out
 
 
@@ -146,7 +155,7 @@ def scale_steps(
     with ``ct`` of shape (N-1,): ``dt'_k / dt_k``.
     """
     t0 = times[0]
-    dt = np.diff(times)
+    dt = times[1:] - times[:-1]  # np.diff, without its call overhead
     raw = 1.0 + _bumps(times[:-1] - t0, cycle_time, points)
     if not (raw > 0).all():
         k = int(np.argmin(raw > 0))
@@ -158,7 +167,7 @@ def scale_steps(
     c = 1.0 / float(np.dot(raw, dt / cycle_time))  # scale-free: no overflow at T ~ 1e308
     factor = c * raw
     out = grid_from_steps(t0, factor * dt, cycle_time)
-    steps = np.diff(out)
+    steps = out[1:] - out[:-1]
     if not (c > 0.0 and (steps > 0.0).all()):
         # A bump so tall (or narrow) that the normalisation squeezes the other steps below the
         # float resolution of t: the grid collapses. The critical points did it, not the times.
