@@ -6,6 +6,9 @@ from __future__ import annotations
 import time
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+import orjson
+
 from pmc_core import ScheduleResult, schedule
 from pmc_core.defaults import AUTO_GAIN, AUTO_GAIN_TORQUE
 from pmc_core.io.json import schedule_json
@@ -125,7 +128,28 @@ def run_schedule(
     if req.axis_limits is not None:
         answer["axis_limits"] = schedule_axis_limits(result, req, sp, max_samples=max_samples)
     answer["meta"] = build_meta(robot, schedule_options(req, result), started=started)
+    if include == "full":
+        _share_twins(answer)
     return encode(answer)
+
+
+def _share_twins(answer: dict[str, Any]) -> None:
+    """Write the arrays a full answer has twice only once: ``trajectory.times`` is ``times``,
+    and ``joints_original.psi`` has the bits of ``joints.psi`` (the same poses, only their
+    times differ); each pair becomes the one :class:`orjson.Fragment` of its encoding, so
+    the bytes are those of encoding both (~0.25 ms of the ~2.3 ms the 790 kB take)."""
+    times, path = answer.get("times"), answer.get("trajectory")
+    if isinstance(path, dict) and path.get("times") is times and isinstance(times, np.ndarray):
+        answer["times"] = path["times"] = orjson.Fragment(encode(times))
+    joints, original = answer.get("joints"), answer.get("joints_original")
+    if isinstance(joints, dict) and isinstance(original, dict):
+        a, b = joints.get("psi"), original.get("psi")
+        if (
+            isinstance(a, np.ndarray) and isinstance(b, np.ndarray)
+            and a.dtype == b.dtype == np.float64 and a.shape == b.shape
+            and (a is b or np.array_equal(a.view(np.int64), b.view(np.int64)))
+        ):  # bitwise: -0.0 and 0.0 are written differently  # fmt: skip
+            joints["psi"] = original["psi"] = orjson.Fragment(encode(a))
 
 
 def schedule_axis_limits(
