@@ -16,16 +16,19 @@ so the ratio is the number to read):
   schedule (peak / bound in the note; bench/bench_optimal.py has the same table against
   another tree);
 * ``POST /v1/schedule`` through a real server (:mod:`bench_service`'s raw-socket client,
-  one worker), full answer and ``include=summary``: p50 against the library call alone
-  (``schedule(PoseTrajectory(...))`` of the same samples, in this process); the target is
-  on the difference (<= 1.0 ms full, <= 0.4 ms summary);
-* two workers under Debian's wrk (4 connections, 2 threads, on the same 2 cores), full
-  answer: CPU-milliseconds per request (2 cores / rate) against the library call, the rate
-  and wrk's p99 in the note (target >= 800 req/s, p99 <= 15 ms);
+  one worker), full answer (target <= 1.5x), ``include=summary`` (<= 1.2x) and
+  ``include=setpoints`` (4 ms ticks, ``psi``, 6 decimals; <= 1.2x): p50 against the library
+  work alone in this process (``schedule(PoseTrajectory(...))`` of the same samples, plus
+  ``resample`` and ``setpoints_json`` for the setpoints);
+* two workers under Debian's wrk (4 connections, 2 threads, on the same 2 cores),
+  ``include=summary``: CPU-milliseconds per request (2 cores / rate) against the library
+  call, and the efficiency rate x library time / 2 cores (target >= 80 %, i.e. <= 1.25x);
+  the full answer's rate and p99 in the note;
 * then pyinstrument's top entries for ``schedule()`` and ``motor_torques()`` of a new
   trajectory (``--profile``, or any full run without ``--no-profile``).
 
-``--base DIR`` measures the library rows (the first two) of another checkout too, e.g.
+``--base DIR`` measures the library rows (the first two) and the service rows (its server
+started in that tree) of another checkout too, e.g.
 ``git worktree add --detach /tmp/base main``: this script runs in a subprocess with that
 tree's ``pmc_core`` first on the path, in rounds alternating with this tree's (the same
 load on both), and the table gets its rows as ``[base]`` beside this tree's (with its
@@ -209,56 +212,121 @@ def optimal_rows() -> list[Row]:
     return rows
 
 
-def _library_p50(repeat: int = 200) -> float:
-    """p50 (s) of the library call a request makes: a new trajectory of the samples."""
+#: ``output`` of the setpoints row: 4 ms ticks, motor angles only, 6 decimals.
+SETPOINTS_OUTPUT = {"period": 0.004, "fields": ["psi"], "decimals": 6}
+
+
+def _library_call(what: str = "schedule") -> Callable[[], object]:
+    """The library work a request does in process: ``schedule(PoseTrajectory(...))`` of the
+    samples, and for ``setpoints`` also ``resample`` at the 4 ms ticks and ``setpoints_json``
+    of the page (psi, 6 decimals)."""
+    from pmc_core import resample
+    from pmc_core.io.setpoints import setpoints_json
+
     tr = adept_cycle(1.0, N_SAMPLES)
     times, poses = tr.times.copy(), tr.poses.copy()
+    if what == "schedule":
+        return lambda: schedule(PoseTrajectory(times, poses))
+    out = SETPOINTS_OUTPUT
+
+    def setpoints() -> object:
+        sp = resample(schedule(PoseTrajectory(times, poses)), period=out["period"])
+        return setpoints_json(sp, fields=out["fields"], decimals=out["decimals"])
+
+    return setpoints
+
+
+def _library_p50(repeat: int = 200, what: str = "schedule") -> float:
+    """p50 (s) of the library call a request makes (:func:`_library_call`)."""
+    fn = _library_call(what)
+    fn()
     out = []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        schedule(PoseTrajectory(times, poses))
+        fn()
         out.append(time.perf_counter() - t0)
     return float(np.median(out))
 
 
-def http_rows(requests: int = 1000) -> list[Row]:
-    """p50 of ``POST /v1/schedule`` (one worker, raw-socket client) minus the library call,
-    measured alternately so that both see the same load on the machine."""
+def _servers(base: Path | None) -> list[tuple[str, Path]]:
+    """The trees whose service is measured: this one, and ``--base``'s (tagged)."""
+    return [("", TREE)] + ([(" [base]", base)] if base is not None else [])
+
+
+#: The HTTP rows: query, body's ``output``, library call, target (ratio to the library).
+HTTP_CASES = (
+    ("full", b"", None, "schedule", 1.5),
+    ("include=summary", b"?include=summary", None, "schedule", 1.2),
+    ("setpoints 4ms psi", b"?include=setpoints", SETPOINTS_OUTPUT, "setpoints", 1.2),
+)
+
+
+def http_rows(requests: int = 1000, base: Path | None = None) -> list[Row]:
+    """p50 of ``POST /v1/schedule`` (one worker, raw-socket client) against the library
+    call (:func:`_library_call`), measured alternately so that both see the same load on
+    the machine; with ``base`` that tree's server too, in the same alternation."""
     import bench_service as bs
 
     body = bs.body_of(N_SAMPLES)
-    proc, port = bs.start(workers=1)
+    doc = json.loads(body)
+    servers = [(tag, *bs.start(workers=1, cwd=tree)) for tag, tree in _servers(base)]
     try:
         rows = []
-        for query, target in ((b"", "diff <= 1.0 ms"), (b"?include=summary", "diff <= 0.4 ms")):
-            lat, lib = [], []
-            for _ in range(5):  # interleaved: the same background load on both
-                lat.append(bs.latencies(port, b"/v1/schedule" + query, body, requests // 5))
-                lib.append(_library_p50(requests // 25))
-            p50 = 1e3 * float(np.median(np.concatenate(lat)))
-            base = 1e3 * float(np.median(lib))
-            p99 = 1e3 * float(np.percentile(np.concatenate(lat), 99))
-            what = "full" if not query else "include=summary"
-            note = f"diff {p50 - base:.2f} ms, p99 {p99:.2f} ms"
-            rows.append(
-                Row(f"POST /v1/schedule {what}, p50, 1 worker", p50, "library call", base,
-                    target, note)
-            )  # fmt: skip
+        for what, query, output, lib_what, target in HTTP_CASES:
+            data = body if output is None else json.dumps({**doc, "output": output}).encode()
+            lat: dict[str, list[np.ndarray]] = {tag: [] for tag, _, _ in servers}
+            lib = []
+            for _ in range(5):  # interleaved: the same background load on all
+                for tag, _, port in servers:
+                    lat[tag].append(
+                        bs.latencies(port, b"/v1/schedule" + query, data, requests // 5)
+                    )
+                lib.append(_library_p50(requests // 25, lib_what))
+            ref = 1e3 * float(np.median(lib))
+            for tag, _, _ in servers:
+                all_lat = np.concatenate(lat[tag])
+                p50 = 1e3 * float(np.median(all_lat))
+                p99 = 1e3 * float(np.percentile(all_lat, 99))
+                note = f"diff {p50 - ref:.2f} ms, p99 {p99:.2f} ms"
+                baseline = "library call" if lib_what == "schedule" else "sched+resample+json"
+                rows.append(
+                    Row(f"POST {what}, p50, 1 worker{tag}", p50, baseline, ref,
+                        f"<= {target:g}x", note)
+                )  # fmt: skip
         return rows
     finally:
-        bs.stop(proc)
+        for _, proc, _ in servers:
+            bs.stop(proc)
 
 
 _WRK_LATENCY = re.compile(r"^\s*(50|99)%\s+([\d.]+)(us|ms|s)\s*$", re.M)
 
 
-def wrk_rows(seconds: float = 8.0) -> list[Row]:
-    """Two workers, Debian's wrk with 4 connections (2 threads) posting the body."""
+def _wrk(wrk: str, script: str, url: str, seconds: float) -> tuple[float, float, str]:
+    """wrk -t2 -c4 for ``seconds`` (after 2 s of warm-up): rate, p99 (ms), non-2xx."""
+    cmd = [wrk, "-t2", "-c4", "-d2s", "-s", script, url]
+    subprocess.run(cmd, capture_output=True, check=True)  # warm-up
+    cmd[3] = f"-d{seconds:g}s"
+    out = subprocess.run([*cmd, "--latency"], capture_output=True, text=True, check=True)
+    rate = float(re.search(r"Requests/sec:\s+([\d.]+)", out.stdout).group(1))  # type: ignore[union-attr]
+    scale = {"us": 1e-3, "ms": 1.0, "s": 1e3}
+    lat = {q: float(v) * scale[u] for q, v, u in _WRK_LATENCY.findall(out.stdout)}
+    errors = re.search(r"Non-2xx or 3xx responses: (\d+)", out.stdout)
+    return rate, lat.get("99", float("nan")), f", {errors.group(1)} non-2xx" if errors else ""
+
+
+def wrk_rows(seconds: float = 8.0, base: Path | None = None) -> list[Row]:
+    """Two workers, Debian's wrk with 4 connections (2 threads) posting the body, on the
+    same 2 cores: ``include=summary``'s CPU-milliseconds per request (2 cores / rate)
+    against the library call, and the efficiency rate x library time / 2 cores (the share
+    of the cores that goes to the library's work; target >= 80 %); the full answer's rate
+    and p99 in the note."""
     import bench_service as bs
 
     wrk = shutil.which("wrk") or "/usr/bin/wrk"
     if not os.path.exists(wrk):
         return [Row("wrk: not installed", float("nan"), "-", float("nan"), "-")]
+    rows = []
     with tempfile.TemporaryDirectory() as tmp:
         data = os.path.join(tmp, "body.json")
         with open(data, "wb") as f:
@@ -269,26 +337,25 @@ def wrk_rows(seconds: float = 8.0) -> list[Row]:
                 'wrk.method = "POST"\nwrk.headers["Content-Type"] = "application/json"\n'
                 f'local f = io.open("{data}", "rb")\nwrk.body = f:read("*a")\nf:close()\n'
             )
-        proc, port = bs.start(workers=2)
-        try:
-            url = f"http://127.0.0.1:{port}/v1/schedule"
-            cmd = [wrk, "-t2", "-c4", "-d2s", "-s", script, url]
-            subprocess.run(cmd, capture_output=True, check=True)  # warm-up
-            cmd[3] = f"-d{seconds:g}s"
-            out = subprocess.run([*cmd, "--latency"], capture_output=True, text=True, check=True)
-        finally:
-            bs.stop(proc)
-    rate = float(re.search(r"Requests/sec:\s+([\d.]+)", out.stdout).group(1))  # type: ignore[union-attr]
-    scale = {"us": 1e-3, "ms": 1.0, "s": 1e3}
-    lat = {q: float(v) * scale[u] for q, v, u in _WRK_LATENCY.findall(out.stdout)}
-    base = 1e3 * _library_p50()
-    errors = re.search(r"Non-2xx or 3xx responses: (\d+)", out.stdout)
-    p50, p99 = lat.get("50", float("nan")), lat.get("99", float("nan"))
-    note = f"{rate:.0f} req/s, p50 {p50:.1f} ms, p99 {p99:.1f} ms"
-    if errors:
-        note += f", {errors.group(1)} non-2xx"
-    return [Row("2 workers, wrk -c4, full: CPU ms/request", 2e3 / rate, "library call", base,
-                ">= 800 req/s, p99 <= 15 ms", note)]  # fmt: skip
+        for tag, tree in _servers(base):
+            proc, port = bs.start(workers=2, cwd=tree)
+            try:
+                url = f"http://127.0.0.1:{port}/v1/schedule"
+                rate, p99, errors = _wrk(wrk, script, url + "?include=summary", seconds)
+                lib = 1e3 * _library_p50()
+                full_rate, full_p99, full_errors = _wrk(wrk, script, url, seconds)
+            finally:
+                bs.stop(proc)
+            eff = rate * lib / 2e3
+            note = (
+                f"efficiency {100 * eff:.0f} % (>= 80 %): {rate:.0f} req/s, p99 {p99:.1f} ms"
+                f"{errors}; full: {full_rate:.0f} req/s, p99 {full_p99:.1f} ms{full_errors}"
+            )
+            rows.append(
+                Row(f"2 workers, wrk -c4, summary, CPU ms{tag}", 2e3 / rate, "library call",
+                    lib, "<= 1.25x", note)
+            )  # fmt: skip
+    return rows
 
 
 #: The rows of the table, in order (others add theirs here).
@@ -343,11 +410,16 @@ def main() -> None:
         print(profile_calls())
         return
     print(f"{'what':<44} {'ms':>9} {'baseline':<19} {'ms':>9} {'ratio':>7}  target / note")
-    rows: list[Callable[[], list[Row]]] = [lambda: schedule_rows(args.base, args.rounds), *ROWS[1:]]
+    rows: list[Callable[[], list[Row]]] = [
+        lambda: schedule_rows(args.base, args.rounds),
+        *ROWS[1:-2],
+        lambda: http_rows(base=args.base),
+        lambda: wrk_rows(base=args.base),
+    ]
     if args.schedule_only:
         rows = rows[:1]
     if args.http_only:
-        rows = [http_rows, wrk_rows]
+        rows = rows[-2:]
     for make in rows:
         for r in make():
             print(

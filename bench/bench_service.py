@@ -40,13 +40,15 @@ from pmc_core import PoseTrajectory, adept_cycle, schedule  # noqa: E402
 from tests._server import start_server  # noqa: E402
 
 
-def start(workers: int) -> tuple[subprocess.Popen[bytes], int]:
-    """``python -m app`` (what ``make run`` runs) with ``WORKERS``, ready; the tests'
-    start-and-wait code (:func:`tests._server.start_server`)."""
+def start(workers: int, cwd: Path = REPO) -> tuple[subprocess.Popen[bytes], int]:
+    """``python -m app`` (what ``make run`` runs) with ``WORKERS``, ready, in ``cwd`` (this
+    tree, or another checkout to compare with); the tests' start-and-wait code
+    (:func:`tests._server.start_server`)."""
     log = Path(tempfile.gettempdir()) / f"pmc-bench-{os.getpid()}-{workers}.log"
     srv = start_server(
         [sys.executable, "-m", "app"],
         log,
+        cwd=cwd,
         workers=workers,
         env={"WORKERS": str(workers), "PMC_LOG_LEVEL": "warning"},
     )
