@@ -100,14 +100,29 @@ class Metrics:
             **kw,
         )
         self.build.labels(service_version, library_version).set(1)
+        #: the children of each (method, route, status): 26 -> 14 us a request with workers
+        self._children: dict[tuple[str, str, int], tuple[Any, Any]] = {}
+        self._samples: dict[str, Any] = {}
 
     def observe(
         self, method: str, route: str, status: int, seconds: float, samples: int | None = None
     ) -> None:
-        self.requests.labels(method, route, str(status)).inc()
-        self.duration.labels(method, route).observe(seconds)
+        key = (method, route, status)
+        children = self._children.get(key)
+        if children is None:  # labels() checks and looks up its labels on every call
+            children = (
+                self.requests.labels(method, route, str(status)),
+                self.duration.labels(method, route),
+            )
+            if len(self._children) < 4096:  # the label set is bounded (route_label)
+                self._children[key] = children
+        children[0].inc()
+        children[1].observe(seconds)
         if samples is not None:
-            self.samples.labels(route).observe(samples)
+            child = self._samples.get(route)
+            if child is None:  # only routes that note samples have the series
+                child = self._samples[route] = self.samples.labels(route)
+            child.observe(samples)
 
     def render(self) -> bytes:
         """The exposition text: this process's, or every worker's summed."""
