@@ -315,12 +315,13 @@ def _wrk(wrk: str, script: str, url: str, seconds: float) -> tuple[float, float,
     return rate, lat.get("99", float("nan")), f", {errors.group(1)} non-2xx" if errors else ""
 
 
-def wrk_rows(seconds: float = 8.0, base: Path | None = None) -> list[Row]:
+def wrk_rows(seconds: float = 8.0, base: Path | None = None, rounds: int = 2) -> list[Row]:
     """Two workers, Debian's wrk with 4 connections (2 threads) posting the body, on the
     same 2 cores: ``include=summary``'s CPU-milliseconds per request (2 cores / rate)
     against the library call, and the efficiency rate x library time / 2 cores (the share
     of the cores that goes to the library's work; target >= 80 %); the full answer's rate
-    and p99 in the note."""
+    and p99 in the note. Rates are the mean of ``rounds`` runs of ``seconds / rounds``, p99s
+    the worst; with ``base`` the trees alternate, a fresh server each run."""
     import bench_service as bs
 
     wrk = shutil.which("wrk") or "/usr/bin/wrk"
@@ -337,24 +338,34 @@ def wrk_rows(seconds: float = 8.0, base: Path | None = None) -> list[Row]:
                 'wrk.method = "POST"\nwrk.headers["Content-Type"] = "application/json"\n'
                 f'local f = io.open("{data}", "rb")\nwrk.body = f:read("*a")\nf:close()\n'
             )
-        for tag, tree in _servers(base):
-            proc, port = bs.start(workers=2, cwd=tree)
-            try:
-                url = f"http://127.0.0.1:{port}/v1/schedule"
-                rate, p99, errors = _wrk(wrk, script, url + "?include=summary", seconds)
-                lib = 1e3 * _library_p50()
-                full_rate, full_p99, full_errors = _wrk(wrk, script, url, seconds)
-            finally:
-                bs.stop(proc)
-            eff = rate * lib / 2e3
-            note = (
-                f"efficiency {100 * eff:.0f} % (>= 80 %): {rate:.0f} req/s, p99 {p99:.1f} ms"
-                f"{errors}; full: {full_rate:.0f} req/s, p99 {full_p99:.1f} ms{full_errors}"
-            )
-            rows.append(
-                Row(f"2 workers, wrk -c4, summary, CPU ms{tag}", 2e3 / rate, "library call",
-                    lib, "<= 1.25x", note)
-            )  # fmt: skip
+        runs: dict[str, list[tuple[float, float, str, float, float, str, float]]] = {}
+        for _ in range(rounds):  # alternating: the same background load on each tree
+            for tag, tree in _servers(base):
+                proc, port = bs.start(workers=2, cwd=tree)
+                try:
+                    url = f"http://127.0.0.1:{port}/v1/schedule"
+                    summary = _wrk(wrk, script, url + "?include=summary", seconds / rounds)
+                    lib = 1e3 * _library_p50()
+                    full = _wrk(wrk, script, url, seconds / rounds)
+                finally:
+                    bs.stop(proc)
+                runs.setdefault(tag, []).append((*summary, *full, lib))
+    for tag, got in runs.items():
+        rate = float(np.mean([r[0] for r in got]))
+        p99 = max(r[1] for r in got)
+        full_rate = float(np.mean([r[3] for r in got]))
+        full_p99 = max(r[4] for r in got)
+        errors = "".join(r[2] + r[5] for r in got)
+        lib = float(np.median([r[6] for r in got]))
+        eff = rate * lib / 2e3
+        note = (
+            f"efficiency {100 * eff:.0f} % (>= 80 %): {rate:.0f} req/s, p99 {p99:.1f} ms"
+            f"{errors}; full: {full_rate:.0f} req/s, p99 {full_p99:.1f} ms"
+        )
+        rows.append(
+            Row(f"2 workers, wrk -c4, summary, CPU ms{tag}", 2e3 / rate, "library call",
+                lib, "<= 1.25x", note)
+        )  # fmt: skip
     return rows
 
 
