@@ -3,6 +3,7 @@ answer. Angles go back into the request's unit on the way out."""
 
 from __future__ import annotations
 
+import math
 import time
 from typing import TYPE_CHECKING, Any
 
@@ -61,13 +62,35 @@ def runs_inline(req: ScheduleRequest) -> bool:
     """Whether :func:`run_schedule` of ``req`` is short enough to run on the event loop:
     at most :data:`INLINE_SAMPLES` samples, the automatic or explicit critical points (not
     the optimiser, up to seconds), no stored profile (a database query, which may wait),
-    no setpoints (their tick count is the body's choice)."""
+    and setpoints only when they are at most :data:`INLINE_SAMPLES` ticks (their count is
+    the body's choice: :func:`_output_ticks`)."""
     return (
         input_samples(req) <= INLINE_SAMPLES
         and req.critical_points != "optimal"
         and not isinstance(req.robot, str)
-        and req.output is None
+        and (req.output is None or _output_ticks(req) <= INLINE_SAMPLES)
     )
+
+
+def _output_ticks(req: ScheduleRequest) -> float:
+    """How many ticks ``req.output`` asks for, from the body alone (``samples``, or the
+    cycle time, the body's or its trajectory's, over ``period``); infinite when that cannot
+    be told (a motion body, a bad number: the thread pool then, as before)."""
+    out = req.output
+    if out is None:
+        return 0.0
+    if out.samples is not None:
+        return float(out.samples)
+    trajectory = req.trajectory
+    if trajectory is None or out.period is None or not out.period > 0:
+        return math.inf
+    try:
+        times = trajectory.times
+        duration = req.cycle_time if req.cycle_time is not None else times[-1] - times[0]
+        ticks = float(duration) / out.period + 1.0
+    except (TypeError, ValueError, IndexError, OverflowError, ZeroDivisionError):
+        return math.inf
+    return ticks if math.isfinite(ticks) else math.inf
 
 
 def schedule_request(
