@@ -5,11 +5,10 @@ from __future__ import annotations
 import functools
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Body, Header, Query
+from fastapi import APIRouter, Body, Query, Request
 from fastapi.responses import Response
 from starlette.concurrency import run_in_threadpool
 
-from ..core.deps import SettingsDep
 from ..core.routing import CSV_OUTPUT_OPENAPI, CsvOrJSONRoute
 from ..schemas.common import ErrorBody
 from ..schemas.schedule import (
@@ -22,7 +21,6 @@ from ..schemas.schedule import (
 from ..services.common import input_samples, release_task
 from ..services.schedule import run_schedule, runs_inline
 from ..services.setpoints import CSV_MEDIA, choose_media
-from ..store import StoreDep
 
 __all__ = ["router"]
 
@@ -75,12 +73,10 @@ _INCLUDE = (
 )
 async def schedule_trajectory(
     body: Annotated[ScheduleRequest, Body(openapi_examples=SCHEDULE_EXAMPLES)],
-    settings: SettingsDep,
-    store: StoreDep,
+    request: Request,
     include: Annotated[
         Literal["full", "summary", "setpoints"], Query(description=_INCLUDE)
     ] = "full",
-    accept: Annotated[str | None, Header(include_in_schema=False)] = None,
 ) -> Response:
     """Re-time the trajectory with the time-step scaling function ``C_t`` so that its peak
     motor torque (or acceleration) drops while the cycle time is kept. Every pose is kept;
@@ -97,12 +93,16 @@ async def schedule_trajectory(
     for a motor-axis log: a PLC log or a spreadsheet export), with units and options in the
     query; its errors name the CSV line.
     """
-    media = choose_media(accept, has_output=body.output is not None)
+    # the settings, the store and Accept straight from the request, not as dependencies
+    # (SettingsDep, StoreDep, a Header): FastAPI resolves each one anew on every request,
+    # ~0.1 ms of a ~3 ms schedule; none of them is in the spec
+    state = request.app.state
+    media = choose_media(request.headers.get("accept"), has_output=body.output is not None)
     run = functools.partial(
         run_schedule,
         body,
-        max_samples=settings.max_samples,
-        store=store,
+        max_samples=state.settings.max_samples,
+        store=state.store,
         include=include,
         media=media,
     )
