@@ -31,11 +31,13 @@ SettingsDep = Annotated[Settings, Depends(app_settings)]
 
 
 async def require_api_key(
-    settings: SettingsDep, key: Annotated[str | None, Security(_api_key_header)]
+    request: Request, key: Annotated[str | None, Security(_api_key_header)]
 ) -> None:
     """401 unless ``X-API-Key`` equals ``PMC_API_KEY`` (when set). The
     :class:`~app.core.middleware.ApiKeyMiddleware` checks the same before the body is read;
-    this dependency puts it in the OpenAPI spec."""
+    this dependency puts it in the OpenAPI spec. The settings come from the request, not
+    from :data:`SettingsDep`: a sub-dependency is solved anew on every ``/v1`` request."""
+    settings: Settings = request.app.state.settings
     error = key_error(settings.api_key, key)
     if error is not None:
         raise error
