@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from itertools import chain
+from operator import getitem
 from typing import Any
 
 import numpy as np
@@ -54,10 +55,16 @@ def exact_array(value: Any, columns: int | None = None) -> Array | None:
         a = np.fromiter(items, np.float64, n if columns is None else n * columns)
     except (TypeError, ValueError, OverflowError):
         return None
-    # a bool is a number to sum and fromiter: look at the entries equal to 0 or 1
-    for i in np.flatnonzero((a == 0.0) | (a == 1.0)).tolist():
-        item = value[i] if columns is None else value[i // columns][i % columns]
-        if type(item) is bool:
+    # a bool is a number to sum and fromiter: look at the entries equal to 0 or 1 (a pose's
+    # phi is often 0.0: a thousand of them, fetched and typed by map, not a Python loop)
+    where = np.flatnonzero((a == 0.0) | (a == 1.0))
+    if where.size:
+        if columns is None:
+            items = map(value.__getitem__, where.tolist())
+        else:
+            rows, cols = np.divmod(where, columns)
+            items = map(getitem, map(value.__getitem__, rows.tolist()), cols.tolist())
+        if bool in set(map(type, items)):
             return None
     return a if columns is None else a.reshape(n, columns)
 
