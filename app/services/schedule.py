@@ -3,8 +3,12 @@ answer. Angles go back into the request's unit on the way out."""
 
 from __future__ import annotations
 
+import math
 import time
 from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import orjson
 
 from pmc_core import ScheduleResult, schedule
 from pmc_core.defaults import AUTO_GAIN, AUTO_GAIN_TORQUE
@@ -58,13 +62,35 @@ def runs_inline(req: ScheduleRequest) -> bool:
     """Whether :func:`run_schedule` of ``req`` is short enough to run on the event loop:
     at most :data:`INLINE_SAMPLES` samples, the automatic or explicit critical points (not
     the optimiser, up to seconds), no stored profile (a database query, which may wait),
-    no setpoints (their tick count is the body's choice)."""
+    and setpoints only when they are at most :data:`INLINE_SAMPLES` ticks (their count is
+    the body's choice: :func:`_output_ticks`)."""
     return (
         input_samples(req) <= INLINE_SAMPLES
         and req.critical_points != "optimal"
         and not isinstance(req.robot, str)
-        and req.output is None
+        and (req.output is None or _output_ticks(req) <= INLINE_SAMPLES)
     )
+
+
+def _output_ticks(req: ScheduleRequest) -> float:
+    """How many ticks ``req.output`` asks for, from the body alone (``samples``, or the
+    cycle time, the body's or its trajectory's, over ``period``); infinite when that cannot
+    be told (a motion body, a bad number: the thread pool then, as before)."""
+    out = req.output
+    if out is None:
+        return 0.0
+    if out.samples is not None:
+        return float(out.samples)
+    trajectory = req.trajectory
+    if trajectory is None or out.period is None or not out.period > 0:
+        return math.inf
+    try:
+        times = trajectory.times
+        duration = req.cycle_time if req.cycle_time is not None else times[-1] - times[0]
+        ticks = float(duration) / out.period + 1.0
+    except (TypeError, ValueError, IndexError, OverflowError, ZeroDivisionError):
+        return math.inf
+    return ticks if math.isfinite(ticks) else math.inf
 
 
 def schedule_request(
@@ -125,7 +151,28 @@ def run_schedule(
     if req.axis_limits is not None:
         answer["axis_limits"] = schedule_axis_limits(result, req, sp, max_samples=max_samples)
     answer["meta"] = build_meta(robot, schedule_options(req, result), started=started)
+    if include == "full":
+        _share_twins(answer)
     return encode(answer)
+
+
+def _share_twins(answer: dict[str, Any]) -> None:
+    """Write the arrays a full answer has twice only once: ``trajectory.times`` is ``times``,
+    and ``joints_original.psi`` has the bits of ``joints.psi`` (the same poses, only their
+    times differ); each pair becomes the one :class:`orjson.Fragment` of its encoding, so
+    the bytes are those of encoding both (~0.25 ms of the ~2.3 ms the 790 kB take)."""
+    times, path = answer.get("times"), answer.get("trajectory")
+    if isinstance(path, dict) and path.get("times") is times and isinstance(times, np.ndarray):
+        answer["times"] = path["times"] = orjson.Fragment(encode(times))
+    joints, original = answer.get("joints"), answer.get("joints_original")
+    if isinstance(joints, dict) and isinstance(original, dict):
+        a, b = joints.get("psi"), original.get("psi")
+        if (
+            isinstance(a, np.ndarray) and isinstance(b, np.ndarray)
+            and a.dtype == b.dtype == np.float64 and a.shape == b.shape
+            and (a is b or np.array_equal(a.view(np.int64), b.view(np.int64)))
+        ):  # bitwise: -0.0 and 0.0 are written differently  # fmt: skip
+            joints["psi"] = original["psi"] = orjson.Fragment(encode(a))
 
 
 def schedule_axis_limits(
