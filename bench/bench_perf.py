@@ -1,4 +1,4 @@
-"""Benchmark of issue 17 (perf), printed; not a timed test.
+"""Benchmark of the perf issues (17, then 25), printed; not a timed test.
 
 A table of rows, each measured against its baseline in the same run (the machine is shared,
 so the ratio is the number to read):
