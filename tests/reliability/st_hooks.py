@@ -25,6 +25,29 @@ from typing import Any
 import schemathesis
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+
+
+def _describe_lambdas_safely() -> None:
+    """Hypothesis names a filter's lambda by parsing its source (only for the strategy's
+    repr). Deep in schemathesis' coverage phase CPython 3.11's AST constructor can run out
+    of depth there and say so as "SystemError: AST constructor recursion depth mismatch"
+    (python/cpython#106905), which crashed the fuzz run itself (it did, reproducibly at
+    this seed, on the plot operations' parameters): such a lambda is described as unknown,
+    as hypothesis does when it cannot find the source."""
+    from hypothesis.internal import lambda_sources
+
+    describe = lambda_sources.lambda_description
+
+    def safely(f: Any) -> str:
+        try:
+            return describe(f)
+        except SystemError:
+            return "lambda: <unknown>"
+
+    lambda_sources.lambda_description = safely
+
+
+_describe_lambdas_safely()
 from pmc_core import adept_cycle  # noqa: E402
 from tests.reliability.leaks import leaks  # noqa: E402
 
