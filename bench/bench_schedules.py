@@ -14,6 +14,10 @@ paper's Adept cycle as a motion (``pick_place``, N = 1001, 1 s) with the optimal
    the automatic C_t, asking for the same page (``output.offset``/``limit``): a stored page
    must be no slower;
 4. the stored size of the schedule (its result, bytes).
+
+The page rows are measured twice: with httpx (a Python client; ~1 ms of each request is its
+own) and with :mod:`bench_service`'s raw-socket client (what a PLC's few lines of HTTP do),
+each beside ``GET /healthz`` through the same client, the floor of any request.
 """
 
 from __future__ import annotations
@@ -30,7 +34,9 @@ import numpy as np
 import orjson
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+sys.path[:0] = [str(REPO), str(REPO / "bench")]
+
+from bench_service import Conn  # noqa: E402
 
 from app.schemas.motion import EXAMPLE_PICK_PLACE  # noqa: E402
 from tests._server import start_uvicorn  # noqa: E402
@@ -49,6 +55,25 @@ def _timed(c: httpx.Client, method: str, url: str, n: int, **kw: object) -> np.n
         out.append(time.perf_counter() - t0)
         assert r.status_code in (200, 201), r.text[:300]
     return np.asarray(out) * 1e3
+
+
+def _raw(port: int, url: str, n: int) -> dict[str, np.ndarray]:
+    """p50 series (ms) of the page (CSV, JSON) and /healthz by the raw-socket client,
+    interleaved so that all three see the same load."""
+    conn = Conn(port)
+    asks = {"csv": (url.encode(), b"Accept: text/csv\r\n"), "json": (url.encode(), b""),
+            "healthz": (b"/healthz", b"")}  # fmt: skip
+    out: dict[str, list[float]] = {k: [] for k in asks}
+    try:
+        for _ in range(n):
+            for name, (path, headers) in asks.items():
+                t0 = time.perf_counter()
+                status, _ = conn.request(b"GET", path, headers=headers)
+                out[name].append(time.perf_counter() - t0)
+                assert status == 200, status
+    finally:
+        conn.close()
+    return {k: np.asarray(v) * 1e3 for k, v in out.items()}
 
 
 def main() -> int:
@@ -76,6 +101,8 @@ def main() -> int:
             stateless = _timed(c, "POST", "/v1/schedule?include=setpoints", args.requests,
                                content=orjson.dumps(auto), headers=JSON)  # fmt: skip
             stored = c.get(f"/v1/schedules/{sid}").json()
+            health = _timed(c, "GET", "/healthz", args.requests)
+        raw = _raw(int(srv.url.rsplit(":", 1)[1]), url, args.requests)
     finally:
         srv.stop()
     p50 = {k: statistics.median(v) for k, v in
@@ -93,9 +120,21 @@ def main() -> int:
         )
     print(f"{'stateless POST /v1/schedule (auto)':<36}{p50['stateless']:>9.3f}"
           f"{np.percentile(stateless, 99):>9.3f}")  # fmt: skip
+    print(f"{'GET /healthz (the floor)':<36}{statistics.median(health):>9.3f}"
+          f"{np.percentile(health, 99):>9.3f}")  # fmt: skip
+    print("raw-socket client:")
+    for name in ("csv", "json", "healthz"):
+        print(f"  {name:<34}{statistics.median(raw[name]):>9.3f}"
+              f"{np.percentile(raw[name], 99):>9.3f}"
+              f"{statistics.median(raw[name]) / post_ms:>9.4f}")  # fmt: skip
+    raw_worst = max(statistics.median(raw["csv"]), statistics.median(raw["json"]))
+    print(
+        f"raw-socket page p50 <= 2 ms: {'met' if raw_worst <= 2.0 else 'missed'} "
+        f"({raw_worst:.3f} ms; /healthz {statistics.median(raw['healthz']):.3f} ms)"
+    )
     worst = max(p50["csv"], p50["json"])
     print(f"targets: page <= 5 % of the POST: {'met' if worst <= 0.05 * post_ms else 'missed'} "
-          f"({100 * worst / post_ms:.2f} %); <= 2 ms: {'met' if worst <= 2.0 else 'missed'}; "
+          f"({100 * worst / post_ms:.2f} %); httpx <= 2 ms: {'met' if worst <= 2.0 else 'missed'}; "
           f"no slower than the stateless page: "
           f"{'met' if worst <= p50['stateless'] else 'missed'}")  # fmt: skip
     print(f"stored result: {stored['result_bytes']} bytes "

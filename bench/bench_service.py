@@ -71,10 +71,17 @@ class Conn:
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.buf = b""
 
-    def request(self, method: bytes, path: bytes, body: bytes = b"") -> tuple[int, bytes]:
+    def request(
+        self, method: bytes, path: bytes, body: bytes = b"", headers: bytes = b""
+    ) -> tuple[int, bytes]:
+        """One request (``headers``: more header lines, each ending in CRLF)."""
         head = (
-            method + b" " + path + b" HTTP/1.1\r\nHost: bench\r\n"
-            b"Content-Type: application/json\r\nContent-Length: "
+            method
+            + b" "
+            + path
+            + b" HTTP/1.1\r\nHost: bench\r\n"
+            + headers
+            + b"Content-Type: application/json\r\nContent-Length: "
             + str(len(body)).encode()
             + b"\r\n\r\n"
         )
