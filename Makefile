@@ -44,6 +44,7 @@ check: $(DEVSTAMP) system-packages
 	$(PY) -m pytest -n 2 -q -m "not slow"
 
 bench: $(DEVSTAMP)
+	bash scripts/system-packages.sh --bench
 	for f in bench/bench_*.py; do $(PY) $$f || exit 1; done
 
 clean:

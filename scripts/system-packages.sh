@@ -3,6 +3,8 @@
 #   chromium    the docs page in a real browser (tests/e2e/test_docs_browser_e2e.py; Playwright
 #               drives /usr/bin/chromium, no browser download)
 #   postgresql  a real PostgreSQL server for the robot profiles (the tests start their own)
+# and with --bench (`make bench`) also
+#   wrk         the HTTP load generator of bench/bench_perf.py (its two-worker rows)
 # Needs root or password-less sudo; otherwise it says what to install and the tests that need
 # a package fail naming it.
 set -euo pipefail
@@ -10,6 +12,9 @@ set -euo pipefail
 missing=()
 [ -x /usr/bin/chromium ] || missing+=(chromium)
 compgen -G "/usr/lib/postgresql/*/bin/initdb" >/dev/null || missing+=(postgresql)
+if [ "${1:-}" = "--bench" ]; then
+    command -v wrk >/dev/null || missing+=(wrk)
+fi
 [ ${#missing[@]} -eq 0 ] && exit 0
 
 if [ "$(id -u)" -eq 0 ]; then
