@@ -74,19 +74,23 @@ def runs_inline(req: ScheduleRequest) -> bool:
 
 def _output_ticks(req: ScheduleRequest) -> float:
     """How many ticks ``req.output`` asks for, from the body alone (``samples``, or the
-    cycle time, the body's or its trajectory's, over ``period``); infinite when that cannot
-    be told (a motion body, a bad number: the thread pool then, as before)."""
+    cycle time, the body's or its trajectory's, over ``period``; a motion always has its
+    ``cycle_time``); infinite when that cannot be told (a bad number: the thread pool then,
+    as before)."""
     out = req.output
     if out is None:
         return 0.0
     if out.samples is not None:
         return float(out.samples)
-    trajectory = req.trajectory
-    if trajectory is None or out.period is None or not out.period > 0:
+    if out.period is None or not out.period > 0:
         return math.inf
     try:
-        times = trajectory.times
-        duration = req.cycle_time if req.cycle_time is not None else times[-1] - times[0]
+        if req.cycle_time is not None:
+            duration = req.cycle_time
+        elif req.trajectory is not None:
+            duration = req.trajectory.times[-1] - req.trajectory.times[0]
+        else:
+            return math.inf
         ticks = float(duration) / out.period + 1.0
     except (TypeError, ValueError, IndexError, OverflowError, ZeroDivisionError):
         return math.inf

@@ -154,3 +154,20 @@ def test_the_motion_is_the_first_example_of_schedule_in_the_spec(client):
     examples = op["requestBody"]["content"]["application/json"]["examples"]
     assert next(iter(examples)) == "pick_place"
     assert next(iter(examples.values()))["value"] == EXAMPLE_PICK_PLACE
+
+
+def test_a_motion_with_a_short_cam_table_runs_where_the_same_samples_run():
+    # the event loop for both (no thread-pool hop), the pool for long tables and the optimiser:
+    # a motion's tick count comes from its required cycle_time, as a trajectory's from its times
+    from app.schemas.schedule import ScheduleRequest
+    from app.services.schedule import INLINE_SAMPLES, runs_inline
+
+    tr = adept_gate()
+    sampled = {"trajectory": {"times": tr.times.tolist(), "poses": tr.poses.tolist()}}
+    short = {"period": 0.004, "fields": ["psi"]}
+    long = {"period": 1.0 / INLINE_SAMPLES / 2, "fields": ["psi"]}  # 2 * INLINE_SAMPLES + 1
+    for body in ({**EXAMPLE_PICK_PLACE}, {**sampled, "cycle_time": 1.0}):
+        assert runs_inline(ScheduleRequest.model_validate({**body, "output": short}))
+        assert not runs_inline(ScheduleRequest.model_validate({**body, "output": long}))
+        optimal = {**body, "output": short, "critical_points": "optimal"}
+        assert not runs_inline(ScheduleRequest.model_validate(optimal))
