@@ -35,6 +35,7 @@ __all__ = [
     "CSV_HEADER",
     "MOTOR_CSV_HEADER",
     "CsvError",
+    "row_values",
     "LOG_CSV_HEADER",
     "parse_log_csv",
     "read_log_csv",
@@ -84,6 +85,23 @@ class CsvError(TrajectoryError):
         if self.line is not None:
             d["line"] = self.line
         return d
+
+
+def row_values(names: Iterable[str], cells: list[str], line: int, source: str) -> list[float]:
+    """The finite numbers of one CSV line's ``cells`` (as many as ``names``, the columns'
+    names, checked by the caller); a :class:`CsvError` naming the column and ``line``."""
+    values: list[float] = []
+    for name, cell in zip(names, cells, strict=True):
+        try:
+            v = float(cell)
+        except ValueError:
+            raise CsvError(
+                f"column {name}: {cell[:30]!r} is not a number", line=line, source=source
+            ) from None
+        if not math.isfinite(v):
+            raise CsvError(f"column {name}: {cell!r} is not finite", line=line, source=source)
+        values.append(v)
+    return values
 
 
 def _unit_scale(length_unit: str, angle_unit: str) -> Array:
@@ -166,17 +184,7 @@ def _parse_rows(
                 line=n,
                 source=source,
             )
-        values: list[float] = []
-        for name, cell in zip(header, cells, strict=True):
-            try:
-                v = float(cell)
-            except ValueError:
-                raise CsvError(
-                    f"column {name}: {cell[:30]!r} is not a number", line=n, source=source
-                ) from None
-            if not math.isfinite(v):
-                raise CsvError(f"column {name}: {cell!r} is not finite", line=n, source=source)
-            values.append(v)
+        values = row_values(header, cells, n, source)
         if rows and not values[0] > rows[-1][0]:
             raise CsvError(
                 f"column t: times must be strictly increasing "
@@ -447,17 +455,7 @@ def parse_log_csv(
                 line=n,
                 source=source,
             )
-        values = []
-        for name, cell in zip(LOG_CSV_HEADER, cells, strict=True):
-            try:
-                v = float(cell)
-            except ValueError:
-                raise CsvError(
-                    f"column {name}: {cell[:30]!r} is not a number", line=n, source=source
-                ) from None
-            if not math.isfinite(v):
-                raise CsvError(f"column {name}: {cell!r} is not finite", line=n, source=source)
-            values.append(v)
+        values = row_values(LOG_CSV_HEADER, cells, n, source)
         rows.append(values)
         numbers.append(n)
     if not header_seen:

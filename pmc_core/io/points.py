@@ -14,7 +14,6 @@ lines and lines starting with ``#`` are skipped, a UTF-8 byte-order mark is acce
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -27,7 +26,7 @@ from ..motions import waypoints
 from ..params import PMCParameters
 from ..trajectory import PoseTrajectory
 from ..units import AngleUnit, LengthUnit, pose_scale
-from .csv import CsvError
+from .csv import CsvError, row_values
 
 __all__ = ["POINTS_CSV_HEADER", "parse_points_csv", "read_points_csv", "waypoints_csv"]
 
@@ -75,18 +74,7 @@ def parse_points_csv(
             raise CsvError(
                 f"expected 4 values ({names}), found {len(cells)}", line=n, source=source
             )
-        values = []
-        for name, cell in zip(POINTS_CSV_HEADER, cells, strict=True):
-            try:
-                v = float(cell)
-            except ValueError:
-                raise CsvError(
-                    f"column {name}: {cell[:30]!r} is not a number", line=n, source=source
-                ) from None
-            if not math.isfinite(v):
-                raise CsvError(f"column {name}: {cell!r} is not finite", line=n, source=source)
-            values.append(v)
-        rows.append(values)
+        rows.append(row_values(POINTS_CSV_HEADER, cells, n, source))
         numbers.append(n)
     if not header:
         raise CsvError(f"empty file: expected the header '{names}'", line=1, source=source)
