@@ -143,7 +143,9 @@ def _build(
 
 def _table(
     schedules: ScheduleStore, sid: str, q: PageQuery, max_samples: int
-) -> tuple[Table, dict[str, Any]]:
+) -> tuple[Table, dict[str, Any], dict[str, Any]]:
+    """The page table of ``q``'s spacing and fields (cached), that spacing, and the stored
+    meta; one lookup of the schedule."""
     stored, result = schedules.load(sid)
     spacing, fields = _resolved(q, stored.request.get("output"))
     key = (sid, spacing["period"], spacing["samples"], fields, spacing["decimals"])
@@ -151,7 +153,7 @@ def _table(
         table = _tables.get(key)
         if table is not None:
             _tables.move_to_end(key)
-            return table, spacing
+            return table, spacing, stored.meta
     try:
         table = _build(result, stored.request, stored.meta, spacing, fields, max_samples)
     except ParameterError as exc:  # the library names period, samples, fields, decimals
@@ -161,7 +163,7 @@ def _table(
         _tables[key] = table
         while len(_tables) > TABLE_CACHE:
             _tables.popitem(last=False)
-    return table, spacing
+    return table, spacing, stored.meta
 
 
 def _page_lines(offset: int, count: int, total: int, nxt: int | None) -> bytes:
@@ -197,13 +199,13 @@ def _json(table: Table, sid: str, meta: dict[str, Any], offset: int, count: int)
 
 def _fit(
     table: Table, build: Any, csv: bool, offset: int, limit: int | None, max_bytes: int | None
-) -> int:
-    """The most whole ticks from ``offset`` (at most ``limit``) whose page fits ``max_bytes``:
-    from the ticks' sizes, then checked on the page itself."""
+) -> tuple[int, bytes]:
+    """The most whole ticks from ``offset`` (at most ``limit``) whose page fits ``max_bytes``
+    (from the ticks' sizes, then checked on the page itself), and that page."""
     total = len(table.sp)
     count = max(0, total - offset) if limit is None else max(0, min(limit, total - offset))
     if max_bytes is None or count == 0:
-        return count
+        return count, build(offset, count)
     sizes = (
         np.fromiter((len(r) for r in table.rows[offset : offset + count]), dtype=np.int64)
         if csv
@@ -211,17 +213,18 @@ def _fit(
     )
     fixed = len(build(offset, 0)) + 8  # the page's frame, with room for its numbers' digits
     k = int(np.searchsorted(np.cumsum(sizes), max_bytes - fixed, side="right"))
-    while k > 0 and len(build(offset, k)) > max_bytes:
+    while k > 0:
+        page = build(offset, k)
+        if len(page) <= max_bytes:
+            return k, page
         k -= 1
-    if k == 0:
-        one = len(build(offset, 1))
-        raise ApiError(
-            422, "invalid_request",
-            f"max_bytes: {max_bytes} bytes cannot hold one tick of this table: a page of one "
-            f"tick needs {one} bytes",
-            {"field": "max_bytes", "in": "query", "needed": one},
-        )  # fmt: skip
-    return k
+    one = len(build(offset, 1))
+    raise ApiError(
+        422, "invalid_request",
+        f"max_bytes: {max_bytes} bytes cannot hold one tick of this table: a page of one "
+        f"tick needs {one} bytes",
+        {"field": "max_bytes", "in": "query", "needed": one},
+    )  # fmt: skip
 
 
 def setpoints_page_of(
@@ -239,7 +242,7 @@ def setpoints_page_of(
         raise ApiError(422, "invalid_request",
                        f"max_bytes: must be >= {MIN_PAGE_BYTES}, got {q.max_bytes}",
                        {"field": "max_bytes", "in": "query"})  # fmt: skip
-    table, spacing = _table(schedules, sid, q, max_samples)  # 404 if gone, from any replica
+    table, spacing, meta = _table(schedules, sid, q, max_samples)  # 404 if gone anywhere
     params: dict[str, Any] = (
         {"samples": spacing["samples"]} if spacing["samples"] else {"period": spacing["period"]}
     )
@@ -255,14 +258,12 @@ def setpoints_page_of(
     headers = {"ETag": etag, "Cache-Control": PAGE_CACHE_CONTROL, "Vary": "Accept"}
     if if_none_match is not None and etag in [t.strip() for t in if_none_match.split(",")]:
         return None, headers
-    meta = schedules.load(sid)[0].meta
     with table.lock:
         if csv:
             build: Any = lambda o, k: _csv(table, o, k)  # noqa: E731
         else:
             build = lambda o, k: _json(table, sid, meta, o, k)  # noqa: E731
-        count = _fit(table, build, csv, q.offset, q.limit, q.max_bytes)
-        body = build(q.offset, count)
+        count, body = _fit(table, build, csv, q.offset, q.limit, q.max_bytes)
     if q.offset + count < len(table.sp):
         headers["Link"] = f'<{url}{urlencode({**params, "offset": q.offset + count})}>; rel="next"'
     return body, headers
