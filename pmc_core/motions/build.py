@@ -203,8 +203,11 @@ def _sample(
     v = x1 * sd
     a = x2 * (sd * sd) + x1 * sdd
     j = x3 * (sd * sd * sd) + 3.0 * x2 * (sd * sdd) + x1 * sddd
-    try:
-        validate_poses(x, P, field="path", **margins)
+    try:  # the trajectory's own workspace check: its elbows serve the limb motion later
+        return PoseTrajectory(
+            t, x, P, derivatives=(v, a, j),
+            cos_beta_max=margins["cos_beta_max"], forearm_sin_min=margins["forearm_sin_min"],
+        )  # fmt: skip
     except UnreachablePoseError as exc:
         i = int(exc.index or 0)
         detail = exc.message.split(": ", 2)[-1]
@@ -216,7 +219,6 @@ def _sample(
             f"(sample {i}, t = {t[i]:.6g} s): {detail}",
             s=float(f[i]), pose=pose,
         ) from None  # fmt: skip
-    return PoseTrajectory(t, x, P, check_workspace=False, derivatives=(v, a, j))
 
 
 def pick_place(
