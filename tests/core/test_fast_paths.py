@@ -60,6 +60,14 @@ def test_stencil_weights_are_those_of_the_direct_product(t):
     Te = t[np.array([0, 0, n - STENCIL, n - STENCIL])[:, None] + np.arange(STENCIL)]
     edge = _reference_weights([Te[:, j] for j in range(STENCIL)], t[[0, 1, n - 2, n - 1]])
     assert np.array_equal(G._edge, edge.transpose(0, 2, 1))
+    # and, independent of either formula, the five-point stencils differentiate a quartic
+    # exactly, interior and edge rows alike (t scaled to [0, 1]: the offset grid's 5e3 too)
+    u = (t - t[0]) / (t[-1] - t[0])
+    f = 1 + 2 * u - u**2 + 0.5 * u**3 - 0.1 * u**4
+    d1, d2, d3 = (d * (t[-1] - t[0]) ** k for k, d in enumerate(G(f), start=1))
+    np.testing.assert_allclose(d1, 2 - 2 * u + 1.5 * u**2 - 0.4 * u**3, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(d2, -2 + 3 * u - 1.2 * u**2, rtol=0, atol=1e-7)
+    np.testing.assert_allclose(d3, 3 - 2.4 * u, rtol=0, atol=1e-4)
 
 
 def _trajectories() -> list[tuple[str, PoseTrajectory]]:
